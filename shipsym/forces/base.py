@@ -1,0 +1,103 @@
+"""The one interface every force model implements, and the context it is built in.
+
+A force model reads its own YAML section when constructed, then, in `build`, returns a symbolic
+6-vector tau (at G, body axes) from time, state, environment and parameters, plus named outputs and,
+if it has internal states (an actuator, radiation memory), their time derivatives.
+"""
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+import casadi as ca
+
+from ..kinematics import EulerTrig, skew
+from ..parameters import Parameters
+from ..schema import Node
+
+
+@dataclass
+class ForceContext:
+    """Symbolic quantities available to force models. Vectors are CasADi column SX."""
+
+    t: ca.SX
+    X: ca.SX  #: [x, y, z, q_r, q_i, q_j, q_k]
+    V: ca.SX  #: [u, v, w, p, q, r]: velocity of G and angular velocity, body axes
+    q: ca.SX  #: unit quaternion
+    R: ca.SX  #: R_NED,b
+    euler: ca.SX  #: [phi, theta, psi]
+    trig: EulerTrig  #: their cosines and sines (cheaper than trigonometric calls)
+    r_G: ca.SX  #: G in body axes, from the body origin O_b
+    mass: ca.SX
+    rho: ca.SX  #: water density
+    g: ca.SX  #: acceleration of gravity
+
+    @property
+    def omega(self) -> ca.SX:
+        return self.V[3:6]
+
+    def velocity_at(self, point: ca.SX) -> ca.SX:
+        """Velocity (body axes) of a body-fixed point given from O_b."""
+        return self.V[0:3] + ca.cross(self.omega, point - self.r_G)
+
+    def position_of(self, point: ca.SX) -> ca.SX:
+        """NED position of a body-fixed point given from O_b."""
+        return self.X[0:3] + ca.mtimes(self.R, point)
+
+    def at_G(self, force: ca.SX, point: ca.SX, moment: ca.SX | None = None) -> ca.SX:
+        """A force (body axes) applied at a body point, plus a free moment, as a 6-vector at G."""
+        m = ca.mtimes(skew(point - self.r_G), force)
+        return ca.vertcat(force, m if moment is None else m + moment)
+
+
+@dataclass
+class ForceResult:
+    tau: ca.SX  #: 6-vector at G, body axes
+    outputs: dict[str, tuple[ca.SX, str]] = field(default_factory=dict)  #: name -> (expression, unit)
+    state_rates: ca.SX | None = None
+
+
+class Scope:
+    """Parameters of one force-model instance, named '<instance>.<name>'."""
+
+    def __init__(self, params: Parameters, prefix: str) -> None:
+        self.params = params
+        self.prefix = prefix
+
+    def scalar(self, name: str, value: float, unit: str = "") -> ca.SX:
+        return self.params.add(f"{self.prefix}.{name}", value, unit)
+
+    def vector(self, name: str, values, unit: str = "") -> ca.SX:
+        return self.params.add_vector(f"{self.prefix}.{name}", values, unit)
+
+    def matrix(self, name: str, values, unit: str = "") -> ca.SX:
+        """Non-zero entries become parameters; zeros stay structural zeros (sparser, faster code)."""
+        import numpy as np
+
+        values = np.atleast_2d(np.asarray(values, dtype=float))
+        out = ca.SX.zeros(*values.shape)
+        for i in range(values.shape[0]):
+            for j in range(values.shape[1]):
+                if values[i, j] != 0.0:
+                    out[i, j] = self.params.add(f"{self.prefix}.{name}[{i},{j}]", values[i, j], unit)
+        return out
+
+
+class ForceModel(ABC):
+    """Base of all force models; subclasses register themselves with `forces.register`."""
+
+    kind: ClassVar[str]
+    #: names and units of internal states, if any
+    state_names: tuple[str, ...] = ()
+    state_units: tuple[str, ...] = ()
+
+    def __init__(self, name: str, node: Node, vessel: "VesselSpec") -> None:  # noqa: F821
+        self.name = name
+
+    def initial_states(self) -> list[float]:
+        return [0.0] * len(self.state_names)
+
+    @abstractmethod
+    def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
+        """The symbolic force of this model."""

@@ -1,0 +1,100 @@
+"""Linear hydrostatics about a stated equilibrium.
+
+The static buoyancy rho g V acts upwards through G, so that it cancels the weight (gravity model) at
+equilibrium and every restoring effect comes from the 6x6 stiffness matrix K about the reference point
+P (default: the body origin O_b):
+
+    [F; M] = -K [dz_P, dphi, dtheta] (columns 3–5 of K),  dz_P = z_P - z_eq, dphi = phi - phi_eq, …
+
+The force is along the NED axes and the moments about the horizontal axes of the heading frame
+(rotated by psi), which coincide with body axes at small heel and trim. K comes either from a full
+matrix or from the waterplane:
+
+    K33 = rho g A_wp,  K35 = K53 = -rho g A_wp x_F,  K44 = rho g V GM_T,
+    K55 = rho g V GM_L + rho g A_wp x_F**2   (GM_L about the centre of flotation, moved to P)
+
+with x_F the longitudinal position of the centre of flotation from P (positive forward; pitch
+positive bow up).
+"""
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from ..errors import ScenarioError
+from . import register
+from .base import ForceContext, ForceModel, ForceResult, Scope
+
+_K_UNITS = ("stiffness_force", "force", "force", "moment", "stiffness_moment", "stiffness_moment")
+
+
+def _yaw_rotation(c: ca.SX, s: ca.SX) -> ca.SX:
+    """Heading frame to NED: rotation by psi about z, from cos(psi) and sin(psi)."""
+    return ca.vertcat(ca.horzcat(c, -s, 0), ca.horzcat(s, c, 0), ca.horzcat(0, 0, 1))
+
+
+@register
+class LinearHydrostatics(ForceModel):
+    kind = "linear_hydrostatics"
+
+    def __init__(self, name, node, vessel):
+        super().__init__(name, node, vessel)
+        self.volume = node.quantity("displacement_volume", "volume", None)
+        if self.volume is not None and self.volume <= 0:
+            raise ScenarioError(node.sub("displacement_volume"), "expected a positive volume")
+        ref = node.node("reference_point", {})
+        self.reference = [ref.quantity(k, "length", 0.0) for k in ("x", "y", "z")]
+        ref.finish()
+        eq = node.node("equilibrium", {})
+        self.z_eq = eq.quantity("z", "length", 0.0)
+        self.phi_eq = eq.quantity("phi", "angle", 0.0)
+        self.theta_eq = eq.quantity("theta", "angle", 0.0)
+        eq.finish()
+        if node.has("stiffness_matrix_si"):
+            K = np.asarray(node.raw("stiffness_matrix_si"), dtype=float)
+            if K.shape != (6, 6):
+                raise ScenarioError(node.sub("stiffness_matrix_si"), f"expected a 6x6 matrix; got shape {K.shape}")
+            self.K = K
+            self.waterplane = None
+        else:
+            self.K = None
+            self.waterplane = (
+                node.quantity("waterplane_area", "area"),
+                node.quantity("gm_transverse", "length"),
+                node.quantity("gm_longitudinal", "length"),
+                node.quantity("centre_of_flotation_x", "length", 0.0),
+            )
+        node.finish()
+
+    def stiffness(self, scope: Scope, rho: ca.SX, g: ca.SX, volume: ca.SX) -> ca.SX:
+        """The 6x6 stiffness matrix K about the reference point."""
+        if self.K is not None:
+            return scope.matrix("K", self.K)
+        awp_v, gmt_v, gml_v, xf_v = self.waterplane
+        awp = scope.scalar("waterplane_area", awp_v, "m^2")
+        gmt = scope.scalar("gm_transverse", gmt_v, "m")
+        gml = scope.scalar("gm_longitudinal", gml_v, "m")
+        xf = scope.scalar("centre_of_flotation_x", xf_v, "m")
+        K = ca.SX.zeros(6, 6)
+        K[2, 2] = rho * g * awp
+        K[2, 4] = K[4, 2] = -rho * g * awp * xf
+        K[3, 3] = rho * g * volume * gmt
+        K[4, 4] = rho * g * volume * gml + rho * g * awp * xf**2
+        return K
+
+    def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
+        volume = ctx.mass / ctx.rho if self.volume is None else scope.scalar("displacement_volume", self.volume, "m^3")
+        P = scope.vector("reference_point", self.reference, "m")
+        z_eq = scope.scalar("equilibrium_z", self.z_eq, "m")
+        phi_eq = scope.scalar("equilibrium_phi", self.phi_eq, "rad")
+        theta_eq = scope.scalar("equilibrium_theta", self.theta_eq, "rad")
+        K = self.stiffness(scope, ctx.rho, ctx.g, volume)
+        delta = ca.vertcat(ctx.position_of(P)[2] - z_eq, ctx.euler[0] - phi_eq, ctx.euler[1] - theta_eq)
+        restoring = -ca.mtimes(K[:, 2:5], delta)
+        buoyancy_ned = ca.vertcat(0, 0, -ctx.rho * ctx.g * volume)
+        force_body = ca.mtimes(ctx.R.T, buoyancy_ned + restoring[0:3])
+        moment_body = ca.mtimes(ctx.R.T, ca.mtimes(_yaw_rotation(ctx.trig.c_psi, ctx.trig.s_psi), restoring[3:6]))
+        tau = ctx.at_G(force_body, P, moment_body)
+        # the static buoyancy acts through G: remove the moment at_G gave it about G
+        tau[3:6] -= ca.cross(P - ctx.r_G, ca.mtimes(ctx.R.T, buoyancy_ned))
+        return ForceResult(tau, {"heave_offset": (delta[0], "m")})

@@ -1,0 +1,177 @@
+"""Time integration: fixed-step RK4 with its time loop inside compiled code, or CVODES.
+
+The RK4 state is augmented with the step counter k (t = t0 + k dt exactly, no accumulated round-off).
+One call of the compiled `chunk` function advances `chunk_size` output steps of `output_every` RK4
+steps each and evaluates the outputs; Python only loops over chunks (for the progress bar and checks).
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+from tqdm import tqdm
+
+from .compiled import compile_functions
+from .errors import ForcingError
+from .model import SINGULAR_RATIO, ShipModel, hadamard_ratio
+from .forcing import diagnose_singular
+
+MAX_CHUNK = 500
+
+
+@dataclass
+class SimulationResult:
+    model: ShipModel
+    p: np.ndarray
+    t: np.ndarray  #: output times
+    states: np.ndarray  #: n_out x n_states
+    outputs: np.ndarray  #: n_out x n_outputs
+    solver: str
+    dt: float
+    steps: int  #: RK4 steps taken (0 for CVODES)
+    wall_time: float
+
+
+def rk4_step(model: ShipModel) -> ca.Function:
+    """One RK4 step of the augmented state [s; k]: (s_aug, t0, dt, p, d) -> s_aug(next)."""
+    ns = model.n_states
+    sa = ca.SX.sym("s_aug", ns + 1)
+    t0, dt = ca.SX.sym("t0"), ca.SX.sym("dt")
+    p, d = ca.SX.sym("p", model.params.vector.numel()), ca.SX.sym("d", model.derived.numel_out())
+    s, k = sa[:ns], sa[ns]
+    t = t0 + k * dt
+    f = model.rhs_core
+    k1 = f(t, s, p, d)
+    k2 = f(t + dt / 2, s + dt / 2 * k1, p, d)
+    k3 = f(t + dt / 2, s + dt / 2 * k2, p, d)
+    k4 = f(t + dt, s + dt * k3, p, d)
+    s_next = s + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return ca.Function("rk4_step", [sa, t0, dt, p, d], [ca.vertcat(s_next, k + 1)],
+                       ["s", "t0", "dt", "p", "d"], ["s_next"], {"cse": True})
+
+
+def chunk_function(model: ShipModel, output_every: int, chunk_size: int) -> ca.Function:
+    """(s_aug, t0, dt, p) -> (S_aug, Y, W): chunk_size output steps of output_every RK4 steps each."""
+    step = rk4_step(model)
+    ns = model.n_states
+    sa = ca.MX.sym("s_aug", ns + 1)
+    t0, dt, p = ca.MX.sym("t0"), ca.MX.sym("dt"), ca.MX.sym("p", model.params.vector.numel())
+    d = model.derived(p)  # parameter-only terms (M_T^-1), once per chunk, not per step
+    if output_every > 1:
+        inner = step.mapaccum("rk4_inner", output_every)
+        s_in, d_in = ca.MX.sym("s", ns + 1), ca.MX.sym("d", d.numel())
+        macro = ca.Function("macro_step", [s_in, t0, dt, p, d_in], [inner(s_in, t0, dt, p, d_in)[:, -1]])
+    else:
+        macro = step
+    S = macro.mapaccum("rk4_loop", chunk_size)(sa, t0, dt, p, d)
+    T = t0 + dt * S[ns, :]
+    Y = model.outputs_core.map(chunk_size)(T, S[:ns, :], p, d)
+    outs = [S, Y]
+    names = ["S", "Y"]
+    if model.W is not None:
+        W = model.W_core.map(chunk_size)(T, S[:ns, :], p, d)  # 6 x 6K
+        outs.append(W)
+        names.append("W")
+    return ca.Function("chunk", [sa, t0, dt, p], outs, ["s", "t0", "dt", "p"], names)
+
+
+def loop_function(model: ShipModel, output_every: int, chunk_size: int, compiled: bool = True) -> ca.Function:
+    """The chunk function, built and compiled once per model and loop shape."""
+    key = (output_every, chunk_size, compiled)
+    cache = model.__dict__.setdefault("_loop_cache", {})
+    if key not in cache:
+        fn = chunk_function(model, output_every, chunk_size)
+        cache[key] = compile_functions([fn], "chunk")["chunk"] if compiled else fn
+    return cache[key]
+
+
+def _check_chunk(model: ShipModel, t: np.ndarray, S: np.ndarray, W: np.ndarray | None, p: np.ndarray) -> None:
+    bad = ~np.all(np.isfinite(S), axis=0)
+    if W is not None:
+        Wk = W.reshape(6, -1, 6).transpose(1, 0, 2)  # K x 6 x 6
+        ratio = hadamard_ratio(np.nan_to_num(Wk))
+        singular = ratio < SINGULAR_RATIO
+        if np.any(singular) and (not np.any(bad) or np.argmax(singular) <= np.argmax(bad)):
+            k = int(np.argmax(singular))
+            raise ForcingError(
+                f"forcing became singular at t = {t[k]:g} s: "
+                + diagnose_singular(Wk[k], model.layout, model.scenario.forcing.column_labels)
+            )
+    if np.any(bad):
+        k = int(np.argmax(bad))
+        raise FloatingPointError(f"the simulation diverged (non-finite state) at t = {t[k]:g} s; try a smaller dt")
+
+
+def simulate(
+    model: ShipModel,
+    *,
+    p: np.ndarray | None = None,
+    t_end: float | None = None,
+    dt: float | None = None,
+    solver: str | None = None,
+    compiled: bool = True,
+    progress: bool = True,
+) -> SimulationResult:
+    """Integrate the model of a scenario from its initial state."""
+    sim = model.scenario.simulation
+    p = model.parameter_values() if p is None else np.asarray(p, dtype=float)
+    t0 = sim.t_start
+    t_end = sim.t_end if t_end is None else t_end
+    dt = sim.dt if dt is None else dt
+    solver = sim.solver if solver is None else solver
+    s0 = model.initial_state(p)
+    model.check_forcing(t0, s0, p)
+    m = sim.output_every
+    n_out = int(round((t_end - t0) / (dt * m)))
+    if n_out < 1:
+        raise ValueError(f"t_end - t_start = {t_end - t0:g} s is shorter than one output step ({dt * m:g} s)")
+    K = min(n_out, MAX_CHUNK)
+    n_chunks = -(-n_out // K)
+    y0 = model.outputs(t0, s0, p).full().ravel()
+    states, outputs = [s0[None, :]], [y0[None, :]]
+    bar = tqdm(total=n_out, unit="out", desc=model.scenario.name, delay=2.0, disable=not progress, leave=False)
+    if solver == "rk4":
+        fn = loop_function(model, m, K, compiled)
+        start = time.perf_counter()
+        sa = np.append(s0, 0.0)
+        for c in range(n_chunks):
+            res = fn(sa, t0, dt, p)
+            S = res[0].full()
+            t = t0 + dt * S[-1, :]
+            _check_chunk(model, t, S[:-1], res[2].full() if len(res) > 2 else None, p)
+            states.append(S[:-1].T)
+            outputs.append(res[1].full().T)
+            sa = S[:, -1]
+            bar.update(K)
+        steps = n_chunks * K * m
+    elif solver == "cvodes":
+        h = dt * m
+        ns = model.n_states
+        xa = ca.SX.sym("xa", ns + 1)  # time is the last state so one integrator serves every chunk
+        dae = {"x": xa, "p": model.params.vector, "ode": ca.vertcat(model.rhs(xa[ns], xa[:ns], model.params.vector), 1)}
+        integ = ca.integrator("cvodes", "cvodes", dae, 0.0, [h * (k + 1) for k in range(K)],
+                              {"abstol": sim.atol, "reltol": sim.rtol, "max_num_steps": 100000})
+        xa0 = np.append(s0, t0)
+        start = time.perf_counter()
+        for c in range(n_chunks):
+            S = integ(x0=xa0, p=p)["xf"].full()
+            t = S[-1, :]
+            S[-1, :] = t0 + h * (c * K + 1 + np.arange(K))  # exact grid times (the ODE t is the same up to round-off)
+            Y = model.outputs.map(K)(S[-1, :], S[:-1, :], p).full()
+            W = model.W.map(K)(S[-1, :], S[:-1, :], p).full() if model.W is not None else None
+            _check_chunk(model, S[-1, :], S[:-1], W, p)
+            states.append(S[:-1].T)
+            outputs.append(Y.T)
+            xa0 = S[:, -1]
+            bar.update(K)
+        steps = 0
+    else:
+        raise ValueError(f"unknown solver {solver!r}; expected rk4 or cvodes")
+    bar.close()
+    wall = time.perf_counter() - start
+    n_keep = n_out + 1
+    t_grid = t0 + dt * m * np.arange(n_keep)
+    return SimulationResult(model, p, t_grid, np.vstack(states)[:n_keep], np.vstack(outputs)[:n_keep], solver, dt,
+                            n_out * m if solver == "rk4" else steps, wall)
