@@ -1,0 +1,126 @@
+"""Command line: shipsym run | plot | codegen | bench."""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from .errors import ForcingError, ScenarioError
+
+
+def _seconds(text: str) -> float:
+    from .units import parse_quantity
+
+    try:
+        return float(text)
+    except ValueError:
+        return parse_quantity(text, "time", "command line")
+
+
+def _run(args: argparse.Namespace) -> int:
+    from .model import ShipModel
+    from .results import to_dataset, write_csv, write_netcdf
+    from .scenario import load_scenario
+    from .simulate import simulate
+
+    scenario = load_scenario(args.scenario)
+    model = ShipModel(scenario)
+    out = Path(args.output) if args.output else Path("out") / f"{scenario.name}.nc"
+    result = simulate(model, t_end=args.t_end, dt=args.dt, solver=args.solver, compiled=not args.interpreted)
+    ds = to_dataset(result)
+    write_netcdf(ds, out)
+    written = [out]
+    if args.csv:
+        write_csv(ds, args.csv)
+        written.append(Path(args.csv))
+    if not args.no_plot:
+        from .plotting import plot_run
+
+        fig = out.with_suffix(".png")
+        plot_run(ds, fig)
+        written.append(fig)
+    rate = f", {result.steps / result.wall_time:,.0f} RK4 steps/s" if result.steps and result.wall_time > 0 else ""
+    print(f"{scenario.name}: {len(result.t)} output steps to t = {result.t[-1]:g} s "
+          f"({result.solver}, {result.wall_time:.2f} s{rate})")
+    for path in written:
+        print(f"wrote {path}")
+    return 0
+
+
+def _plot(args: argparse.Namespace) -> int:
+    import xarray as xr
+
+    from .plotting import plot_run
+
+    path = Path(args.results)
+    if not path.is_file():
+        raise ScenarioError("", f"no such results file: {path}")
+    with xr.open_dataset(path) as ds:
+        fig = Path(args.output) if args.output else path.with_suffix(".png")
+        plot_run(ds.load(), fig)
+    print(f"wrote {fig}")
+    return 0
+
+
+def _codegen(args: argparse.Namespace) -> int:
+    from .codegen import write_standalone
+    from .model import ShipModel
+    from .scenario import load_scenario
+
+    model = ShipModel(load_scenario(args.scenario))
+    for path in write_standalone(model, args.output):
+        print(f"wrote {path}")
+    return 0
+
+
+def _bench(args: argparse.Namespace) -> int:
+    from .bench import run_benchmarks
+
+    run_benchmarks(quick=args.quick)
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="shipsym", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    run = sub.add_parser("run", help="simulate a scenario; write NetCDF (and CSV, figure)")
+    run.add_argument("scenario")
+    run.add_argument("-o", "--output", help="results file (.nc); default out/<name>.nc")
+    run.add_argument("--t-end", type=_seconds, help="end time (s, or with unit: '10 min')")
+    run.add_argument("--dt", type=_seconds, help="time step (s, or with unit)")
+    run.add_argument("--solver", choices=("rk4", "cvodes"))
+    run.add_argument("--csv", help="also write the time series as CSV")
+    run.add_argument("--no-plot", action="store_true", help="do not write the figure next to the results")
+    run.add_argument("--interpreted", action="store_true", help="use CasADi's interpreter instead of compiled C")
+    run.set_defaults(func=_run)
+    plot = sub.add_parser("plot", help="plot motions and extra force of a results file")
+    plot.add_argument("results")
+    plot.add_argument("-o", "--output", help="figure file (.png)")
+    plot.set_defaults(func=_plot)
+    cg = sub.add_parser("codegen", help="write standalone C code of the right-hand side and its Jacobian")
+    cg.add_argument("scenario")
+    cg.add_argument("-o", "--output", required=True, help="output directory")
+    cg.set_defaults(func=_codegen)
+    bench = sub.add_parser("bench", help="measure compiled C vs interpreter vs numpy, and RK4 steps/s")
+    bench.add_argument("--quick", action="store_true", help="fewer repetitions")
+    bench.set_defaults(func=_bench)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except ScenarioError as exc:
+        print(f"shipsym: error: {exc}", file=sys.stderr)
+        return 2
+    except ForcingError as exc:
+        print(f"shipsym: error: {exc}", file=sys.stderr)
+        return 2
+    except (FloatingPointError, ValueError) as exc:
+        print(f"shipsym: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
