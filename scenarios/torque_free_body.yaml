@@ -17,6 +17,6 @@ initial:
   q: 0.05 rad/s
   r: 0.3 rad/s
 simulation:
-  t_end: 12000 s
+  t_end: 12600 s                     # 1000 periods of the 0.50 rad/s initial rotation
   dt: 0.01 s
   output_step: 1 s

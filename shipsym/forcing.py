@@ -154,7 +154,8 @@ def dof_acceleration_terms_autodiff(X: Sym, V: Sym, r_G: Sym) -> tuple[Sym, Sym]
     A = cos(theta) d(J f)/dV and B = cos(theta) d(J f)/dX f. X and V must be symbols.
     """
     q = X[3:7]
-    f = ca.vertcat(ca.mtimes(rotation_body_to_ned(q), ca.mtimes(T_PG(r_G), V)), quaternion_rate(q, V[3:6]))
+    # as in the model: R from the normalised quaternion, q_dot = 1/2 T_qw(q) omega on the raw one
+    f = ca.vertcat(ca.mtimes(rotation_body_to_ned(normalised(q)), ca.mtimes(T_PG(r_G), V)), quaternion_rate(q, V[3:6]))
     xi = dof_vector(X)
     xi_dot = ca.jtimes(xi, X, f)
     cos_theta = ca.cos(xi[4])
