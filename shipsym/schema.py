@@ -32,6 +32,10 @@ class Node:
         self._read.add(key)
         if key not in self.data:
             if default is _REQUIRED:
+                # a misspelling of the missing key is the likelier mistake: name it
+                near = difflib.get_close_matches(key, [str(k) for k in self.data], n=1)
+                if near:
+                    raise ScenarioError(self.sub(near[0]), f"unknown key; did you mean {key!r}?")
                 raise ScenarioError(self.sub(key), "missing required field")
             return default
         return self.data[key]
