@@ -59,6 +59,7 @@ class NumpyShip:
         M[:3, :3] = v.mass * np.eye(3)
         M[3:, 3:] = v.inertia
         self.M_T = M + v.added_mass
+        self.M_T_inv = np.linalg.inv(self.M_T)  # constant: inverted once, as the compiled model does
         self.rho, self.g = sc.environment.rho, sc.environment.g
         self.k_q = sc.simulation.quaternion_gain
 
@@ -129,18 +130,18 @@ class NumpyShip:
         q = X[3:7] / np.linalg.norm(X[3:7])
         w = V[3:]
         fict = np.concatenate([-self.m * np.cross(w, V[:3]), -np.cross(w, self.I @ w)])
-        V_dot = np.linalg.solve(self.M_T, self.forces(t, X, V) + fict)
+        V_dot = self.M_T_inv @ (self.forces(t, X, V) + fict)
         fc = self.scenario.forcing
         if fc is not None and prescribed is not None:
             forced, xi_dd = prescribed(t)
             A, B = self._xi_terms(q, V)
             free = [i for i in range(6) if i not in forced]
             T_xl = np.eye(6)[:, free]
-            W = np.hstack([-T_xl, A @ np.linalg.solve(self.M_T, fc.T_tau_mu)])  # Eq. 31 divided by cos(theta)
+            W = np.hstack([-T_xl, A @ self.M_T_inv @ fc.T_tau_mu])  # Eq. 31 divided by cos(theta)
             target = np.zeros(6)
             target[list(forced)] = xi_dd
             Y = np.linalg.solve(W, target - A @ V_dot - B)
-            V_dot = V_dot + np.linalg.solve(self.M_T, fc.T_tau_mu @ Y[len(free):])
+            V_dot = V_dot + self.M_T_inv @ (fc.T_tau_mu @ Y[len(free):])
         q_raw = X[3:7]
         q_dot = 0.5 * _T_qw(q_raw) @ w + self.k_q * (1 - q_raw @ q_raw) * q_raw
         return np.concatenate([_rotation(q) @ _T_PG(self.rg) @ V, q_dot, V_dot])
