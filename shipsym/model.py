@@ -244,7 +244,8 @@ class ShipModel:
         if self.W is None:
             return
         W = self.W(t, s, p_values).full()
-        if not np.all(np.isfinite(W)) or hadamard_ratio(W) < SINGULAR_RATIO:
+        W = np.where(np.isfinite(W), W, 0.0)
+        if hadamard_ratio(W) < SINGULAR_RATIO:
             raise ForcingError(
                 f"forcing at t = {t:g} s: " + diagnose_singular(W, self.layout, self.scenario.forcing.column_labels)
             )

@@ -91,7 +91,8 @@ def _check_chunk(model: ShipModel, t: np.ndarray, S: np.ndarray, W: np.ndarray |
     bad = ~np.all(np.isfinite(S), axis=0)
     if W is not None:
         Wk = W.reshape(6, -1, 6).transpose(1, 0, 2)  # K x 6 x 6
-        ratio = hadamard_ratio(np.nan_to_num(Wk))
+        Wk = np.where(np.isfinite(Wk), Wk, 0.0)  # a non-finite entry (cos(theta) = 0) counts as singular
+        ratio = hadamard_ratio(Wk)
         singular = ratio < SINGULAR_RATIO
         if np.any(singular) and (not np.any(bad) or np.argmax(singular) <= np.argmax(bad)):
             k = int(np.argmax(singular))
