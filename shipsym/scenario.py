@@ -16,6 +16,7 @@ from .forces.damping import read_matrix_6x6
 from .forcing import DOF_NAMES
 from .motions import Motion, parse_motion
 from .schema import Node
+from .units import FroudeScaling
 
 DOF_DIMENSION = {"x": "length", "y": "length", "z": "length", "phi": "angle", "theta": "angle", "psi": "angle"}
 BODY_VELOCITIES = ("u", "v", "w", "p", "q", "r")
@@ -32,6 +33,17 @@ class VesselSpec:
     cog: np.ndarray  #: G from the body origin, body axes
     inertia: np.ndarray  #: 3x3 inertia tensor at G (matrix entries, I_xy = -∫ x y dm)
     added_mass: np.ndarray  #: 6x6, at G, body axes
+    name: str = ""
+    #: main particulars in SI at the simulated scale (lpp, beam, draught, displacement_volume, …)
+    particulars: dict[str, float] = field(default_factory=dict)
+    #: force-model data of a vessel file: kind -> (mapping, scaling of its values)
+    model_data: dict[str, tuple[dict, FroudeScaling | None]] = field(default_factory=dict)
+    scaling: FroudeScaling | None = None
+
+    def particular(self, key: str, path: str) -> float:
+        if key not in self.particulars:
+            raise ScenarioError(path, f"this force model needs the vessel particular {key!r} (vessel.particulars.{key})")
+        return self.particulars[key]
 
 
 @dataclass
@@ -86,7 +98,54 @@ class Scenario:
     simulation: SimulationSpec = field(default_factory=lambda: SimulationSpec(10.0, 0.01))
 
 
-def _vessel(node: Node) -> VesselSpec:
+_PARTICULARS = {
+    "lpp": "length", "beam": "length", "draught": "length", "displacement_volume": "volume",
+    "block_coefficient": None, "waterline_length": "length", "wetted_surface": "area",
+}
+
+
+def _vessel_file(node: Node, env: EnvironmentSpec) -> VesselSpec:
+    """`vessel: {file: vessels/x.yaml, scale: 110}`: a vessel file at full scale, Froude-scaled."""
+    path = node.path_to("file")
+    scale = node.number("scale", 1.0, positive=True)
+    node.finish()
+    if not path.is_file():
+        raise ScenarioError(node.sub("file"), f"no such vessel file: {path}")
+    text = path.read_text()
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        _refuse_duplicate_keys(root, "")
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ScenarioError(node.sub("file"), f"{path.name}: not valid YAML ({exc})") from None
+    top = Node(data, f"{path.name}:", path.parent)
+    top.path = ""  # paths inside the file read 'kvlcc2.yaml: mass'
+    rho_ref = top.quantity("reference_density", "density", 1025.0)
+    scaling = FroudeScaling(scale, env.rho / rho_ref) if (scale != 1.0 or env.rho != rho_ref) else None
+    vnode = Node(data, "", path.parent, scaling)
+    vnode.raw("reference_density", None)
+    vnode.string("name", path.stem)
+    vnode.string("source", "")
+    spec = _vessel(vnode, finish=False)
+    part = vnode.node("particulars", {})
+    for key in list(part.data):
+        dim = _PARTICULARS.get(key, "length")
+        spec.particulars[key] = part.number(key) if dim is None else part.quantity(key, dim)
+    part.finish()
+    models = vnode.node("models", {})
+    for kind in list(models.data):
+        models.raw(kind)
+        spec.model_data[kind] = (models.data[kind] or {}, scaling)
+    try:
+        vnode.finish()
+    except ScenarioError as exc:
+        raise ScenarioError(f"{path.name}: {exc.path}", exc.message) from None
+    spec.name = data.get("name", path.stem)
+    spec.scaling = scaling
+    return spec
+
+
+def _vessel(node: Node, finish: bool = True) -> VesselSpec:
     mass = node.quantity("mass", "mass")
     if mass <= 0:
         raise ScenarioError(node.sub("mass"), f"mass must be positive; got {mass} kg")
@@ -123,8 +182,16 @@ def _vessel(node: Node) -> VesselSpec:
     M_T[3:, 3:] += inertia
     if np.linalg.eigvalsh(0.5 * (M_T + M_T.T)).min() <= 0:
         raise ScenarioError(node.sub("added_mass"), "total mass matrix M + A is not positive definite")
-    node.finish()
-    return VesselSpec(mass, cog, inertia, A)
+    spec = VesselSpec(mass, cog, inertia, A)
+    if node.has("particulars"):
+        part = node.node("particulars")
+        for key in list(part.data):
+            dim = _PARTICULARS.get(key, "length")
+            spec.particulars[key] = part.number(key) if dim is None else part.quantity(key, dim)
+        part.finish()
+    if finish:
+        node.finish()
+    return spec
 
 
 def _environment(node: Node) -> EnvironmentSpec:
@@ -151,6 +218,12 @@ def _forces(items: list, path: str, base: Path, vessel: VesselSpec) -> list[Forc
         if name in names:
             raise ScenarioError(node.sub("name"), f"two force models are named {name!r}; give one a different 'name'")
         names.add(name)
+        if kind in vessel.model_data:
+            # the vessel file's data for this model (Froude-scaled), overridden key by key by the scenario's
+            defaults, scaling = vessel.model_data[kind]
+            merged = {**defaults, **item}
+            node = Node(merged, f"{path}[{k}]", base, scaling, {key for key in defaults if key not in item})
+            node.raw("model"), node.raw("name", None)
         models.append(REGISTRY[kind](name, node, vessel))
     return models
 
@@ -291,8 +364,9 @@ def parse_scenario(text: str, path: Path | None = None) -> Scenario:
     top = Node(data, "", base)
     name = top.string("name", path.stem if path else "scenario")
     description = top.string("description", "")
-    vessel = _vessel(top.node("vessel"))
     environment = _environment(top.node("environment", {}))
+    vnode = top.node("vessel")
+    vessel = _vessel_file(vnode, environment) if vnode.has("file") else _vessel(vnode)
     forces = _forces(top.list("forces", []), "forces", base, vessel)
     forcing = _forcing(top.node("forcing")) if top.has("forcing") else None
     initial = _initial(top.node("initial", {}), forcing.forced if forcing else ())

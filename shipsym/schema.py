@@ -6,7 +6,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import ScenarioError
-from .units import parse_number, parse_quantity
+from .units import FroudeScaling, parse_number, parse_quantity
 
 _REQUIRED = object()
 
@@ -14,13 +14,24 @@ _REQUIRED = object()
 class Node:
     """A YAML mapping at a known path; remembers which keys were read to refuse unknown ones."""
 
-    def __init__(self, data: Any, path: str, base_dir: Path) -> None:
+    def __init__(
+        self, data: Any, path: str, base_dir: Path, scaling: FroudeScaling | None = None,
+        scaled_keys: set[str] | None = None,
+    ) -> None:
         if not isinstance(data, dict):
             raise ScenarioError(path or "<top>", f"expected a mapping of keys to values; got {type(data).__name__}")
         self.data = data
         self.path = path
         self.base_dir = base_dir
+        #: Froude scaling applied to the values of `scaled_keys` (all keys if None): vessel-file data
+        self.scaling = scaling
+        self.scaled_keys = scaled_keys
         self._read: set[str] = set()
+
+    def _scale(self, key: str, dimension: str) -> float:
+        if self.scaling is None or (self.scaled_keys is not None and key not in self.scaled_keys):
+            return 1.0
+        return self.scaling.factor(dimension)
 
     def sub(self, key: str) -> str:
         return f"{self.path}.{key}" if self.path else key
@@ -42,13 +53,14 @@ class Node:
 
     def node(self, key: str, default: Any = _REQUIRED) -> "Node":
         value = self.raw(key, default)
-        return Node({} if value is None else value, self.sub(key), self.base_dir)
+        scaled = self.scaling if self.scaled_keys is None or key in self.scaled_keys else None
+        return Node({} if value is None else value, self.sub(key), self.base_dir, scaled)
 
     def quantity(self, key: str, dimension: str, default: Any = _REQUIRED) -> float:
         if key not in self.data and default is not _REQUIRED:
             self._read.add(key)
             return default if default is None else float(default)
-        return parse_quantity(self.raw(key), dimension, self.sub(key))
+        return parse_quantity(self.raw(key), dimension, self.sub(key)) * self._scale(key, dimension)
 
     def number(self, key: str, default: Any = _REQUIRED, *, positive: bool = False, integer: bool = False) -> float:
         value = self.raw(key, default)

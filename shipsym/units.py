@@ -1,6 +1,7 @@
 """Quantities with units in scenario files ('15 kn', '15 deg', '1000 t'), converted to SI with pint."""
 from __future__ import annotations
 
+from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
 
@@ -91,3 +92,18 @@ def parse_number(value: Any, path: str, *, positive: bool = False, integer: bool
     if positive and not value > 0:
         raise ScenarioError(path, f"expected a positive number; got {value!r}")
     return float(value)
+
+
+@dataclass(frozen=True)
+class FroudeScaling:
+    """Full scale -> model scale by Froude similarity: lengths / lambda, times / sqrt(lambda), masses by
+    rho_model / rho_full / lambda**3. A quantity of dimension M^a L^b T^c is multiplied by
+    (rho_model / rho_full)**a * lambda**(-3a - b - c/2); angles and non-dimensional numbers are unchanged."""
+
+    scale: float  #: lambda = L_full / L_model
+    density_ratio: float = 1.0  #: rho_model / rho_full
+
+    def factor(self, dimension: str) -> float:
+        dims = registry().Quantity(1, DIMENSIONS[dimension][1]).dimensionality
+        a, b, c = dims.get("[mass]", 0), dims.get("[length]", 0), dims.get("[time]", 0)
+        return self.density_ratio**a * self.scale ** (-3 * a - b - c / 2)
