@@ -103,11 +103,17 @@ class ShipModel:
         outputs: list[ca.SX] = [euler[0], euler[1], euler[2]]
         tau_sum = ca.SX.zeros(6)
         state_rates: list[ca.SX] = []
+        discrete: list[ca.SX] = []
         offset = 13
         for model in scenario.forces:
             ns = len(model.state_names)
-            res = model.build(ctx, Scope(p, model.name), s[offset:offset + ns])
+            states = s[offset:offset + ns]
+            res = model.build(ctx, Scope(p, model.name), states)
+            ctx.results[model.name] = res
             offset += ns
+            if res.added_mass is not None:
+                A = A + res.added_mass
+            discrete.append(res.discrete_update if res.discrete_update is not None else states)
             tau_sum += res.tau
             for c, unit, k in zip(FORCE_COMPONENTS, FORCE_UNITS, range(6)):
                 channels.append(Channel(f"{model.name}_{c}", unit, f"{model.name} force, component {c} at G, body axes"))
@@ -194,6 +200,9 @@ class ShipModel:
             self.prescribed = _function("prescribed", [t, P], list(prescribed), ["t", "p"], ["Xi", "Xi_dot"])
             self.W_core = _function("forcing_matrix_core", [t, s, P, d], [W_expr], ["t", "s", "p", "d"], ["W"])
             self.W = _function("forcing_matrix", [t, s, P], [ca.substitute(W_expr, d, d_of_p)], ["t", "s", "p"], ["W"])
+        self.has_discrete = any(m_.state_names for m_ in scenario.forces) and not ca.is_equal(
+            ca.vertcat(s[:13], *discrete), s, 2)
+        self.discrete = _function("discrete_update", [t, s, P], [ca.vertcat(s[:13], *discrete)], ["t", "s", "p"], ["s_new"])
         self._dof_rate_map = _function(
             "dof_rate_map", [s, p.vector], [ca.jacobian(dof_rates(q, V, r_G), V)], ["s", "p"], ["G"]
         )

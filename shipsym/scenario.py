@@ -39,6 +39,8 @@ class VesselSpec:
     #: force-model data of a vessel file: kind -> (mapping, scaling of its values)
     model_data: dict[str, tuple[dict, FroudeScaling | None]] = field(default_factory=dict)
     scaling: FroudeScaling | None = None
+    rho: float = 1025.0  #: water density of the scenario (for derived vessel data)
+    g: float = 9.81
 
     def particular(self, key: str, path: str) -> float:
         if key not in self.particulars:
@@ -367,6 +369,7 @@ def parse_scenario(text: str, path: Path | None = None) -> Scenario:
     environment = _environment(top.node("environment", {}))
     vnode = top.node("vessel")
     vessel = _vessel_file(vnode, environment) if vnode.has("file") else _vessel(vnode)
+    vessel.rho, vessel.g = environment.rho, environment.g
     forces = _forces(top.list("forces", []), "forces", base, vessel)
     forcing = _forcing(top.node("forcing")) if top.has("forcing") else None
     initial = _initial(top.node("initial", {}), forcing.forced if forcing else ())

@@ -48,6 +48,8 @@ def rk4_step(model: ShipModel) -> ca.Function:
     k3 = f(t + dt / 2, s + dt / 2 * k2, p, d)
     k4 = f(t + dt, s + dt * k3, p, d)
     s_next = s + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    if model.has_discrete:
+        s_next = model.discrete(t + dt, s_next, p)  # switching logic (zig-zag) between steps
     return ca.Function("rk4_step", [sa, t0, dt, p, d], [ca.vertcat(s_next, k + 1)],
                        ["s", "t0", "dt", "p", "d"], ["s_next"], {"cse": True})
 
@@ -148,6 +150,8 @@ def simulate(
             bar.update(K)
         steps = n_chunks * K * m
     elif solver == "cvodes":
+        if model.has_discrete:
+            raise ValueError("this scenario has switching logic (e.g. a zig-zag rudder): use solver rk4")
         h = dt * m
         ns = model.n_states
         xa = ca.SX.sym("xa", ns + 1)  # time is the last state so one integrator serves every chunk

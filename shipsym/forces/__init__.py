@@ -17,5 +17,8 @@ from . import gravity  # noqa: E402,F401
 from . import hydrostatics  # noqa: E402,F401
 from . import damping  # noqa: E402,F401
 from . import constant  # noqa: E402,F401
+from . import mmg_hull  # noqa: E402,F401
+from . import propeller  # noqa: E402,F401
+from . import rudder  # noqa: E402,F401
 
 __all__ = ["REGISTRY", "register", "ForceContext", "ForceModel", "ForceResult", "Scope"]

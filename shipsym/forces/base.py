@@ -32,6 +32,13 @@ class ForceContext:
     mass: ca.SX
     rho: ca.SX  #: water density
     g: ca.SX  #: acceleration of gravity
+    #: results of the models built before this one, by name (e.g. the rudder reads the propeller's)
+    results: dict[str, "ForceResult"] = field(default_factory=dict)
+
+    def output_of(self, model: str, name: str) -> ca.SX:
+        if model not in self.results or name not in self.results[model].outputs:
+            raise KeyError(f"force model {model!r} with output {name!r} must be listed before the one that uses it")
+        return self.results[model].outputs[name][0]
 
     @property
     def omega(self) -> ca.SX:
@@ -56,6 +63,10 @@ class ForceResult:
     tau: ca.SX  #: 6-vector at G, body axes
     outputs: dict[str, tuple[ca.SX, str]] = field(default_factory=dict)  #: name -> (expression, unit)
     state_rates: ca.SX | None = None
+    #: constant 6x6 added mass at G that this model brings into M_T (parameters only), if any
+    added_mass: ca.SX | None = None
+    #: states after a discrete update, applied after every RK4 step (switching logic), if any
+    discrete_update: ca.SX | None = None
 
 
 class Scope:

@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import casadi as ca
+from pathlib import Path
+
 import numpy as np
 
 from ..errors import ScenarioError
@@ -35,13 +37,39 @@ def read_matrix_6x6(node: Node, translational: str, rotational: str) -> np.ndarr
     return M
 
 
+def critical_damping(node: Node, vessel) -> np.ndarray:
+    """Diagonal heave/roll/pitch damping as fractions zeta of critical: B_ii = 2 zeta sqrt(K_ii (M_ii + A_ii)).
+
+    K comes from the vessel file's linear hydrostatics, M + A from the vessel's mass, inertia and added mass.
+    """
+    from .hydrostatics import LinearHydrostatics
+
+    frac = node.node("critical_fraction")
+    zeta = {k: frac.number(k, 0.0) for k in ("heave", "roll", "pitch")}
+    frac.finish()
+    if "linear_hydrostatics" not in vessel.model_data:
+        raise ScenarioError(frac.path, "needs the vessel file's linear_hydrostatics data for the stiffness")
+    data, scaling = vessel.model_data["linear_hydrostatics"]
+    hydro = LinearHydrostatics("hydrostatics", Node(dict(data), frac.path, Path("."), scaling), vessel)
+    K = hydro.stiffness_numeric(vessel.rho, vessel.g, vessel.mass)
+    M = np.diag([vessel.mass] * 3 + list(np.diag(vessel.inertia))) + vessel.added_mass
+    B = np.zeros((6, 6))
+    for i, key in ((2, "heave"), (3, "roll"), (4, "pitch")):
+        B[i, i] = 2 * zeta[key] * np.sqrt(K[i, i] * M[i, i])
+    return B
+
+
 @register
 class LinearDamping(ForceModel):
     kind = "linear_damping"
 
     def __init__(self, name, node, vessel):
         super().__init__(name, node, vessel)
-        self.B = read_matrix_6x6(node, "linear_damping_force", "linear_damping_moment")
+        if node.has("critical_fraction"):
+            self.B = critical_damping(node, vessel)
+            node.finish()
+        else:
+            self.B = read_matrix_6x6(node, "linear_damping_force", "linear_damping_moment")
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
         return ForceResult(-ca.mtimes(scope.matrix("B", self.B), ctx.V))

@@ -66,6 +66,19 @@ class LinearHydrostatics(ForceModel):
             )
         node.finish()
 
+    def stiffness_numeric(self, rho: float, g: float, mass: float) -> np.ndarray:
+        """K as numbers (for derived inputs such as a fraction of critical damping)."""
+        if self.K is not None:
+            return self.K
+        awp, gmt, gml, xf = self.waterplane
+        vol = mass / rho if self.volume is None else self.volume
+        K = np.zeros((6, 6))
+        K[2, 2] = rho * g * awp
+        K[2, 4] = K[4, 2] = -rho * g * awp * xf
+        K[3, 3] = rho * g * vol * gmt
+        K[4, 4] = rho * g * vol * gml + rho * g * awp * xf**2
+        return K
+
     def stiffness(self, scope: Scope, rho: ca.SX, g: ca.SX, volume: ca.SX) -> ca.SX:
         """The 6x6 stiffness matrix K about the reference point."""
         if self.K is not None:

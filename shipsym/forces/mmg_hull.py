@@ -1,0 +1,94 @@
+"""MMG hull forces (Yasukawa & Yoshimura 2015, the "MMG standard method").
+
+At midship, with the sway velocity v_m of midship and the yaw rate r:
+
+    X_H = 1/2 rho L d U^2 (-R'_0 + X'_vv v'^2 + X'_vr v' r' + X'_rr r'^2 + X'_vvvv v'^4)
+    Y_H = 1/2 rho L d U^2 (Y'_v v' + Y'_r r' + Y'_vvv v'^3 + Y'_vvr v'^2 r' + Y'_vrr v' r'^2 + Y'_rrr r'^3)
+    N_H = 1/2 rho L^2 d U^2 (N'_v v' + … same terms with N'),   v' = v_m / U, r' = r L / U.
+
+Derivation of how it joins the 6-DOF core. The MMG equations at midship read
+(m + m_x) u_dot - (m + m_y) v_m r - x_G m r^2 = X and (m + m_y) v_m_dot + (m + m_x) u r + x_G m r_dot = Y,
+(I_zG + x_G^2 m + J_z) r_dot + x_G m (v_m_dot + u r) = N_m. With v_G = v_m + x_G r, the rigid-body part is
+exactly the core's Eq. 4 at G (its C(V) gives m r v_G in X and -m r u in Y). What remains is the added
+mass: the kinetic energy 1/2 (m_x u^2 + m_y v_m^2 + J_z r^2) gives, at G, the 6x6 entries
+A_11 = m_x, A_22 = m_y, A_26 = A_62 = -x_G m_y, A_66 = J_z + x_G^2 m_y (added to M_T), and the
+added-mass Coriolis forces +m_y v_m r in X and -m_x u r in Y at midship, supplied here. No Munk yaw
+moment is added: N'_v already contains it. Midship forces move to G as N_G = N_m - x_G Y (+ y_G X).
+The midship point is taken at the height of G, so the 3-DOF model brings no roll or pitch moment.
+
+U -> 0: U is regularised as sqrt(u^2 + v_m^2 + U_eps^2), U_eps = 1e-3 sqrt(g L) (Froude-scaled; it
+changes the forces by less than 1e-4 relative at service speed), so v', r' and the forces stay finite.
+"""
+from __future__ import annotations
+
+import casadi as ca
+
+from . import register
+from .base import ForceContext, ForceModel, ForceResult, Scope
+
+X_TERMS = ("X_vv", "X_vr", "X_rr", "X_vvvv")
+Y_TERMS = ("Y_v", "Y_r", "Y_vvv", "Y_vvr", "Y_vrr", "Y_rrr")
+N_TERMS = ("N_v", "N_r", "N_vvv", "N_vvr", "N_vrr", "N_rrr")
+MASS_TERMS = ("m_x", "m_y", "J_z")
+
+
+def midship_kinematics(ctx: ForceContext, L: ca.SX, eps: float = 1e-3) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX, ca.SX]:
+    """(u, v_m, r, U, beta) with U regularised at rest; shared by the hull, propeller and rudder models."""
+    u = ctx.V[0]
+    r = ctx.V[5]
+    v_m = ctx.V[1] - ctx.r_G[0] * r  # sway velocity at midship (at the height of G)
+    U = ca.sqrt(u**2 + v_m**2 + (eps * ca.sqrt(ctx.g * L)) ** 2)
+    beta = ca.atan2(-v_m, u)
+    return u, v_m, r, U, beta
+
+
+def hull_coefficients_XYN(c: dict[str, ca.SX], v: ca.SX, r: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX]:
+    """MMG polynomial X'_H (without -R'_0), Y'_H, N'_H of v' and r'."""
+    X = c["X_vv"] * v**2 + c["X_vr"] * v * r + c["X_rr"] * r**2 + c["X_vvvv"] * v**4
+    cubic = (v, r, v**3, v**2 * r, v * r**2, r**3)
+    Y = sum(c[k] * term for k, term in zip(Y_TERMS, cubic))
+    N = sum(c[k] * term for k, term in zip(N_TERMS, cubic))
+    return X, Y, N
+
+
+@register
+class MMGHull(ForceModel):
+    kind = "mmg_hull"
+
+    def __init__(self, name, node, vessel):
+        super().__init__(name, node, vessel)
+        self.L = vessel.particular("lpp", node.sub("model"))
+        self.d = vessel.particular("draught", node.sub("model"))
+        self.coef = {k: node.number(k) for k in (*MASS_TERMS, *X_TERMS, *Y_TERMS, *N_TERMS)}
+        self.R0 = node.number("R_0", 0.0)
+        self.resistance = node.string("resistance", "mmg", choices=("mmg", "none"))
+        node.finish()
+
+    def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
+        L = scope.scalar("lpp", self.L, "m")
+        d = scope.scalar("draught", self.d, "m")
+        c = {k: scope.scalar(k, v) for k, v in self.coef.items()}
+        u, v_m, r, U, beta = midship_kinematics(ctx, L)
+        vp, rp = v_m / U, r * L / U
+        Xp, Yp, Np = hull_coefficients_XYN(c, vp, rp)
+        if self.resistance == "mmg":
+            Xp = Xp - scope.scalar("R_0", self.R0)
+        q_force = 0.5 * ctx.rho * L * d * U**2
+        X_H, Y_H, N_H = q_force * Xp, q_force * Yp, q_force * L * Np
+        mass_scale = 0.5 * ctx.rho * L**2 * d
+        m_x, m_y, J_z = mass_scale * c["m_x"], mass_scale * c["m_y"], mass_scale * L**2 * c["J_z"]
+        X = X_H + m_y * v_m * r
+        Y = Y_H - m_x * u * r
+        midship = ca.vertcat(0, 0, ctx.r_G[2])
+        tau = ctx.at_G(ca.vertcat(X, Y, 0), midship, ca.vertcat(0, 0, N_H))
+        xG = ctx.r_G[0]
+        A = ca.SX.zeros(6, 6)
+        A[0, 0] = m_x
+        A[1, 1] = m_y
+        A[1, 5] = A[5, 1] = -xG * m_y
+        A[5, 5] = J_z + xG**2 * m_y
+        outputs = {
+            "X_H": (X_H, "N"), "Y_H": (Y_H, "N"), "N_H_midship": (N_H, "N*m"),
+            "drift_angle": (beta, "rad"), "speed": (U, "m/s"), "v_midship": (v_m, "m/s"),
+        }
+        return ForceResult(tau, outputs, added_mass=A)

@@ -1,0 +1,115 @@
+"""MMG propeller thrust X_P = (1 - t_P) rho n^2 D^4 K_T(J), J = u_P / (n D), u_P = (1 - w_P) u.
+
+Wake in manoeuvring (Yasukawa & Yoshimura 2015 with the C1, C2 form of the KVLCC2 data):
+(1 - w_P) = (1 - w_P0) [1 + (1 - exp(-C1 |beta_P|)) (C2 - 1)], beta_P = beta - x'_P r',
+C2 = C2+ for beta_P > 0, C2- otherwise. K_T is either the MMG quadratic k0 + k1 J + k2 J^2 or the
+Wageningen B-series polynomial (Z, P/D, A_E/A_0), which also gives the torque from K_Q.
+
+n = 0 (locked propeller) is valid: with the quadratic, rho n^2 D^4 K_T(J) is evaluated in its expanded
+form rho D^2 (k0 n^2 D^2 + k1 n D u_P + k2 u_P^2), defined for any n; with the B-series, J uses
+n regularised as sqrt(n^2 + n_eps^2) (n_eps = 1e-3 sqrt(g/L), Froude-scaled) and the thrust vanishes
+with n^2. The propeller speed (`speed: 99 rpm`, or a table) is an input signal.
+"""
+from __future__ import annotations
+
+import csv
+from functools import lru_cache
+from importlib import resources
+
+import casadi as ca
+import numpy as np
+
+from ..errors import ScenarioError
+from ..signals import read_signal
+from . import register
+from .base import ForceContext, ForceModel, ForceResult, Scope
+from .mmg_hull import midship_kinematics
+
+
+@lru_cache(maxsize=1)
+def wageningen_coefficients() -> dict[str, np.ndarray]:
+    """Rows (C, s, t, u, v) of the K_T and K_Q polynomials."""
+    text = resources.files("shipsym.data").joinpath("wageningen_b_series.csv").read_text()
+    rows = [r for r in csv.reader(line for line in text.splitlines() if not line.startswith("#"))][1:]
+    out: dict[str, list] = {"KT": [], "KQ": []}
+    for r in rows:
+        out[r[0]].append([float(x) for x in r[1:]])
+    return {k: np.array(v) for k, v in out.items()}
+
+
+def wageningen_kt_kq(J, pitch_ratio, area_ratio, blades):
+    """B-series K_T(J) and K_Q(J) (Oosterveld & van Oossanen 1975)."""
+    c = wageningen_coefficients()
+    terms = lambda rows: sum(C * J**s * pitch_ratio**t * area_ratio**u * blades**v for C, s, t, u, v in rows)  # noqa: E731
+    return terms(c["KT"]), terms(c["KQ"])
+
+
+@register
+class Propeller(ForceModel):
+    kind = "propeller"
+
+    def __init__(self, name, node, vessel):
+        super().__init__(name, node, vessel)
+        self.L = vessel.particular("lpp", node.sub("model"))
+        self.D = node.quantity("diameter", "length")
+        self.t_P = node.number("thrust_deduction")
+        self.w_P0 = node.number("wake_fraction")
+        self.x_P = node.number("x_position")
+        self.C1 = node.number("wake_C1", 0.0)
+        self.C2p = node.number("wake_C2_positive", 1.0)
+        self.C2n = node.number("wake_C2_negative", 1.0)
+        self.kt_model = node.string("kt_model", "mmg_quadratic", choices=("mmg_quadratic", "wageningen"))
+        kt = node.list("kt_quadratic", None)
+        self.kt = [float(k) for k in kt] if kt is not None else None
+        if self.kt_model == "mmg_quadratic" and (self.kt is None or len(self.kt) != 3):
+            raise ScenarioError(node.sub("kt_quadratic"), "expected [k0, k1, k2] of K_T = k0 + k1 J + k2 J^2")
+        self.blades = node.number("blades", 4, integer=True)
+        self.pitch_ratio = node.number("pitch_ratio", 0.7)
+        self.area_ratio = node.number("area_ratio", 0.5)
+        self.shaft_depth = node.quantity("shaft_depth", "length", None)
+        self.speed = read_signal(node, "speed", "angular_speed")
+        if self.speed is None:
+            raise ScenarioError(node.sub("speed"), "missing required field (propeller speed, e.g. '99 rpm')")
+        node.finish()
+
+    def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
+        L = scope.scalar("lpp", self.L, "m")
+        D = scope.scalar("diameter", self.D, "m")
+        t_P = scope.scalar("thrust_deduction", self.t_P)
+        w_P0 = scope.scalar("wake_fraction", self.w_P0)
+        x_P = scope.scalar("x_position", self.x_P)
+        C1 = scope.scalar("wake_C1", self.C1)
+        C2p, C2n = scope.scalar("wake_C2_positive", self.C2p), scope.scalar("wake_C2_negative", self.C2n)
+        n = self.speed.expression(ctx.t, scope, "speed", "rad/s") / (2 * ca.pi)
+        u, v_m, r, U, beta = midship_kinematics(ctx, L)
+        beta_P = beta - x_P * r * L / U
+        C2 = ca.if_else(beta_P > 0, C2p, C2n)
+        one_minus_w = (1 - w_P0) * (1 + (1 - ca.exp(-C1 * ca.fabs(beta_P))) * (C2 - 1))
+        u_P = one_minus_w * u
+        u_eps2 = (1e-3 * ca.sqrt(ctx.g * L)) ** 2
+        outputs = {}
+        if self.kt_model == "mmg_quadratic":
+            k0, k1, k2 = (scope.scalar(f"kt{i}", k) for i, k in enumerate(self.kt))
+            poly = k0 * (n * D) ** 2 + k1 * n * D * u_P + k2 * u_P**2  # = (n D)^2 K_T(J)
+            thrust = ctx.rho * D**2 * poly
+            kt_over_j2 = poly / (u_P**2 + u_eps2)
+            J = u_P * n * D / ((n * D) ** 2 + u_eps2)
+        else:
+            Z = scope.scalar("blades", self.blades)
+            PD, AEA0 = scope.scalar("pitch_ratio", self.pitch_ratio), scope.scalar("area_ratio", self.area_ratio)
+            n_reg = ca.sqrt(n**2 + 1e-6 * ctx.g / L)
+            J = u_P / (n_reg * D)
+            KT, KQ = wageningen_kt_kq(J, PD, AEA0, Z)
+            thrust = ctx.rho * n**2 * D**4 * KT
+            kt_over_j2 = KT / (J**2 + u_eps2 / (n_reg * D) ** 2)
+            outputs["torque"] = (ctx.rho * n**2 * D**5 * KQ, "N*m")
+            outputs["KQ"] = (KQ, "1")
+        X_P = (1 - t_P) * thrust
+        z = ctx.r_G[2] if self.shaft_depth is None else scope.scalar("shaft_depth", self.shaft_depth, "m")
+        tau = ctx.at_G(ca.vertcat(X_P, 0, 0), ca.vertcat(x_P * L, 0, z))
+        outputs.update({
+            "thrust": (thrust, "N"), "X_P": (X_P, "N"), "advance_ratio": (J, "1"), "rps": (n, "1/s"),
+            "wake_factor": (one_minus_w, "1"), "inflow_speed": (u_P, "m/s"), "kt_over_j2": (kt_over_j2, "1"),
+            "diameter": (D, "m"),
+        })
+        return ForceResult(tau, outputs)

@@ -1,0 +1,142 @@
+"""MMG rudder (Yasukawa & Yoshimura 2015) with a rate-limited, saturated actuator.
+
+    F_N = 1/2 rho A_R U_R^2 f_alpha sin(alpha_R),  alpha_R = delta - atan(v_R / u_R),  U_R^2 = u_R^2 + v_R^2
+    u_R = epsilon u_P sqrt(eta {1 + kappa (sqrt(1 + 8 K_T / (pi J^2)) - 1)}^2 + (1 - eta)),  eta = D_P / H_R
+    v_R = U gamma_R beta_R,  beta_R = beta - l'_R r'  (gamma_R by the sign of beta_R)
+    X_R = -(1 - t_R) F_N sin(delta),  Y_R = -(1 + a_H) F_N cos(delta),  N_R = -(x_R + a_H x_H) F_N cos(delta)
+
+N_R is about midship (x_R = x'_R Lpp, x_H = x'_H Lpp) and is moved to G. u_P, K_T/J^2 and D_P come from the
+propeller model named by `propeller:` (listed before the rudder). Positive delta turns the ship to starboard.
+
+Actuator: the angle delta is a state, delta_dot = clip((delta_c - delta) / T_servo, -rate, +rate), with the
+command clipped to +-max_angle. Commands: constant, step (at a time), table, zig-zag (switching at
++-heading from the initial heading, a discrete state updated after every step) or a PID heading autopilot
+(its integral is a state).
+"""
+from __future__ import annotations
+
+import casadi as ca
+
+from ..errors import ScenarioError
+from ..schema import Node
+from ..signals import read_signal
+from . import register
+from .base import ForceContext, ForceModel, ForceResult, Scope
+from .mmg_hull import midship_kinematics
+
+COMMANDS = ("constant", "step", "table", "zigzag", "autopilot")
+
+
+def _wrap(angle: ca.SX) -> ca.SX:
+    return ca.atan2(ca.sin(angle), ca.cos(angle))
+
+
+@register
+class Rudder(ForceModel):
+    kind = "rudder"
+
+    def __init__(self, name, node, vessel):
+        super().__init__(name, node, vessel)
+        self.L = vessel.particular("lpp", node.sub("model"))
+        self.geom = {
+            "area": node.quantity("area", "area"), "span": node.quantity("span", "length"),
+        }
+        self.coef = {k: node.number(k) for k in ("t_R", "a_H", "x_H", "x_R", "gamma_R_negative", "gamma_R_positive",
+                                                 "l_R", "epsilon", "kappa", "f_alpha")}
+        self.rate = node.quantity("rate_limit", "angular_speed")
+        self.max_angle = node.quantity("max_angle", "angle")
+        self.T_servo = node.quantity("servo_time_constant", "time", 0.5 * (vessel.scaling.factor("time") if vessel.scaling else 1.0))
+        self.propeller = node.string("propeller", "propeller")
+        self.initial_angle = node.quantity("initial_angle", "angle", 0.0)
+        cmd = node.node("command", {"type": "constant", "angle": "0 deg"})
+        self.command = cmd.string("type", choices=COMMANDS)
+        self.cmd: dict = {}
+        if self.command == "constant":
+            self.cmd["angle"] = cmd.quantity("angle", "angle")
+        elif self.command == "step":
+            self.cmd.update(angle=cmd.quantity("angle", "angle"), time=cmd.quantity("time", "time", 0.0),
+                            before=cmd.quantity("before", "angle", 0.0))
+        elif self.command == "table":
+            self.cmd["signal"] = read_signal(cmd, "angle", "angle")
+        elif self.command == "zigzag":
+            self.cmd.update(angle=cmd.quantity("angle", "angle"), heading=cmd.quantity("heading", "angle"),
+                            time=cmd.quantity("time", "time", 0.0), heading_0=cmd.quantity("initial_heading", "angle", 0.0))
+            self.cmd["first"] = cmd.string("first", "starboard", choices=("starboard", "port"))
+        else:
+            self.cmd.update(heading=cmd.quantity("heading", "angle"), kp=cmd.number("kp"),
+                            ki=cmd.quantity("ki", "frequency", 0.0), kd=cmd.quantity("kd", "time", 0.0))
+        cmd.finish()
+        if self.max_angle <= 0 or self.rate <= 0:
+            raise ScenarioError(node.path, "rate_limit and max_angle must be positive")
+        node.finish()
+        self.state_names = ("delta",) + {"zigzag": ("zigzag_sign",), "autopilot": ("heading_error_integral",)}.get(self.command, ())
+        self.state_units = ("rad",) + {"zigzag": ("1",), "autopilot": ("rad*s",)}.get(self.command, ())
+
+    def initial_states(self) -> list[float]:
+        extra = {"zigzag": [1.0 if self.cmd.get("first") == "starboard" else -1.0], "autopilot": [0.0]}
+        return [self.initial_angle] + extra.get(self.command, [])
+
+    def _command(self, ctx: ForceContext, scope: Scope, states: ca.SX):
+        """(delta_c, extra state rates, discrete update of the extra states)."""
+        c = self.cmd
+        if self.command == "constant":
+            return scope.scalar("command_angle", c["angle"], "rad"), [], []
+        if self.command == "step":
+            t0 = scope.scalar("command_time", c["time"], "s")
+            return ca.if_else(ctx.t >= t0, scope.scalar("command_angle", c["angle"], "rad"),
+                              scope.scalar("command_before", c["before"], "rad")), [], []
+        if self.command == "table":
+            return c["signal"].expression(ctx.t, scope, "command_angle", "rad"), [], []
+        if self.command == "zigzag":
+            angle = scope.scalar("command_angle", c["angle"], "rad")
+            switch = scope.scalar("command_heading", c["heading"], "rad")
+            t0 = scope.scalar("command_time", c["time"], "s")
+            psi0 = scope.scalar("command_initial_heading", c["heading_0"], "rad")
+            sign = states[1]
+            dpsi = _wrap(ctx.euler[2] - psi0)
+            # starboard rudder until psi - psi0 >= +switch, then port until <= -switch, …
+            new_sign = ca.if_else(ca.logic_and(sign > 0, dpsi >= switch), -1,
+                                  ca.if_else(ca.logic_and(sign < 0, dpsi <= -switch), 1, sign))
+            return ca.if_else(ctx.t >= t0, sign * angle, 0), [0], [new_sign]
+        ref = scope.scalar("command_heading", c["heading"], "rad")
+        kp, ki, kd = (scope.scalar(f"command_{k}", c[k]) for k in ("kp", "ki", "kd"))
+        e = _wrap(ctx.euler[2] - ref)
+        return -(kp * e + ki * states[1] + kd * ctx.V[5]), [e], [states[1]]
+
+    def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
+        L = scope.scalar("lpp", self.L, "m")
+        A_R = scope.scalar("area", self.geom["area"], "m^2")
+        H_R = scope.scalar("span", self.geom["span"], "m")
+        k = {name: scope.scalar(name, v) for name, v in self.coef.items()}
+        rate = scope.scalar("rate_limit", self.rate, "rad/s")
+        max_angle = scope.scalar("max_angle", self.max_angle, "rad")
+        T_servo = scope.scalar("servo_time_constant", self.T_servo, "s")
+        delta = states[0]
+        delta_c_raw, extra_rates, extra_update = self._command(ctx, scope, states)
+        delta_c = ca.fmin(ca.fmax(delta_c_raw, -max_angle), max_angle)
+        delta_dot = ca.fmin(ca.fmax((delta_c - delta) / T_servo, -rate), rate)
+
+        u, v_m, r, U, beta = midship_kinematics(ctx, L)
+        D_P = ctx.output_of(self.propeller, "diameter")
+        u_P = ctx.output_of(self.propeller, "inflow_speed")
+        kt_j2 = ctx.output_of(self.propeller, "kt_over_j2")
+        eta = D_P / H_R
+        jet = ca.sqrt(ca.fmax(1 + 8 * kt_j2 / ca.pi, 0))
+        u_R = k["epsilon"] * u_P * ca.sqrt(eta * (1 + k["kappa"] * (jet - 1)) ** 2 + (1 - eta))
+        beta_R = beta - k["l_R"] * r * L / U
+        gamma_R = ca.if_else(beta_R < 0, k["gamma_R_negative"], k["gamma_R_positive"])
+        v_R = U * gamma_R * beta_R
+        alpha_R = delta - ca.atan2(v_R, u_R)
+        F_N = 0.5 * ctx.rho * A_R * (u_R**2 + v_R**2) * k["f_alpha"] * ca.sin(alpha_R)
+        X_R = -(1 - k["t_R"]) * F_N * ca.sin(delta)
+        Y_R = -(1 + k["a_H"]) * F_N * ca.cos(delta)
+        N_R = -(k["x_R"] + k["a_H"] * k["x_H"]) * L * F_N * ca.cos(delta)
+        tau = ctx.at_G(ca.vertcat(X_R, Y_R, 0), ca.vertcat(0, 0, ctx.r_G[2]), ca.vertcat(0, 0, N_R))
+        outputs = {
+            "delta": (delta, "rad"), "delta_command": (delta_c, "rad"), "normal_force": (F_N, "N"),
+            "angle_of_attack": (alpha_R, "rad"), "inflow_speed": (u_R, "m/s"),
+            "X_R": (X_R, "N"), "Y_R": (Y_R, "N"), "N_R_midship": (N_R, "N*m"),
+        }
+        rates = ca.vertcat(delta_dot, *extra_rates)
+        update = ca.vertcat(delta, *extra_update) if self.command == "zigzag" else None
+        return ForceResult(tau, outputs, state_rates=rates, discrete_update=update)

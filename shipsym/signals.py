@@ -1,0 +1,51 @@
+"""Time signals of scenario inputs (propeller speed, rudder commands): constant or tabulated."""
+from __future__ import annotations
+
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from .errors import ScenarioError
+from .forces.base import Scope
+from .motions import _read_table
+from .schema import Node
+
+
+class Signal:
+    """A scalar input of time: constant (a parameter) or a table (cubic B-spline, held at the ends)."""
+
+    def __init__(self, value: Any, path: str, node: Node, key: str, dimension: str) -> None:
+        self.dimension = dimension
+        if isinstance(value, dict):
+            sub = node.node(key)
+            self.table = _read_table(sub.path_to("file"), sub, dimension)
+            sub.finish()
+            self.constant = None
+        else:
+            self.table = None
+            self.constant = node.quantity(key, dimension)
+
+    def expression(self, t: ca.SX, scope: Scope, name: str, unit: str) -> ca.SX:
+        if self.table is None:
+            return scope.scalar(name, self.constant, unit)
+        time, value = self.table
+        spline = ca.interpolant(f"{scope.prefix}_{name}".replace(".", "_"), "bspline", [time], value)
+        return spline(ca.fmin(ca.fmax(t, time[0]), time[-1]))
+
+
+def read_signal(node: Node, key: str, dimension: str, default: float | None = None) -> Signal | None:
+    if not node.has(key):
+        if default is None:
+            return None
+        node.raw(key, None)
+        s = Signal.__new__(Signal)
+        s.dimension, s.table, s.constant = dimension, None, default
+        return s
+    value = node.raw(key)
+    if isinstance(value, dict) and "file" not in value:
+        raise ScenarioError(node.sub(key), "expected a value with a unit or {file: …, value_unit: …}")
+    return Signal(value, node.sub(key), node, key, dimension)
+
+
+__all__ = ["Signal", "read_signal", "np"]
