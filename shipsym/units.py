@@ -33,6 +33,7 @@ DIMENSIONS: dict[str, tuple[str, str]] = {
     "linear_damping_moment": ("[mass]*[length]**2/[time]", "N*m*s"),
     "quadratic_damping_moment": ("[mass]*[length]**2", "N*m*s**2"),
     "stiffness_moment": ("[mass]*[length]**2/[time]**2", "N*m/rad"),
+    "kinematic_viscosity": ("[length]**2/[time]", "m**2/s"),
 }
 
 _EXAMPLES = {

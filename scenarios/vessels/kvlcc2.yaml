@@ -81,3 +81,23 @@ models:
     f_alpha: 2.747
     rate_limit: 2.34 deg/s
     max_angle: 35 deg
+  holtrop_mennen:
+    # Holtrop & Mennen (1982) inputs. L_wl, S: SIMMAN 2008; C_M, bulb and appendage values assumed.
+    waterline_length: 325.5 m
+    beam: 58 m
+    draught: 20.8 m
+    displacement_volume: 312600 m^3
+    lcb_percent: 3.48
+    midship_coefficient: 0.998
+    waterplane_coefficient: 0.856      # A_wp / (L_wl B)
+    wetted_surface: 27194 m^2
+    appendage_area: 273.3 m^2          # rudder
+    appendage_form_factor: 1.5
+    stern_coefficient: 0
+  sails:
+    # three soft sails of 1000 m^2 (paper Table 1: A_s/Lpp^2 = 0.00977, L_s/Lpp = -0.3125, 0, 0.3125);
+    # the centre of effort height is not given: assumed 40 m above the waterline (z = -40 m)
+    sails:
+      - {area: 1000 m^2, x: -100 m, y: 0 m, z: -40 m}
+      - {area: 1000 m^2, x: 0 m, y: 0 m, z: -40 m}
+      - {area: 1000 m^2, x: 100 m, y: 0 m, z: -40 m}

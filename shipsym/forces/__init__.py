@@ -20,5 +20,7 @@ from . import constant  # noqa: E402,F401
 from . import mmg_hull  # noqa: E402,F401
 from . import propeller  # noqa: E402,F401
 from . import rudder  # noqa: E402,F401
+from . import holtrop_mennen  # noqa: E402,F401
+from . import wind  # noqa: E402,F401
 
 __all__ = ["REGISTRY", "register", "ForceContext", "ForceModel", "ForceResult", "Scope"]

@@ -1,0 +1,101 @@
+"""Uniform true wind, and N soft sails with lift and drag from a C_l, C_d(AWA) table.
+
+`wind`: speed and the direction it blows towards (NED, 0 = towards North, 90 deg = towards East). It
+exerts no force itself; its outputs (the true wind in NED) feed the sails, which compute the apparent
+wind at their own centre of effort: v_app = R^T v_wind - (velocity of the point).
+
+`sails`: each sail of area A at a body point P (centre of effort) gets drag D = q A C_d(|AWA|) along the
+apparent wind and lift L = q A C_l(|AWA|) perpendicular to it in the horizontal body plane, on the side
+that drives the ship forward (C_l is taken odd in AWA), q = 1/2 rho_air |v_app|^2. AWA is the angle
+from the bow to the direction the apparent wind comes from (positive from starboard). The table is
+interpolated by a cubic B-spline (smooth, symbolic). Forces and moments are moved to G.
+"""
+from __future__ import annotations
+
+import csv
+from importlib import resources
+
+import casadi as ca
+import numpy as np
+
+from ..errors import ScenarioError
+from . import register
+from .base import ForceContext, ForceModel, ForceResult, Scope
+
+
+def orc_soft_sail_table() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """AWA [rad], C_l, C_d of the ORC soft-sail table shipped with shipsym."""
+    text = resources.files("shipsym.data").joinpath("orc_soft_sail.csv").read_text()
+    rows = list(csv.reader(line for line in text.splitlines() if not line.startswith("#")))[1:]
+    data = np.array(rows, dtype=float)
+    return np.radians(data[:, 0]), data[:, 1], data[:, 2]
+
+
+@register
+class Wind(ForceModel):
+    kind = "wind"
+
+    def __init__(self, name, node, vessel):
+        super().__init__(name, node, vessel)
+        self.speed = node.quantity("speed", "speed")
+        self.direction = node.quantity("direction", "angle")
+        node.finish()
+
+    def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
+        V = scope.scalar("speed", self.speed, "m/s")
+        beta = scope.scalar("direction", self.direction, "rad")
+        outputs = {"north": (V * ca.cos(beta), "m/s"), "east": (V * ca.sin(beta), "m/s")}
+        return ForceResult(ca.SX.zeros(6), outputs)
+
+
+@register
+class Sails(ForceModel):
+    kind = "sails"
+
+    def __init__(self, name, node, vessel):
+        super().__init__(name, node, vessel)
+        self.wind = node.string("wind", "wind")
+        self.air_density = node.quantity("air_density", "density", 1.225)
+        items = node.list("sails")
+        if not items:
+            raise ScenarioError(node.sub("sails"), "expected at least one sail")
+        from ..schema import Node
+
+        self.sails = []
+        for k, item in enumerate(items):
+            s = Node(item, f"{node.sub('sails')}[{k}]", node.base_dir, node.scaling if node.scaled_keys is None or "sails" in node.scaled_keys else None)
+            self.sails.append((s.quantity("area", "area"), [s.quantity(c, "length") for c in ("x", "y", "z")]))
+            s.finish()
+        table = node.string("coefficients", "orc_soft_sail", choices=("orc_soft_sail",))
+        self.table = orc_soft_sail_table() if table == "orc_soft_sail" else None
+        node.finish()
+
+    def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
+        awa_grid, cl, cd = self.table
+        Cl = ca.interpolant(f"{scope.prefix}_cl", "bspline", [awa_grid], cl)
+        Cd = ca.interpolant(f"{scope.prefix}_cd", "bspline", [awa_grid], cd)
+        rho_air = scope.scalar("air_density", self.air_density, "kg/m^3")
+        wind_ned = ca.vertcat(ctx.output_of(self.wind, "north"), ctx.output_of(self.wind, "east"), 0)
+        wind_body = ca.mtimes(ctx.R.T, wind_ned)
+        tau = ca.SX.zeros(6)
+        outputs = {}
+        for k, (area_v, point_v) in enumerate(self.sails, start=1):
+            A = scope.scalar(f"sail{k}.area", area_v, "m^2")
+            P = scope.vector(f"sail{k}.position", point_v, "m")
+            a = wind_body - ctx.velocity_at(P)
+            a_x, a_y = a[0], a[1]
+            speed2 = a_x**2 + a_y**2 + 1e-12
+            awa = ca.atan2(-a_y, -a_x)
+            side = ca.if_else(awa >= 0, 1, -1)
+            q = 0.5 * rho_air * speed2
+            inv = 1 / ca.sqrt(speed2)
+            drag_dir = ca.vertcat(a_x * inv, a_y * inv)
+            lift_dir = side * ca.vertcat(-a_y * inv, a_x * inv)
+            abs_awa = ca.fabs(awa)
+            F2 = q * A * (Cd(abs_awa) * drag_dir + Cl(abs_awa) * lift_dir)
+            tau += ctx.at_G(ca.vertcat(F2, 0), P)
+            outputs[f"sail{k}_awa"] = (awa, "rad")
+            outputs[f"sail{k}_aws"] = (ca.sqrt(speed2), "m/s")
+            outputs[f"sail{k}_X"] = (F2[0], "N")
+            outputs[f"sail{k}_Y"] = (F2[1], "N")
+        return ForceResult(tau, outputs)
