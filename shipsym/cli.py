@@ -24,6 +24,10 @@ def _run(args: argparse.Namespace) -> int:
     from .simulate import simulate
 
     scenario = load_scenario(args.scenario)
+    if args.three_dof:
+        from .scenario import horizontal_only
+
+        scenario = horizontal_only(scenario)
     model = ShipModel(scenario)
     out = Path(args.output) if args.output else Path("out") / f"{scenario.name}.nc"
     result = simulate(model, t_end=args.t_end, dt=args.dt, solver=args.solver, compiled=not args.interpreted)
@@ -73,6 +77,43 @@ def _codegen(args: argparse.Namespace) -> int:
     return 0
 
 
+def _trim(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from .model import ShipModel
+    from .scenario import load_scenario
+    from .trim import self_propulsion_speed
+    from .units import parse_quantity
+
+    model = ShipModel(load_scenario(args.scenario))
+    if args.speed:
+        speed = parse_quantity(args.speed, "speed", "--speed")
+    else:
+        init = model.scenario.initial
+        speed = (init.velocity or {}).get("u") or (init.rates or {}).get("x_dot")
+        if not speed:
+            raise ScenarioError("initial.u", "give the approach speed (initial.u) or --speed")
+    omega = self_propulsion_speed(model, speed, args.propeller)
+    print(f"{model.scenario.name}: self-propulsion at {speed:.4f} m/s ({speed * 3600 / 1852:.2f} kn): "
+          f"{omega * 30 / np.pi:.3f} rpm ({omega / (2 * np.pi):.4f} rps)")
+    return 0
+
+
+def _manoeuvre(args: argparse.Namespace) -> int:
+    import xarray as xr
+
+    from .manoeuvres import indices
+
+    path = Path(args.results)
+    if not path.is_file():
+        raise ScenarioError("", f"no such results file: {path}")
+    with xr.open_dataset(path) as ds:
+        if "vessel_lpp" not in ds.attrs or "rudder_command" not in ds.attrs:
+            raise ScenarioError("", f"{path} is not a manoeuvre run (needs a vessel with lpp and a rudder)")
+        print(indices(ds.load()).report())
+    return 0
+
+
 def _bench(args: argparse.Namespace) -> int:
     from .bench import run_benchmarks
 
@@ -92,6 +133,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--csv", help="also write the time series as CSV")
     run.add_argument("--no-plot", action="store_true", help="do not write the figure next to the results")
     run.add_argument("--interpreted", action="store_true", help="use CasADi's interpreter instead of compiled C")
+    run.add_argument("--three-dof", action="store_true",
+                     help="force heave, roll and pitch to their initial values (3-DOF MMG via the forcing method)")
     run.set_defaults(func=_run)
     plot = sub.add_parser("plot", help="plot motions and extra force of a results file")
     plot.add_argument("results")
@@ -101,6 +144,14 @@ def build_parser() -> argparse.ArgumentParser:
     cg.add_argument("scenario")
     cg.add_argument("-o", "--output", required=True, help="output directory")
     cg.set_defaults(func=_codegen)
+    trim = sub.add_parser("trim", help="self-propulsion propeller speed for a straight run")
+    trim.add_argument("scenario")
+    trim.add_argument("--speed", help="ship speed with unit (default: initial.u of the scenario)")
+    trim.add_argument("--propeller", default="propeller", help="name of the propeller force model")
+    trim.set_defaults(func=_trim)
+    man = sub.add_parser("manoeuvre", help="turning-circle or zig-zag indices of a results file, with IMO criteria")
+    man.add_argument("results")
+    man.set_defaults(func=_manoeuvre)
     bench = sub.add_parser("bench", help="measure compiled C vs interpreter vs numpy, and RK4 steps/s")
     bench.add_argument("--quick", action="store_true", help="fewer repetitions")
     bench.set_defaults(func=_bench)

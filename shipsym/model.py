@@ -190,6 +190,7 @@ class ShipModel:
         self.state_units = list(STATE_UNITS) + [u for mo in scenario.forces for u in mo.state_units]
         P, d = p.vector, M_T_inv.nz[:]
         self.derived = _function("derived", [P], [M_T_inv_of_p.nz[:]], ["p"], ["d"])
+        self.force_sum = _function("force_sum", [t, s, P], [tau_sum], ["t", "s", "p"], ["tau"])
         self.rhs_core = _function("rhs_core", [t, s, P, d], [self.s_dot], ["t", "s", "p", "d"], ["s_dot"])
         self.outputs_core = _function("outputs_core", [t, s, P, d], [self.y], ["t", "s", "p", "d"], ["y"])
         # self-contained versions (d computed inside): for users, Jacobians and generated code

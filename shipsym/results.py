@@ -45,6 +45,13 @@ def to_dataset(result: SimulationResult) -> xr.Dataset:
         "parameter_values": np.asarray(result.p),
         "conventions": "NED inertial frame; body x forward, y starboard, z down; SI units, angles in rad",
     }
+    if "lpp" in sc.vessel.particulars:
+        attrs["vessel_lpp"] = sc.vessel.particulars["lpp"]
+    for f in sc.forces:
+        if f.kind == "rudder":
+            attrs["rudder_command"] = f.command
+            if f.command == "zigzag":
+                attrs["zigzag_heading_deg"] = float(np.degrees(f.cmd["heading"]))
     if sc.forcing is not None:
         attrs["forced_dofs"] = " ".join(f"{k}" for k in ("x", "y", "z", "phi", "theta", "psi")
                                         if ("x", "y", "z", "phi", "theta", "psi").index(k) in sc.forcing.forced)

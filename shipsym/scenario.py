@@ -384,3 +384,37 @@ def load_scenario(path: str | Path) -> Scenario:
     if not path.is_file():
         raise ScenarioError("", f"no such scenario file: {path}")
     return parse_scenario(path.read_text(), path)
+
+
+def horizontal_only(scenario: Scenario) -> Scenario:
+    """The scenario with heave, roll and pitch forced to their initial values (the 3-DOF MMG by forcing).
+
+    T_tau_mu gets a vertical force, a roll and a pitch moment for them; other forced DOFs are kept.
+    """
+    import copy
+
+    from .motions import Constant
+
+    sc = copy.copy(scenario)
+    motions = dict(scenario.forcing.motions) if scenario.forcing else {}
+    cols = [scenario.forcing.T_tau_mu[:, j] for j in range(scenario.forcing.T_tau_mu.shape[1])] if scenario.forcing else []
+    labels = list(scenario.forcing.column_labels) if scenario.forcing else []
+    new = {2: "force_z", 3: "moment_k", 4: "moment_m"}
+    for dof, shorthand in new.items():
+        if dof in motions:
+            continue
+        motions[dof] = Constant(scenario.initial.dofs.get(DOF_NAMES[dof], 0.0))
+        cols.append(np.array(_FORCE_SHORTHANDS[shorthand], dtype=float))
+        labels.append(shorthand)
+    # columns pair with forced DOFs in DOF order
+    forced = sorted(motions)
+    dof_of_col = [d for d in (scenario.forcing.forced if scenario.forcing else ())] + [d for d in new if d not in (scenario.forcing.forced if scenario.forcing else ())]
+    perm = [dof_of_col.index(d) for d in forced]
+    T = np.column_stack([cols[j] for j in perm])
+    sc.forcing = ForcingSpec(motions, T, [labels[j] for j in perm],
+                             scenario.forcing.derivation if scenario.forcing else "closed_form",
+                             scenario.forcing.stabilisation if scenario.forcing else None)
+    sc.initial = InitialSpec({k: v for k, v in scenario.initial.dofs.items() if k not in ("z", "phi", "theta")},
+                             scenario.initial.velocity, scenario.initial.rates)
+    sc.name = scenario.name + "_3dof"
+    return sc

@@ -54,6 +54,7 @@ models:
     N_vvr: -0.294
     N_vrr: 0.055
     N_rrr: -0.013
+    force_depth: 10.4 m             # lateral force at half draught (assumed): heel in turns for 6-DOF runs
   propeller:
     diameter: 9.86 m
     thrust_deduction: 0.220
@@ -79,6 +80,7 @@ models:
     epsilon: 1.09
     kappa: 0.50
     f_alpha: 2.747
+    force_depth: 12.9 m             # mid-span of the rudder (d - H_R/2; assumed)
     rate_limit: 2.34 deg/s
     max_angle: 35 deg
   holtrop_mennen:

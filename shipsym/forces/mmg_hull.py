@@ -14,7 +14,8 @@ mass: the kinetic energy 1/2 (m_x u^2 + m_y v_m^2 + J_z r^2) gives, at G, the 6x
 A_11 = m_x, A_22 = m_y, A_26 = A_62 = -x_G m_y, A_66 = J_z + x_G^2 m_y (added to M_T), and the
 added-mass Coriolis forces +m_y v_m r in X and -m_x u r in Y at midship, supplied here. No Munk yaw
 moment is added: N'_v already contains it. Midship forces move to G as N_G = N_m - x_G Y (+ y_G X).
-The midship point is taken at the height of G, so the 3-DOF model brings no roll or pitch moment.
+The midship point is taken at the height of G, so the 3-DOF model brings no roll or pitch moment,
+unless `force_depth` places the hull's lateral force lower (the heel in a turn of a 6-DOF run).
 
 U -> 0: U is regularised as sqrt(u^2 + v_m^2 + U_eps^2), U_eps = 1e-3 sqrt(g L) (Froude-scaled; it
 changes the forces by less than 1e-4 relative at service speed), so v', r' and the forces stay finite.
@@ -62,6 +63,8 @@ class MMGHull(ForceModel):
         self.coef = {k: node.number(k) for k in (*MASS_TERMS, *X_TERMS, *Y_TERMS, *N_TERMS)}
         self.R0 = node.number("R_0", 0.0)
         self.resistance = node.string("resistance", "mmg", choices=("mmg", "none"))
+        #: depth (z, body axes) where X_H, Y_H act; default: the height of G (no heel or trim moment, 3-DOF MMG)
+        self.force_depth = node.quantity("force_depth", "length", None)
         node.finish()
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
@@ -79,7 +82,8 @@ class MMGHull(ForceModel):
         m_x, m_y, J_z = mass_scale * c["m_x"], mass_scale * c["m_y"], mass_scale * L**2 * c["J_z"]
         X = X_H + m_y * v_m * r
         Y = Y_H - m_x * u * r
-        midship = ca.vertcat(0, 0, ctx.r_G[2])
+        z = ctx.r_G[2] if self.force_depth is None else scope.scalar("force_depth", self.force_depth, "m")
+        midship = ca.vertcat(0, 0, z)
         tau = ctx.at_G(ca.vertcat(X, Y, 0), midship, ca.vertcat(0, 0, N_H))
         xG = ctx.r_G[0]
         A = ca.SX.zeros(6, 6)

@@ -48,6 +48,7 @@ class Rudder(ForceModel):
         self.T_servo = node.quantity("servo_time_constant", "time", 0.5 * (vessel.scaling.factor("time") if vessel.scaling else 1.0))
         self.propeller = node.string("propeller", "propeller")
         self.initial_angle = node.quantity("initial_angle", "angle", 0.0)
+        self.force_depth = node.quantity("force_depth", "length", None)  # default: height of G
         cmd = node.node("command", {"type": "constant", "angle": "0 deg"})
         self.command = cmd.string("type", choices=COMMANDS)
         self.cmd: dict = {}
@@ -131,7 +132,8 @@ class Rudder(ForceModel):
         X_R = -(1 - k["t_R"]) * F_N * ca.sin(delta)
         Y_R = -(1 + k["a_H"]) * F_N * ca.cos(delta)
         N_R = -(k["x_R"] + k["a_H"] * k["x_H"]) * L * F_N * ca.cos(delta)
-        tau = ctx.at_G(ca.vertcat(X_R, Y_R, 0), ca.vertcat(0, 0, ctx.r_G[2]), ca.vertcat(0, 0, N_R))
+        z = ctx.r_G[2] if self.force_depth is None else scope.scalar("force_depth", self.force_depth, "m")
+        tau = ctx.at_G(ca.vertcat(X_R, Y_R, 0), ca.vertcat(0, 0, z), ca.vertcat(0, 0, N_R))
         outputs = {
             "delta": (delta, "rad"), "delta_command": (delta_c, "rad"), "normal_force": (F_N, "N"),
             "angle_of_attack": (alpha_R, "rad"), "inflow_speed": (u_R, "m/s"),

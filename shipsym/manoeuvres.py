@@ -1,0 +1,110 @@
+"""Standard manoeuvre indices from a run, and the IMO MSC.137(76) criteria.
+
+Turning circle (from rudder execute, measured at midship = the body origin): advance (along the initial
+heading at 90 deg heading change), transfer (across it, at 90 deg) and tactical diameter (across, at
+180 deg), in Lpp. Zig-zag: first and second overshoot angles (heading beyond the switching heading
+after the first and second rudder reversals).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+
+
+@dataclass
+class Indices:
+    kind: str
+    values: dict[str, float]
+    criteria: dict[str, tuple[float, float, bool]]  #: name -> (value, limit, passed)
+
+    def report(self) -> str:
+        lines = [f"{self.kind} manoeuvre"]
+        for k, v in self.values.items():
+            lines.append(f"  {k:<28} {v:10.3f}")
+        if self.criteria:
+            lines.append("  IMO MSC.137(76):")
+            for k, (v, lim, ok) in self.criteria.items():
+                lines.append(f"    {k:<26} {v:8.2f} <= {lim:6.2f}  {'pass' if ok else 'FAIL'}")
+        return "\n".join(lines)
+
+
+def _crossing(t: np.ndarray, f: np.ndarray, level: float) -> float | None:
+    idx = np.nonzero((f[:-1] - level) * (f[1:] - level) <= 0)[0]
+    if len(idx) == 0:
+        return None
+    i = idx[0]
+    w = (level - f[i]) / (f[i + 1] - f[i]) if f[i + 1] != f[i] else 0.0
+    return t[i] + w * (t[i + 1] - t[i])
+
+
+def turning_indices(ds: xr.Dataset, lpp: float, rudder: str = "rudder") -> Indices:
+    t = ds["time"].values
+    cmd = ds[f"{rudder}_delta_command"].values
+    i0 = int(np.argmax(np.abs(cmd) > 1e-9))
+    sign = np.sign(cmd[i0]) or 1.0
+    psi = np.unwrap(ds["psi"].values)
+    x, y = ds["x"].values, ds["y"].values
+    psi0 = psi[i0]
+    c, s = np.cos(psi0), np.sin(psi0)
+    along = (x - x[i0]) * c + (y - y[i0]) * s
+    across = sign * (-(x - x[i0]) * s + (y - y[i0]) * c)
+    dpsi = sign * (psi - psi0)
+    values: dict[str, float] = {}
+    t90, t180 = _crossing(t[i0:], dpsi[i0:], np.pi / 2), _crossing(t[i0:], dpsi[i0:], np.pi)
+    if t90 is None or t180 is None:
+        raise ValueError("the heading does not change by 180 deg: not a complete turning circle")
+    values["advance / Lpp"] = float(np.interp(t90, t, along)) / lpp
+    values["transfer / Lpp"] = float(np.interp(t90, t, across)) / lpp
+    values["tactical diameter / Lpp"] = float(np.interp(t180, t, across)) / lpp
+    values["time to 90 deg [s]"] = t90 - t[i0]
+    values["time to 180 deg [s]"] = t180 - t[i0]
+    u, v = ds["u"].values[-1], ds["v"].values[-1]
+    values["final speed / approach speed"] = float(np.hypot(u, v) / np.hypot(ds["u"].values[i0], ds["v"].values[i0]))
+    criteria = {
+        "advance / Lpp": (values["advance / Lpp"], 4.5, values["advance / Lpp"] <= 4.5),
+        "tactical diameter / Lpp": (values["tactical diameter / Lpp"], 5.0, values["tactical diameter / Lpp"] <= 5.0),
+    }
+    return Indices("turning circle", values, criteria)
+
+
+def zigzag_indices(ds: xr.Dataset, lpp: float, rudder: str = "rudder") -> Indices:
+    t = ds["time"].values
+    cmd = ds[f"{rudder}_delta_command"].values
+    psi = np.degrees(np.unwrap(ds["psi"].values))
+    i0 = int(np.argmax(np.abs(cmd) > 1e-9))
+    psi = psi - psi[i0]
+    angle = np.degrees(np.abs(cmd[i0]))
+    sgn = np.sign(cmd)
+    switches = [i for i in range(i0 + 1, len(cmd)) if sgn[i] != sgn[i - 1] and sgn[i] != 0]
+    if len(switches) < 3:
+        raise ValueError("fewer than three rudder reversals: run the zig-zag longer")
+    first = np.max(sgn[i0] * psi[switches[0]:switches[1]]) - angle_switch(ds, angle)
+    second = np.max(-sgn[i0] * psi[switches[1]:switches[2]]) - angle_switch(ds, angle)
+    U0 = float(np.hypot(ds["u"].values[i0], ds["v"].values[i0]))
+    LV = lpp / U0
+    values = {"rudder angle [deg]": angle, "first overshoot [deg]": float(first),
+              "second overshoot [deg]": float(second), "L/V [s]": LV}
+    criteria = {}
+    if abs(angle - 10) < 0.5:
+        lim1 = 10.0 if LV < 10 else (20.0 if LV >= 30 else 5 + 0.5 * LV)
+        lim2 = 25.0 if LV < 10 else (40.0 if LV >= 30 else 17.5 + 0.75 * LV)
+        criteria["first overshoot (10/10)"] = (float(first), lim1, first <= lim1)
+        criteria["second overshoot (10/10)"] = (float(second), lim2, second <= lim2)
+    elif abs(angle - 20) < 0.5:
+        criteria["first overshoot (20/20)"] = (float(first), 25.0, first <= 25.0)
+    return Indices(f"{angle:g}/{angle:g} zig-zag", values, criteria)
+
+
+def angle_switch(ds: xr.Dataset, default: float) -> float:
+    """The switching heading change of a zig-zag [deg] (from the scenario attributes, else = rudder angle)."""
+    return float(ds.attrs.get("zigzag_heading_deg", default))
+
+
+def indices(ds: xr.Dataset) -> Indices:
+    lpp = float(ds.attrs["vessel_lpp"])
+    kind = ds.attrs.get("rudder_command", "")
+    if kind == "zigzag":
+        return zigzag_indices(ds, lpp)
+    return turning_indices(ds, lpp)
