@@ -114,6 +114,14 @@ def _manoeuvre(args: argparse.Namespace) -> int:
     return 0
 
 
+def _reproduce(args: argparse.Namespace) -> int:
+    from .reproduce import reproduce
+
+    report = reproduce(args.output)
+    print(f"wrote {report} and the figures beside it")
+    return 0
+
+
 def _bench(args: argparse.Namespace) -> int:
     from .bench import run_benchmarks
 
@@ -152,6 +160,9 @@ def build_parser() -> argparse.ArgumentParser:
     man = sub.add_parser("manoeuvre", help="turning-circle or zig-zag indices of a results file, with IMO criteria")
     man.add_argument("results")
     man.set_defaults(func=_manoeuvre)
+    rep = sub.add_parser("reproduce", help="the paper's cases: figures and paper_reproduction.md")
+    rep.add_argument("-o", "--output", default="reports", help="output directory (default reports/)")
+    rep.set_defaults(func=_reproduce)
     bench = sub.add_parser("bench", help="measure compiled C vs interpreter vs numpy, and RK4 steps/s")
     bench.add_argument("--quick", action="store_true", help="fewer repetitions")
     bench.set_defaults(func=_bench)

@@ -1,0 +1,186 @@
+"""`shipsym reproduce`: the paper's cases available so far, figures and a comparison table in reports/.
+
+Figures in the spirit of the paper's Figs. 3–7 (oblique towing motions and extra force; heading free
+versus forced; the two T_tau_mu choices), manoeuvre trajectories, and reports/paper_reproduction.md.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import xarray as xr  # noqa: E402
+
+from .manoeuvres import indices  # noqa: E402
+from .model import ShipModel  # noqa: E402
+from .results import _atomic_write, to_dataset, write_netcdf  # noqa: E402
+from .scenario import horizontal_only, load_scenario  # noqa: E402
+from .simulate import simulate  # noqa: E402
+
+DEG = 180 / np.pi
+MOTIONS = [("x", "x [m]", 1), ("y", "y [m]", 1), ("z", "z [m]", 1), ("phi", "φ [deg]", DEG),
+           ("theta", "θ [deg]", DEG), ("psi", "ψ [deg]", DEG)]
+FORCES = [("X", "N"), ("Y", "N"), ("Z", "N"), ("K", "N m"), ("M", "N m"), ("N", "N m")]
+
+
+def _scenarios_dir() -> Path:
+    return Path(__file__).resolve().parents[1] / "scenarios"
+
+
+def run_case(name: str, out_dir: Path, three_dof: bool = False) -> xr.Dataset:
+    sc = load_scenario(_scenarios_dir() / f"{name}.yaml")
+    if three_dof:
+        sc = horizontal_only(sc)
+    ds = to_dataset(simulate(ShipModel(sc)))
+    write_netcdf(ds, out_dir / "data" / f"{sc.name}.nc")
+    return ds
+
+
+def _save(fig, path: Path) -> None:
+    fig.tight_layout()
+    _atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
+    plt.close(fig)
+
+
+def figure_motions(runs: dict[str, xr.Dataset], title: str, path: Path, prescribed: bool = False) -> None:
+    fig, axes = plt.subplots(3, 2, figsize=(11, 8), sharex=True)
+    for ax, (var, label, scale) in zip(axes.T.ravel(), MOTIONS):
+        for lab, ds in runs.items():
+            val = ds[var].values * scale
+            if var == "psi":
+                val = np.degrees(np.unwrap(ds[var].values))
+            ax.plot(ds.time, val, label=lab)
+            if prescribed and f"{var}_prescribed" in ds:
+                ax.plot(ds.time, ds[f"{var}_prescribed"].values * scale, "k--", lw=0.8, label=f"{lab}: prescribed")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=7)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    fig.suptitle(title)
+    _save(fig, path)
+
+
+def figure_forces(runs: dict[str, xr.Dataset], title: str, path: Path) -> None:
+    fig, axes = plt.subplots(3, 2, figsize=(11, 8), sharex=True)
+    for ax, (c, unit) in zip(axes.T.ravel(), FORCES):
+        for lab, ds in runs.items():
+            ax.plot(ds.time, ds[f"extra_force_{c}"], label=lab)
+        ax.set_ylabel(f"τ̂ {c} [{unit}]")
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=7)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    fig.suptitle(title)
+    _save(fig, path)
+
+
+def ship_outline(L: float, B: float) -> np.ndarray:
+    """A plan-view outline (body x forward, y starboard) of a full-form ship, for trajectory plots."""
+    x = np.array([-0.5, -0.45, 0.35, 0.45, 0.5, 0.45, 0.35, -0.45, -0.5, -0.5]) * L
+    y = np.array([-0.35, -0.5, -0.5, -0.4, 0.0, 0.4, 0.5, 0.5, 0.35, -0.35]) * B
+    return np.vstack([x, y])
+
+
+def figure_trajectory(runs: dict[str, xr.Dataset], L: float, B: float, title: str, path: Path) -> None:
+    fig, ax = plt.subplots(figsize=(7, 7))
+    outline = ship_outline(L, B)
+    for lab, ds in runs.items():
+        x, y, psi = ds.x.values, ds.y.values, ds.psi.values
+        ax.plot(y / L, x / L, label=lab)
+        for k in np.linspace(0, len(x) - 1, 12).astype(int):
+            c, s = np.cos(psi[k]), np.sin(psi[k])
+            pts = np.array([[c, -s], [s, c]]) @ outline
+            ax.plot((y[k] + pts[1]) / L, (x[k] + pts[0]) / L, "k-", lw=0.6)
+    ax.set_xlabel("y / Lpp (East)")
+    ax.set_ylabel("x / Lpp (North)")
+    ax.set_aspect("equal")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(title)
+    _save(fig, path)
+
+
+def _at(ds: xr.Dataset, var: str, t: float) -> float:
+    return float(ds[var].interp(time=t))
+
+
+def reproduce(out: str | Path = "reports") -> Path:
+    """Run the cases, write the figures and reports/paper_reproduction.md; returns the report path."""
+    out = Path(out)
+    ot = run_case("oblique_towing", out)
+    bare = run_case("oblique_towing_bare_hull", out)
+    free = run_case("forced_heading_free", out)
+    yaw = run_case("forced_heading_yaw_moment", out)
+    rud = run_case("forced_heading_perfect_rudder", out)
+    figure_motions({"oblique towing (1/110)": ot}, "Oblique towing: motions (cf. paper Fig. 3)", out / "fig3_oblique_towing_motions.png", prescribed=True)
+    figure_forces({"full model": ot, "bare hull": bare}, "Oblique towing: extra force (cf. paper Fig. 4)", out / "fig4_oblique_towing_extra_force.png")
+    figure_motions({"heading free": free, "heading forced (yaw moment)": yaw}, "Heading free vs forced to 0° (cf. paper Fig. 5, no waves)", out / "fig5_heading_free_vs_forced.png")
+    figure_motions({"pure yaw moment": yaw, "perfect rudder (χ_rd = −170 m)": rud}, "Forced heading: two T_τμ (cf. paper Fig. 6)", out / "fig6_forced_heading_motions.png")
+    figure_forces({"pure yaw moment": yaw, "perfect rudder (χ_rd = −170 m)": rud}, "Forced heading: extra force (cf. paper Fig. 7)", out / "fig7_forced_heading_extra_force.png")
+    man = {}
+    L = B = None
+    for name in ("kvlcc2_turning_35_stbd", "kvlcc2_turning_35_port", "kvlcc2_zigzag_10_stbd", "kvlcc2_zigzag_20_stbd"):
+        six = run_case(name, out)
+        three = run_case(name, out, three_dof=True)
+        man[name] = (indices(six), indices(three))
+        L, B = float(six.attrs["vessel_lpp"]), 58.0
+        if "turning" in name:
+            figure_trajectory({"6 DOF": six, "3 DOF (z, φ, θ forced)": three}, L, B, name.replace("_", " "), out / f"{name}_trajectory.png")
+        else:
+            figure_motions({"6 DOF": six, "3 DOF": three}, name.replace("_", " "), out / f"{name}.png")
+    ot_end = {c: float(ot[f"extra_force_{c}"][-1]) for c in "XYZKMN"}
+    bare_end = {c: float(bare[f"extra_force_{c}"][-1]) for c in "XYZKMN"}
+    lines = [
+        "# Reproduction of Babarit & Charlou (2023), §3, without waves",
+        "",
+        f"Generated by `shipsym reproduce` (shipsym {ot.attrs['shipsym_version']}). Waves, Froude-Krylov, diffraction "
+        "and radiation come with their own issue; until then heave, roll and pitch use linear hydrostatics and a "
+        "fraction of critical damping, so the paper's wave-driven motions are absent here.",
+        "",
+        "## Key numbers",
+        "",
+        "| quantity | paper | shipsym | note |",
+        "| --- | --- | --- | --- |",
+        f"| ψ at 300 s, heading free | −5° | {np.degrees(np.unwrap(free.psi.values))[300]:.1f}° | same sign: the ship turns towards the wind |",
+        f"| ψ at 1200 s, heading free | −68° | {np.degrees(np.unwrap(free.psi.values))[-1]:.1f}° | keeps turning, faster than in the paper |",
+        f"| ψ with heading forced (yaw moment), max \\|ψ\\| | 0 | {np.degrees(np.abs(yaw.psi).max()):.1e}° | forced exactly |",
+        f"| oblique towing: extra force Z, M (all steps) | 0 | {np.abs(ot.extra_force_Z).max():.1e} N, {np.abs(ot.extra_force_M).max():.1e} N m | outside span(T_τμ): exactly 0 |",
+        f"| oblique towing: steady X, Y (model scale) | Fig. 4 | {ot_end['X']:.2f} N, {ot_end['Y']:.2f} N | full model |",
+        f"| oblique towing: steady K, N | Fig. 4 | {ot_end['K']:.3f} N m, {ot_end['N']:.3f} N m | full model |",
+        f"| bare hull: steady X, Y, N | — | {bare_end['X']:.2f} N, {bare_end['Y']:.2f} N, {bare_end['N']:.3f} N m | = −MMG hull force at β = 15° (tested to 0.1 %) |",
+        f"| forced heading, mean yaw moment 600–1200 s | Fig. 7 | {float(yaw.extra_force_N.sel(time=slice(600, 1200)).mean()) / 1e6:.2f} MN m | pure yaw moment |",
+        f"| forced heading, mean rudder side force μ 600–1200 s | Fig. 7 | {float(rud.mu_psi.sel(time=slice(600, 1200)).mean()) / 1e3:.1f} kN | at χ_rd = −170 m |",
+        f"| forced heading: max \\|y\\| difference yaw moment vs perfect rudder | hardly visible | {float(np.abs(yaw.y - rud.y).max()):.1f} m | |",
+        "",
+        "## Where the model departs from the paper's xdyn model",
+        "",
+        "- Hull lines: the MMG coefficients of Yasukawa & Yoshimura (2015) with R'_0 = 0 and Holtrop-Mennen resistance "
+        "(bulb area and C_M assumed); the paper's exact resistance set-up is not given.",
+        "- Sails: centre of effort assumed 40 m above the waterline (the paper does not give it); ORC soft-sail table.",
+        "- Heave/roll/pitch: added masses estimated and damping a fraction of critical; no radiation memory yet, so "
+        "the transient oscillations of the paper's Fig. 3 decay with a different rate.",
+        "- Initial speed of the §3.3 cases: 15 kn assumed. With 99 rpm and the sails the ship settles near "
+        f"{float(yaw.u[-1]) * 3600 / 1852:.1f} kn when the heading is held.",
+        "- No waves: the paper's Fig. 5 also has a regular wave (T = 8 s, H = 2 m, towards 120°).",
+        "- Hence the free-heading drift is faster than the paper's (−5° at 300 s is matched in sign and order of "
+        "magnitude, the 1200 s value is not): the yaw balance between sails and hull is sensitive to the sail height "
+        "and the hull's N'_v.",
+        "",
+        "## Manoeuvres (full scale, 15.5 kn, self-propulsion rpm): 6 DOF and 3 DOF (z, φ, θ forced to 0)",
+        "",
+        "| scenario | index | 6 DOF | 3 DOF | IMO limit |",
+        "| --- | --- | --- | --- | --- |",
+    ]
+    for name, (six, three) in man.items():
+        for key, v in six.values.items():
+            lim = six.criteria.get(key, (None, None, None))[1]
+            limit = next((f"≤ {c[1]:.1f}" for k, c in six.criteria.items() if k.startswith(key.split(" [")[0])), "")
+            lines.append(f"| {name} | {key} | {v:.3f} | {three.values[key]:.3f} | {limit if lim is None else f'≤ {lim:.1f}'} |")
+    lines += ["", "Figures: " + ", ".join(sorted(p.name for p in out.glob("*.png"))), ""]
+    report = out / "paper_reproduction.md"
+    _atomic_write(report, lambda tmp: Path(tmp).write_text("\n".join(lines)))
+    return report
