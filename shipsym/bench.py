@@ -91,4 +91,141 @@ def run_benchmarks(quick: bool = False) -> dict[str, float]:
     ok_steps = steps >= TARGET_RK4_STEPS
     print(f"targets: compiled ≥ {TARGET_RATIO_NUMPY:.0f}× numpy: {'met' if ok_ratio else 'NOT met'}; "
           f"≥ {TARGET_RK4_STEPS:,.0f} RK4 steps/s: {'met' if ok_steps else 'NOT met'}")
+    run_turning_benchmark()
+    results.update(run_sweep_benchmark(200 if quick else 1000))
     return results
+
+
+def _turning_model(three_dof: bool) -> ShipModel:
+    from .scenario import horizontal_only, load_scenario
+
+    sc = load_scenario(_scenario_path("kvlcc2_turning_35_stbd.yaml"))
+    return ShipModel(horizontal_only(sc) if three_dof else sc)
+
+
+def _peer_turning(ds, tol: float):
+    """The same turn with the `shipmmg` package (same coefficients, its own wake formula), timed."""
+    from shipmmg.mmg_3dof import Mmg3DofBasicParams, Mmg3DofManeuveringParams, simulate_mmg_3dof
+
+    from .forces.mmg_hull import MMGHull
+    from .forces.propeller import Propeller
+    from .forces.rudder import Rudder
+
+    sc = ds.attrs  # noqa: F841
+    model = _turning_model(False)
+    f = {type(m): m for m in model.scenario.forces}
+    hull, prop, rud = f[MMGHull], f[Propeller], f[Rudder]
+    v = model.scenario.vessel
+    rho, L, d = 1025.0, hull.L, hull.d
+    k = 0.5 * rho * L**2 * d
+    c = hull.coef
+    basic = Mmg3DofBasicParams(
+        L_pp=L, B=58.0, d=d, x_G=float(v.cog[0]), D_p=prop.D, m=v.mass, I_zG=float(v.inertia[2, 2]),
+        A_R=rud.geom["area"], η=prop.D / rud.geom["span"], m_x=k * c["m_x"], m_y=k * c["m_y"],
+        J_z=k * L**2 * c["J_z"], f_α=rud.coef["f_alpha"], ϵ=rud.coef["epsilon"], t_R=rud.coef["t_R"],
+        x_R=rud.coef["x_R"] * L, a_H=rud.coef["a_H"], x_H=rud.coef["x_H"] * L, γ_R_minus=rud.coef["gamma_R_negative"],
+        γ_R_plus=rud.coef["gamma_R_positive"], l_R=rud.coef["l_R"], κ=rud.coef["kappa"], t_P=prop.t_P,
+        w_P0=prop.w_P0, x_P=prop.x_P,
+    )
+    man = Mmg3DofManeuveringParams(
+        k_0=prop.kt[0], k_1=prop.kt[1], k_2=prop.kt[2], R_0_dash=hull.R0,
+        **{f"{name}_dash": value for name, value in c.items() if name[0] in "XYN"},
+    )
+    t = ds["time"].values
+    delta = ds["rudder_delta"].values
+    nps = np.full_like(t, ds["propeller_rps"].values[0])
+    wall = np.inf
+    for _ in range(3):
+        start = time.perf_counter()
+        sol = simulate_mmg_3dof(basic, man, list(t), list(delta), list(nps), u0=float(ds.u[0]), ρ=rho,
+                                t_eval=t, rtol=tol, atol=tol)
+        wall = min(wall, time.perf_counter() - start)
+    import xarray as xr
+
+    u, vv, r, x, y, psi = sol.y[:6]
+    peer = xr.Dataset({"x": ("time", x), "y": ("time", y), "psi": ("time", psi), "u": ("time", u),
+                       "v": ("time", vv), "rudder_delta_command": ("time", ds["rudder_delta_command"].values)},
+                      coords={"time": t})
+    return peer, wall
+
+
+def run_turning_benchmark(tol: float = 1e-8) -> None:
+    from .manoeuvres import turning_indices
+    from .results import to_dataset
+
+    print("\nKVLCC2 35 deg turning circle, 1000 s, CVODES at rtol = atol = 1e-8 (compiled model in CasADi)")
+    runs = {}
+    for label, three in (("shipsym 3 DOF (forcing)", True), ("shipsym 6 DOF", False)):
+        model = _turning_model(three)
+        model.scenario.simulation.rtol = model.scenario.simulation.atol = tol
+        walls = [simulate(model, solver="cvodes", progress=False).wall_time for _ in range(3)]
+        res = simulate(model, solver="cvodes", progress=False)
+        runs[label] = (to_dataset(res), min(walls + [res.wall_time]))
+    try:
+        peer, wall = _peer_turning(runs["shipsym 6 DOF"][0], tol)
+        runs["shipmmg 0.0.11 (RK45)"] = (peer, wall)
+    except ImportError:
+        print("  shipmmg not installed (pip install -e '.[bench]'): peer comparison skipped")
+    L = 320.0
+    print(f"  {'integration':<28}{'wall [s]':>10}{'advance/L':>11}{'transfer/L':>12}{'tact.diam/L':>13}")
+    for label, (ds, wall) in runs.items():
+        ind = turning_indices(ds, L).values
+        print(f"  {label:<28}{wall:>10.3f}{ind['advance / Lpp']:>11.4f}{ind['transfer / Lpp']:>12.4f}"
+              f"{ind['tactical diameter / Lpp']:>13.4f}")
+    if "shipmmg 0.0.11 (RK45)" in runs:
+        ratio = runs["shipmmg 0.0.11 (RK45)"][1] / runs["shipsym 3 DOF (forcing)"][1]
+        print(f"  speed-up over shipmmg (3 DOF): {ratio:.0f}× (target ≥ 20×; shipmmg uses the older wake "
+              "w_P = w_P0 exp(-4 beta_P^2), so about 1 % difference in the indices is expected)")
+
+
+def run_sweep_benchmark(n_cases: int = 1000, dt: float = 0.5) -> dict[str, float]:
+    """1000 turning circles (rudder 5–35 deg x speed) through one compiled CasADi map, 3 DOF via forcing."""
+    import casadi as ca
+
+    from .simulate import rk4_step
+    from .trim import self_propulsion_speed
+
+    model = _turning_model(True)
+    p0 = model.parameter_values()
+    n_speed = 10
+    speeds = np.linspace(10, 16, n_speed) * 1852 / 3600
+    angles = np.radians(np.linspace(5, 35, n_cases // n_speed))
+    rpm = np.array([self_propulsion_speed(model, U) for U in speeds])
+    P = np.tile(p0[:, None], (1, n_cases))
+    S0 = np.tile(np.append(model.initial_state(p0), 0.0)[:, None], (1, n_cases))
+    i_angle, i_speed = model.params.index("rudder.command_angle"), model.params.index("propeller.speed")
+    for k in range(n_cases):
+        P[i_angle, k] = angles[k % len(angles)]
+        P[i_speed, k] = rpm[k // len(angles)]
+        S0[7, k] = speeds[k // len(angles)]
+    every = int(round(2.0 / dt))
+    n_out = int(round(1000.0 / (every * dt)))
+    step = rk4_step(model)
+    sa = ca.MX.sym("s", model.n_states + 1)
+    t0, h, p = ca.MX.sym("t0"), ca.MX.sym("dt"), ca.MX.sym("p", len(p0))
+    d = model.derived(p)
+    inner = step.mapaccum("inner", every)
+    s_in, d_in = ca.MX.sym("s", model.n_states + 1), ca.MX.sym("d", d.numel())
+    macro = ca.Function("macro", [s_in, t0, h, p, d_in], [inner(s_in, t0, h, p, d_in)[:, -1]])
+    S = macro.mapaccum("loop", n_out)(sa, t0, h, p, d)
+    traj = ca.Function("trajectory", [sa, t0, h, p], [S[[0, 1, 3, 4, 5, 6], :]])
+    t_c = time.perf_counter()
+    sweep = compile_functions([traj.map(n_cases)], "sweep")[f"map{n_cases}_trajectory"]
+    t_compile = time.perf_counter() - t_c
+    start = time.perf_counter()
+    out = sweep(S0, 0.0, dt, P).full()
+    wall = time.perf_counter() - start
+    out = out.reshape(6, n_cases, n_out) if out.shape[1] == n_cases * n_out else out.reshape(6, n_out, n_cases).transpose(0, 2, 1)
+    x, y, q = out[0], out[1], out[2:]
+    psi = np.unwrap(np.arctan2(2 * (q[1] * q[2] + q[0] * q[3]), 1 - 2 * (q[2] ** 2 + q[3] ** 2)), axis=1)
+    td = np.full(n_cases, np.nan)
+    for k in range(n_cases):
+        j = np.argmax(psi[k] >= np.pi)
+        if psi[k, j] >= np.pi:
+            td[k] = y[k, j] / 320.0
+    print(f"\nsweep: {n_cases} turning circles (rudder 5–35 deg x {n_speed} speeds 10–16 kn), 1000 s each, "
+          f"3 DOF via forcing, RK4 dt = {dt:g} s, one compiled map: {wall:.2f} s "
+          f"(compile {t_compile:.1f} s; target ≤ 5 s); {n_cases * n_out * every / wall:,.0f} RK4 steps/s")
+    print(f"  tactical diameter / Lpp: {np.nanmin(td):.2f} (35 deg) … {np.nanmax(td):.2f}; "
+          f"{int(np.isnan(td).sum())} cases do not reach 180 deg in 1000 s")
+    return {"sweep_s": wall}

@@ -89,6 +89,41 @@ def loop_function(model: ShipModel, output_every: int, chunk_size: int, compiled
     return cache[key]
 
 
+def cvodes_function(model: ShipModel, h: float, K: int, rtol: float, atol: float, compiled: bool) -> ca.Function:
+    """CVODES over K output steps of h from t = 0, on the compiled right-hand side and its Jacobian (cached).
+
+    The DAE is handed over as a Function of CasADi's (t, x, z, p, u) signature, so CVODES calls the
+    compiled code directly.
+    """
+    key = ("cvodes", h, K, rtol, atol, compiled)
+    cache = model.__dict__.setdefault("_loop_cache", {})
+    if key not in cache:
+        t, x, P, empty = ca.SX.sym("t"), ca.SX.sym("x", model.n_states), model.params.vector, ca.SX(0, 1)
+        t_off = ca.SX.sym("t_offset")  # the integrator starts at 0; a chunk starting at t_c passes t_c here
+        dyn = ca.Function("dyn", [t, x, empty, ca.vertcat(P, t_off), empty],
+                          [model.rhs(t + t_off, x, P), empty, empty, empty],
+                          ca.dyn_in(), ca.dyn_out(), {"cse": True})
+        if compiled:
+            dyn = compile_functions([dyn, dyn.jacobian()], "dyn")["dyn"]
+        cache[key] = ca.integrator("cvodes", "cvodes", dyn, 0.0, [h * (k + 1) for k in range(K)],
+                                   {"abstol": atol, "reltol": rtol, "max_num_steps": 100000})
+    return cache[key]
+
+
+def outputs_function(model: ShipModel, K: int, compiled: bool) -> ca.Function:
+    """(T, S, p) -> (Y, W) over K output points (cached, compiled)."""
+    key = ("outputs", K, compiled)
+    cache = model.__dict__.setdefault("_loop_cache", {})
+    if key not in cache:
+        T, S, p = ca.MX.sym("T", 1, K), ca.MX.sym("S", model.n_states, K), ca.MX.sym("p", model.params.vector.numel())
+        outs = [model.outputs.map(K)(T, S, p)]
+        if model.W is not None:
+            outs.append(model.W.map(K)(T, S, p))
+        fn = ca.Function("outputs_map", [T, S, p], outs)
+        cache[key] = compile_functions([fn], "outputs_map")["outputs_map"] if compiled else fn
+    return cache[key]
+
+
 def _check_chunk(model: ShipModel, t: np.ndarray, S: np.ndarray, W: np.ndarray | None, p: np.ndarray) -> None:
     bad = ~np.all(np.isfinite(S), axis=0)
     if W is not None:
@@ -130,7 +165,8 @@ def simulate(
     n_out = int(round((t_end - t0) / (dt * m)))
     if n_out < 1:
         raise ValueError(f"t_end - t_start = {t_end - t0:g} s is shorter than one output step ({dt * m:g} s)")
-    K = min(n_out, MAX_CHUNK)
+    # CVODES restarts at each chunk: give it long ones
+    K = min(n_out, MAX_CHUNK if solver == "rk4" else 20 * MAX_CHUNK)
     n_chunks = -(-n_out // K)
     y0 = model.outputs(t0, s0, p).full().ravel()
     states, outputs = [s0[None, :]], [y0[None, :]]
@@ -153,24 +189,23 @@ def simulate(
         if model.has_discrete:
             raise ValueError("this scenario has switching logic (e.g. a zig-zag rudder): use solver rk4")
         h = dt * m
-        ns = model.n_states
-        xa = ca.SX.sym("xa", ns + 1)  # time is the last state so one integrator serves every chunk
-        dae = {"x": xa, "p": model.params.vector, "ode": ca.vertcat(model.rhs(xa[ns], xa[:ns], model.params.vector), 1)}
-        integ = ca.integrator("cvodes", "cvodes", dae, 0.0, [h * (k + 1) for k in range(K)],
-                              {"abstol": sim.atol, "reltol": sim.rtol, "max_num_steps": 100000})
-        xa0 = np.append(s0, t0)
-        start = time.perf_counter()
+        integ = cvodes_function(model, h, K, sim.rtol, sim.atol, compiled)
+        out_fn = outputs_function(model, K, compiled)
+        x0 = s0
+        elapsed = 0.0
         for c in range(n_chunks):
-            S = integ(x0=xa0, p=p)["xf"].full()
-            t = S[-1, :]
-            S[-1, :] = t0 + h * (c * K + 1 + np.arange(K))  # exact grid times (the ODE t is the same up to round-off)
-            Y = model.outputs.map(K)(S[-1, :], S[:-1, :], p).full()
-            W = model.W.map(K)(S[-1, :], S[:-1, :], p).full() if model.W is not None else None
-            _check_chunk(model, S[-1, :], S[:-1], W, p)
-            states.append(S[:-1].T)
-            outputs.append(Y.T)
-            xa0 = S[:, -1]
+            t_c = t0 + h * c * K
+            tic = time.perf_counter()
+            S = integ(x0=x0, p=np.append(p, t_c))["xf"].full()
+            elapsed += time.perf_counter() - tic
+            T = t_c + h * (1 + np.arange(K))
+            res = out_fn.call([T, S, p])
+            _check_chunk(model, T, S, res[1].full() if len(res) > 1 else None, p)
+            states.append(S.T)
+            outputs.append(res[0].full().T)
+            x0 = S[:, -1]
             bar.update(K)
+        start = time.perf_counter() - elapsed  # wall time of the integration itself
         steps = 0
     else:
         raise ValueError(f"unknown solver {solver!r}; expected rk4 or cvodes")
