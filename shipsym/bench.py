@@ -69,7 +69,7 @@ def run_benchmarks(quick: bool = False) -> dict[str, float]:
     text = path.read_text()
     forced = ShipModel(parse_scenario(text, path))
     free = ShipModel(parse_scenario(text[: text.index("\nforcing:")] + text[text.index("\ninitial:"):], path))
-    n, repeat = (5000, 3) if quick else (20000, 7)
+    n, repeat = (2000, 5) if quick else (2000, 25)  # a batch that stays in cache; best of repeats
     print("shipsym bench — towed box (gravity, linear hydrostatics, linear + quadratic damping, constant force)")
     print(f"{'right-hand side':<28}{'compiled C':>12}{'interpreter':>13}{'numpy':>11}{'C vs numpy':>12}{'instr.':>8}")
     results: dict[str, float] = {}

@@ -1,4 +1,8 @@
-"""Time signals of scenario inputs (propeller speed, rudder commands): constant or tabulated."""
+"""Time signals of scenario inputs (propeller speed, rudder commands): constant or tabulated.
+
+Tables are interpolated linearly (no overshoot between sparse points; held at the end values) — unlike
+prescribed motions, which need a C² spline for their second derivative.
+"""
 from __future__ import annotations
 
 from typing import Any
@@ -13,7 +17,7 @@ from .schema import Node
 
 
 class Signal:
-    """A scalar input of time: constant (a parameter) or a table (cubic B-spline, held at the ends)."""
+    """A scalar input of time: constant (a parameter) or a table (linear, held at the ends)."""
 
     def __init__(self, value: Any, path: str, node: Node, key: str, dimension: str) -> None:
         self.dimension = dimension
@@ -30,7 +34,7 @@ class Signal:
         if self.table is None:
             return scope.scalar(name, self.constant, unit)
         time, value = self.table
-        spline = ca.interpolant(f"{scope.prefix}_{name}".replace(".", "_"), "bspline", [time], value)
+        spline = ca.interpolant(f"{scope.prefix}_{name}".replace(".", "_"), "linear", [time], value)
         return spline(ca.fmin(ca.fmax(t, time[0]), time[-1]))
 
 

@@ -1,0 +1,43 @@
+"""Rudder commands (autopilot, table) and a tabulated propeller speed."""
+import numpy as np
+
+from shipsym.model import ShipModel
+from shipsym.results import to_dataset
+from shipsym.scenario import load_scenario, parse_scenario
+from shipsym.simulate import simulate
+
+from ..conftest import SCENARIOS
+
+
+def _with_rudder(command: str):
+    text = (SCENARIOS / "forced_heading_free.yaml").read_text()
+    text = text.replace("command: {type: constant, angle: 0 deg}", command)
+    return ShipModel(parse_scenario(text, SCENARIOS / "forced_heading_free.yaml"))
+
+
+def test_pid_autopilot_holds_the_heading_in_the_wind_where_the_free_ship_turns_away():
+    free = to_dataset(simulate(ShipModel(load_scenario(SCENARIOS / "forced_heading_free.yaml")), t_end=600.0, progress=False))
+    auto = to_dataset(simulate(_with_rudder("command: {type: autopilot, heading: 0 deg, kp: 3.0, ki: 0.01 1/s, kd: 20 s}"),
+                               t_end=600.0, progress=False))
+    assert abs(np.degrees(free.psi[-1])) > 20
+    late = auto.sel(time=slice(400, 600))
+    assert np.degrees(np.abs(late.psi).max()) < 0.5
+    # it needs starboard-side force at the stern: a steady rudder angle within the limits
+    assert 0 < abs(np.degrees(float(late.rudder_delta.mean()))) < 35
+
+
+def test_tabulated_rudder_and_propeller_speed(tmp_path):
+    (tmp_path / "delta.csv").write_text("time,delta\n0,0\n50,0\n60,10\n500,10\n")
+    (tmp_path / "rpm.csv").write_text("time,rpm\n0,99\n100,99\n200,60\n500,60\n")
+    text = (SCENARIOS / "forced_heading_free.yaml").read_text()
+    text = text.replace("command: {type: constant, angle: 0 deg}",
+                        f"command: {{type: table, angle: {{file: {tmp_path}/delta.csv, value_unit: deg}}}}")
+    text = text.replace("speed: 99 rpm", f"speed: {{file: {tmp_path}/rpm.csv, value_unit: rpm}}")
+    ds = to_dataset(simulate(ShipModel(parse_scenario(text, SCENARIOS / "x.yaml")), t_end=400.0, progress=False))
+    assert abs(float(ds.propeller_rps.sel(time=50)) * 60 - 99) < 1e-6
+    assert abs(float(ds.propeller_rps.sel(time=300)) * 60 - 60) < 1e-6
+    np.testing.assert_allclose(np.degrees(float(ds.rudder_delta_command.sel(time=300))), 10, atol=1e-6)
+    # the actuator follows the ramp (1 deg/s, below its 2.34 deg/s limit) and has settled long after
+    assert abs(float(ds.rudder_delta.sel(time=300)) - float(ds.rudder_delta_command.sel(time=300))) < 1e-12
+    rate = np.degrees(np.diff(ds.rudder_delta.values))  # per 1 s output step
+    assert rate.max() <= 2.34 + 1e-9
