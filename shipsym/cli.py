@@ -122,6 +122,58 @@ def _reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
+def _ocp(args: argparse.Namespace) -> int:
+    from ocp import HeadingOCP, load_ocp_spec
+    from ocp.heading import to_dataset as ocp_dataset
+
+    from .results import write_netcdf
+    from .scenario import load_scenario
+
+    spec = load_ocp_spec(args.scenario)
+    if args.horizon:
+        spec.horizon = args.horizon
+    problem = HeadingOCP(load_scenario(spec.ship), spec)
+    res = problem.solve()
+    print(f"{spec.name}: IPOPT {res.status} after {res.iterations} iterations in {res.solve_time:.2f} s "
+          f"({res.solve_time / max(res.iterations, 1):.3f} s/iteration), objective {res.objective:.4g}")
+    if not res.success:
+        print(f"shipsym: error: the OCP failed: {res.message}", file=sys.stderr)
+        return 1
+    psi_err = abs(res.psi() - spec.heading).max()
+    import numpy as np
+
+    print(f"max |psi - psi_ref| = {np.degrees(psi_err):.4f} deg; rudder angle "
+          f"{np.degrees(res.states[:, problem.i_delta].min()):.2f} … {np.degrees(res.states[:, problem.i_delta].max()):.2f} deg")
+    out = Path(args.output) if args.output else Path("out") / f"{spec.name}.nc"
+    write_netcdf(ocp_dataset(res, spec), out)
+    print(f"wrote {out}")
+    return 0
+
+
+def _rudder_design(args: argparse.Namespace) -> int:
+    from ocp.design import plot_design, rudder_design, smallest_area
+
+    try:
+        areas = [float(a) for a in args.areas.split(",")]
+    except ValueError:
+        raise ScenarioError("--areas", f"expected comma-separated areas in m^2; got {args.areas!r}") from None
+    if any(a <= 0 for a in areas):
+        raise ScenarioError("--areas", "areas must be positive")
+    results = rudder_design(args.scenario, areas, dask_address=args.dask)
+    import numpy as np
+
+    print(f"{'area [m^2]':>11}{'(a) forcing max|δ| [deg]':>26}{'(b) OCP max|δ| [deg]':>22}{'OCP max|ψ| [deg]':>18}")
+    for r in results:
+        print(f"{r.area:>11.1f}{np.degrees(r.forcing_max_delta):>26.2f}{np.degrees(r.ocp_max_delta):>22.2f}"
+              f"{np.degrees(r.ocp_max_heading_error):>18.3f}")
+    best = smallest_area(results)
+    print("smallest area holding |psi| <= 1 deg: " + (f"{best:g} m^2" if best else "none of those given"))
+    fig = Path(args.output)
+    plot_design(results, fig, 35 * np.pi / 180)
+    print(f"wrote {fig}")
+    return 0
+
+
 def _bench(args: argparse.Namespace) -> int:
     from .bench import run_benchmarks
 
@@ -160,6 +212,17 @@ def build_parser() -> argparse.ArgumentParser:
     man = sub.add_parser("manoeuvre", help="turning-circle or zig-zag indices of a results file, with IMO criteria")
     man.add_argument("results")
     man.set_defaults(func=_manoeuvre)
+    o = sub.add_parser("ocp", help="optimal rudder for heading keeping (IPOPT); write NetCDF")
+    o.add_argument("scenario")
+    o.add_argument("-o", "--output")
+    o.add_argument("--horizon", type=_seconds, help="override the OCP horizon (s)")
+    o.set_defaults(func=_ocp)
+    rd = sub.add_parser("rudder-design", help="required rudder angle versus rudder area, from forcing and from OCPs")
+    rd.add_argument("scenario", help="an OCP scenario (e.g. scenarios/ocp_heading_wind.yaml)")
+    rd.add_argument("--areas", required=True, help="comma-separated rudder areas in m^2")
+    rd.add_argument("--dask", help="address of a Dask scheduler (default: a local process pool)")
+    rd.add_argument("-o", "--output", default="reports/rudder_design.png")
+    rd.set_defaults(func=_rudder_design)
     rep = sub.add_parser("reproduce", help="the paper's cases: figures and paper_reproduction.md")
     rep.add_argument("-o", "--output", default="reports", help="output directory (default reports/)")
     rep.set_defaults(func=_reproduce)

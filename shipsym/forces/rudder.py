@@ -11,7 +11,8 @@ propeller model named by `propeller:` (listed before the rudder). Positive delta
 Actuator: the angle delta is a state, delta_dot = clip((delta_c - delta) / T_servo, -rate, +rate), with the
 command clipped to +-max_angle. Commands: constant, step (at a time), table, zig-zag (switching at
 +-heading from the initial heading, a discrete state updated after every step) or a PID heading autopilot
-(its integral is a state).
+(its integral is a state). `rate` makes delta_dot itself the input (no limits applied): the actuator of
+the optimal-control layer, where the angle and rate limits are NLP constraints.
 """
 from __future__ import annotations
 
@@ -24,7 +25,7 @@ from . import register
 from .base import ForceContext, ForceModel, ForceResult, Scope
 from .mmg_hull import midship_kinematics
 
-COMMANDS = ("constant", "step", "table", "zigzag", "autopilot")
+COMMANDS = ("constant", "step", "table", "zigzag", "autopilot", "rate")
 
 
 def _wrap(angle: ca.SX) -> ca.SX:
@@ -63,6 +64,8 @@ class Rudder(ForceModel):
             self.cmd.update(angle=cmd.quantity("angle", "angle"), heading=cmd.quantity("heading", "angle"),
                             time=cmd.quantity("time", "time", 0.0), heading_0=cmd.quantity("initial_heading", "angle", 0.0))
             self.cmd["first"] = cmd.string("first", "starboard", choices=("starboard", "port"))
+        elif self.command == "rate":
+            self.cmd["rate"] = cmd.quantity("rate", "angular_speed", 0.0)
         else:
             self.cmd.update(heading=cmd.quantity("heading", "angle"), kp=cmd.number("kp"),
                             ki=cmd.quantity("ki", "frequency", 0.0), kd=cmd.quantity("kd", "time", 0.0))
@@ -105,17 +108,25 @@ class Rudder(ForceModel):
         return -(kp * e + ki * states[1] + kd * ctx.V[5]), [e], [states[1]]
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
+        if self.command == "rate":
+            # the optimal-control layer's actuator: delta_dot is the input, limits are constraints there
+            return self._forces(ctx, scope, states[0], scope.scalar("command_rate", self.cmd["rate"], "rad/s"),
+                                states[0], [], None)
+        delta_c_raw, extra_rates, extra_update = self._command(ctx, scope, states)
+        max_angle = scope.scalar("max_angle", self.max_angle, "rad")
+        rate = scope.scalar("rate_limit", self.rate, "rad/s")
+        T_servo = scope.scalar("servo_time_constant", self.T_servo, "s")
+        delta = states[0]
+        delta_c = ca.fmin(ca.fmax(delta_c_raw, -max_angle), max_angle)
+        delta_dot = ca.fmin(ca.fmax((delta_c - delta) / T_servo, -rate), rate)
+        update = ca.vertcat(delta, *extra_update) if self.command == "zigzag" else None
+        return self._forces(ctx, scope, delta, delta_dot, delta_c, extra_rates, update)
+
+    def _forces(self, ctx, scope, delta, delta_dot, delta_c, extra_rates, update) -> ForceResult:
         L = scope.scalar("lpp", self.L, "m")
         A_R = scope.scalar("area", self.geom["area"], "m^2")
         H_R = scope.scalar("span", self.geom["span"], "m")
         k = {name: scope.scalar(name, v) for name, v in self.coef.items()}
-        rate = scope.scalar("rate_limit", self.rate, "rad/s")
-        max_angle = scope.scalar("max_angle", self.max_angle, "rad")
-        T_servo = scope.scalar("servo_time_constant", self.T_servo, "s")
-        delta = states[0]
-        delta_c_raw, extra_rates, extra_update = self._command(ctx, scope, states)
-        delta_c = ca.fmin(ca.fmax(delta_c_raw, -max_angle), max_angle)
-        delta_dot = ca.fmin(ca.fmax((delta_c - delta) / T_servo, -rate), rate)
 
         u, v_m, r, U, beta = midship_kinematics(ctx, L)
         D_P = ctx.output_of(self.propeller, "diameter")
@@ -139,6 +150,4 @@ class Rudder(ForceModel):
             "angle_of_attack": (alpha_R, "rad"), "inflow_speed": (u_R, "m/s"),
             "X_R": (X_R, "N"), "Y_R": (Y_R, "N"), "N_R_midship": (N_R, "N*m"),
         }
-        rates = ca.vertcat(delta_dot, *extra_rates)
-        update = ca.vertcat(delta, *extra_update) if self.command == "zigzag" else None
-        return ForceResult(tau, outputs, state_rates=rates, discrete_update=update)
+        return ForceResult(tau, outputs, state_rates=ca.vertcat(delta_dot, *extra_rates), discrete_update=update)

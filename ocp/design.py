@@ -1,0 +1,122 @@
+"""Rudder design study: the smallest rudder area that holds the heading, by two methods.
+
+(a) From the forcing force: in the perfect-rudder forcing run (heading held by a side force mu at the
+    rudder axis), the MMG rudder model is inverted at every time for the angle delta(t) whose side force
+    equals what the rudder gives at 0 deg plus mu; repeated for each area (a parameter: one model).
+(b) From optimal control: for each area, the OCP's optimal rudder; the area holds the heading if
+    max |psi - psi_ref| <= 1 deg within the angle and rate limits.
+
+Areas are studied in parallel on a concurrent.futures executor (a process pool by default) or, given a
+scheduler address, on a Dask cluster.
+"""
+from __future__ import annotations
+
+from concurrent.futures import Executor, ProcessPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from shipsym.model import ShipModel
+from shipsym.scenario import load_scenario
+from shipsym.simulate import simulate
+
+from .heading import OCPSpec, load_ocp_spec, solve_heading_ocp
+
+DEG = np.pi / 180
+HEADING_TOLERANCE = 1.0 * DEG
+
+
+@dataclass
+class AreaResult:
+    area: float
+    forcing_max_delta: float  #: (a) max |delta| needed [rad] (nan if beyond the rudder's stall-free range)
+    ocp_max_delta: float  #: (b) max |delta| of the optimal rudder [rad]
+    ocp_max_heading_error: float  #: [rad]
+    ocp_success: bool
+
+    @property
+    def holds_heading(self) -> bool:
+        return self.ocp_success and self.ocp_max_heading_error <= HEADING_TOLERANCE
+
+
+def required_angle_from_forcing(forcing_scenario: Path, area: float, horizon: float) -> np.ndarray:
+    """(a): delta(t) with Y_R(delta) = Y_R(0) + mu(t) along the perfect-rudder forcing run, for this area."""
+    model = ShipModel(load_scenario(forcing_scenario))
+    p = model.parameter_values({"rudder.area": area})
+    res = simulate(model, p=p, t_end=model.scenario.simulation.t_start + horizon, progress=False)
+    names = [c.name for c in model.channels]
+    iY = names.index("rudder_Y")
+    target = res.outputs[:, iY] + res.outputs[:, names.index("mu_psi")]
+    i_delta = model.state_names.index("rudder_delta")
+    delta = ca.SX.sym("delta")
+    s = ca.SX.sym("s", model.n_states)
+    s_d = ca.vertcat(s[:i_delta], delta, s[i_delta + 1:])
+    Y = model.outputs(0.0, s_d, p)[iY]
+    g = ca.Function("g", [delta, s], [Y, ca.jacobian(Y, delta)]).map(len(res.t))
+    d = np.zeros(len(res.t))
+    for _ in range(30):  # Newton on all times at once
+        y, dy = (v.full().ravel() for v in g(d, res.states.T))
+        step = (y - target) / np.where(np.abs(dy) > 1e-9, dy, np.nan)
+        d = np.clip(d - step, -np.pi / 3, np.pi / 3)
+        if np.nanmax(np.abs(step)) < 1e-10:
+            break
+    return d
+
+
+def study_area(args: tuple[str, float]) -> AreaResult:
+    """Both methods for one rudder area (a picklable unit of work for the executors)."""
+    spec_path, area = args
+    spec = load_ocp_spec(spec_path)
+    perfect = next(p for p in spec.compare if "perfect_rudder" in p.stem)
+    d_forcing = required_angle_from_forcing(perfect, area, spec.horizon)
+    res = solve_heading_ocp(spec, {"rudder.area": area})
+    i_delta = res.model.state_names.index("rudder_delta")
+    return AreaResult(area, float(np.nanmax(np.abs(d_forcing))), float(np.max(np.abs(res.states[:, i_delta]))),
+                      float(np.max(np.abs(res.psi() - spec.heading))), res.success)
+
+
+def rudder_design(spec_path: str | Path, areas: list[float], executor: Executor | None = None,
+                  dask_address: str | None = None) -> list[AreaResult]:
+    """Run the study over the areas in parallel; results in the order of `areas`."""
+    work = [(str(spec_path), float(a)) for a in areas]
+    if dask_address:
+        from distributed import Client
+
+        with Client(dask_address) as client:
+            return client.gather(client.map(study_area, work, pure=False))
+    if executor is not None:
+        return list(executor.map(study_area, work))
+    with ProcessPoolExecutor(max_workers=min(len(work), 2)) as pool:
+        return list(pool.map(study_area, work))
+
+
+def smallest_area(results: list[AreaResult]) -> float | None:
+    ok = [r.area for r in results if r.holds_heading]
+    return min(ok) if ok else None
+
+
+def plot_design(results: list[AreaResult], path: Path, max_angle: float) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from shipsym.results import _atomic_write
+
+    A = [r.area for r in results]
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ax.plot(A, [np.degrees(r.forcing_max_delta) for r in results], "o-", label="(a) from the forcing force (MMG inverted)")
+    ax.plot(A, [np.degrees(r.ocp_max_delta) for r in results], "s-", label="(b) optimal rudder (OCP)")
+    ax.axhline(np.degrees(max_angle), color="k", ls="--", lw=0.8, label="angle limit")
+    best = smallest_area(results)
+    if best is not None:
+        ax.axvline(best, color="C2", ls=":", label=f"smallest area holding |ψ| ≤ 1°: {best:g} m²")
+    ax.set_xlabel("rudder area [m²]")
+    ax.set_ylabel("required max |δ| [deg]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    _atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
+    plt.close(fig)

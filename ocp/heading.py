@@ -1,0 +1,284 @@
+"""Heading keeping by an optimal rudder: direct multiple shooting with CasADi Opti and IPOPT.
+
+The dynamics are the very same symbolic ship model as the simulator's (`shipsym.model.ShipModel`), with
+the rudder actuator in its `rate` form: the rudder angle delta is a state and its rate the control,
+piecewise constant on each interval, so that the angle limit |delta| <= max_angle and the rate limit
+|delta_dot| <= rate_limit are plain NLP bounds. The rudder angle command is then the piecewise-linear
+delta(t). Each interval is integrated by `substeps` RK4 steps of the model's right-hand side.
+
+    minimise  sum_k h [ w_heading ((psi_k - psi_ref) / 1 deg)^2 + w_rate (delta_dot_k / rate_limit)^2 ]
+
+subject to the shooting constraints X_{k+1} = F(X_k, delta_dot_k), X_0 = initial state, and the bounds.
+States are scaled for IPOPT. The initial guess comes from a simulation with a PID autopilot.
+"""
+from __future__ import annotations
+
+import copy
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import yaml
+
+from shipsym.errors import ScenarioError
+from shipsym.forces.rudder import Rudder
+from shipsym.model import ShipModel
+from shipsym.scenario import Scenario, load_scenario
+from shipsym.schema import Node
+from shipsym.simulate import rk4_step, simulate
+
+DEG = np.pi / 180
+
+
+@dataclass
+class OCPSpec:
+    """An OCP scenario: the ship scenario it optimises and the problem's settings (SI)."""
+
+    name: str
+    ship: Path
+    horizon: float = 300.0
+    interval: float = 1.0
+    substeps: int = 2
+    heading: float = 0.0
+    w_heading: float = 1.0
+    w_rate: float = 0.1
+    compare: list[Path] = field(default_factory=list)
+    text: str = ""
+    max_iter: int = 300
+
+
+def load_ocp_spec(path: str | Path) -> OCPSpec:
+    """An OCP scenario file (see scenarios/ocp_heading_wind.yaml)."""
+    path = Path(path)
+    if not path.is_file():
+        raise ScenarioError("", f"no such OCP scenario file: {path}")
+    text = path.read_text()
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ScenarioError("", f"not valid YAML ({exc})") from None
+    top = Node(data, "", path.parent)
+    name = top.string("name", path.stem)
+    top.string("description", "")
+    ship = top.path_to("ship")
+    if not ship.is_file():
+        raise ScenarioError("ship", f"no such scenario file: {ship}")
+    o = top.node("ocp")
+    spec = OCPSpec(
+        name=name, ship=ship, horizon=o.quantity("horizon", "time", 300.0), interval=o.quantity("interval", "time", 1.0),
+        substeps=int(o.number("substeps", 2, positive=True, integer=True)), heading=o.quantity("heading", "angle", 0.0),
+        text=text, max_iter=int(o.number("max_iterations", 300, positive=True, integer=True)),
+    )
+    w = o.node("weights", {})
+    spec.w_heading = w.number("heading", 1.0, positive=True)
+    spec.w_rate = w.number("rudder_rate", 0.1)
+    w.finish()
+    o.finish()
+    spec.compare = [Path(path.parent / c) for c in top.list("compare", [])]
+    top.finish()
+    if spec.horizon <= 0 or spec.interval <= 0 or spec.horizon < spec.interval:
+        raise ScenarioError("ocp.horizon", "horizon and interval must be positive, horizon >= interval")
+    return spec
+
+
+def rate_controlled(scenario: Scenario) -> tuple[Scenario, Rudder]:
+    """A copy of the scenario whose rudder takes its rate as input (the OCP's actuator)."""
+    sc = copy.copy(scenario)
+    sc.forces = list(scenario.forces)
+    for k, f in enumerate(sc.forces):
+        if isinstance(f, Rudder):
+            r = copy.copy(f)
+            r.command, r.cmd = "rate", {"rate": 0.0}
+            r.state_names, r.state_units = ("delta",), ("rad",)
+            sc.forces[k] = r
+            return sc, f
+    raise ScenarioError("forces", "the OCP needs a rudder force model in the ship scenario")
+
+
+def _state_scale(model: ShipModel) -> np.ndarray:
+    scale = {"x": 1000, "y": 100, "z": 0.1, "qr": 1, "qi": 0.01, "qj": 0.01, "qk": 0.1, "u": 10, "v": 1, "w": 0.01,
+             "p": 0.001, "q": 0.001, "r": 0.001, "rudder_delta": 0.1}
+    return np.array([scale.get(n, 1.0) for n in model.state_names], dtype=float)
+
+
+@dataclass
+class OCPResult:
+    t: np.ndarray  #: node times
+    states: np.ndarray  #: (N + 1) x n_states
+    rate: np.ndarray  #: N rudder rates [rad/s]
+    success: bool
+    status: str
+    iterations: int
+    solve_time: float
+    objective: float
+    model: ShipModel
+    p: np.ndarray
+    message: str = ""
+
+    def psi(self) -> np.ndarray:
+        q = self.states[:, 3:7]
+        return np.arctan2(2 * (q[:, 1] * q[:, 2] + q[:, 0] * q[:, 3]), 1 - 2 * (q[:, 2] ** 2 + q[:, 3] ** 2))
+
+
+class HeadingOCP:
+    """The NLP of one ship scenario, built once; solve() may be called with other parameter values."""
+
+    def __init__(self, scenario: Scenario, spec: OCPSpec) -> None:
+        self.spec = spec
+        sc, self.rudder = rate_controlled(scenario)
+        self.model = model = ShipModel(sc)
+        self.N = N = int(round(spec.horizon / spec.interval))
+        self.h = h = spec.horizon / N
+        self.k_rate = model.params.index(f"{self.rudder.name}.command_rate")
+        self.i_delta = model.state_names.index(f"{self.rudder.name}_delta")
+        ns, n_p = model.n_states, model.params.vector.numel()
+        # the interval map: `substeps` RK4 steps with the control in the rudder-rate parameter
+        step = rk4_step(model)
+        x, u, t0 = ca.SX.sym("x", ns), ca.SX.sym("u"), ca.SX.sym("t0")
+        P, d = ca.SX.sym("p", n_p), ca.SX.sym("d", model.derived.numel_out())
+        Pu = ca.vertcat(P[: self.k_rate], u, P[self.k_rate + 1:])
+        sa, dt = ca.vertcat(x, 0), h / spec.substeps
+        for _ in range(spec.substeps):
+            sa = step(sa, t0, dt, Pu, d)
+        # an SX function: CasADi differentiates it exactly (constraint Jacobian and Lagrangian Hessian are
+        # maps of its derivatives over the intervals, evaluated by CasADi's SX virtual machine)
+        self.F = ca.Function("interval", [x, u, t0, P, d], [sa[:ns]], {"cse": True})
+        self.scale = _state_scale(model)
+        opti = self.opti = ca.Opti()
+        Xs = opti.variable(ns, N + 1)
+        self.U = opti.variable(1, N)
+        self.X = ca.diag(self.scale) @ Xs
+        self.Xs = Xs
+        self.x0 = opti.parameter(ns)
+        self.P = opti.parameter(n_p)
+        self.D = opti.parameter(model.derived.numel_out())
+        self.t0 = opti.parameter()
+        self.rate_max = opti.parameter()
+        self.angle_max = opti.parameter()
+        tk = self.t0 + h * ca.DM(np.arange(N)).T
+        nxt = self.F.map(N)(self.X[:, :-1], self.U, tk, self.P, self.D)
+        opti.subject_to((self.X[:, 0] - self.x0) / self.scale == 0)
+        opti.subject_to(ca.diag(1 / self.scale) @ (self.X[:, 1:] - nxt) == 0)
+        opti.subject_to(opti.bounded(-self.rate_max, self.U, self.rate_max))
+        opti.subject_to(opti.bounded(-self.angle_max, self.X[self.i_delta, :], self.angle_max))
+        q = self.X[3:7, 1:]
+        psi = ca.atan2(2 * (q[1, :] * q[2, :] + q[0, :] * q[3, :]), 1 - 2 * (q[2, :] ** 2 + q[3, :] ** 2))
+        err = (psi - spec.heading) / DEG
+        J = h * (spec.w_heading * ca.sumsqr(err) + spec.w_rate * ca.sumsqr(self.U / self.rate_max))
+        opti.minimize(J)
+        self.J = J
+        opti.solver("ipopt", {"print_time": False, "expand": False},
+                    {"print_level": 0, "sb": "yes", "max_iter": spec.max_iter, "tol": 1e-8, "acceptable_tol": 1e-6,
+                     "mu_strategy": "adaptive"})
+
+    def initial_guess(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """States and rudder rates at the nodes from a simulation with a PID heading autopilot."""
+        sc = copy.copy(self.model.scenario)
+        sc.forces = list(sc.forces)
+        for k, f in enumerate(sc.forces):
+            if f.name == self.rudder.name:
+                r = copy.copy(self.rudder)
+                r.command = "autopilot"
+                r.cmd = {"heading": self.spec.heading, "kp": 3.0, "ki": 0.0, "kd": 20.0}
+                r.state_names, r.state_units = ("delta", "heading_error_integral"), ("rad", "rad*s")
+                sc.forces[k] = r
+        sim = copy.copy(sc.simulation)
+        sim.output_every = max(1, int(round(self.h / sim.dt)))
+        sim.dt = self.h / sim.output_every
+        sc.simulation = sim
+        m = ShipModel(sc)
+        pg = m.parameter_values()
+        for name, value in zip(self.model.params.names, p):
+            if name in m.params.names:
+                pg[m.params.index(name)] = value
+        res = simulate(m, p=pg, t_end=sim.t_start + self.spec.horizon, progress=False)
+        X = res.states[: self.N + 1, : self.model.n_states]
+        U = np.clip(np.diff(X[:, self.i_delta]) / self.h, -self.rudder.rate, self.rudder.rate)
+        return X, U
+
+    def solve(self, p: np.ndarray | None = None) -> OCPResult:
+        model = self.model
+        p = model.parameter_values() if p is None else np.asarray(p, float)
+        opti = self.opti
+        x0 = model.initial_state(p)
+        opti.set_value(self.x0, x0)
+        opti.set_value(self.P, p)
+        opti.set_value(self.D, model.derived(p).full().ravel())
+        opti.set_value(self.t0, model.scenario.simulation.t_start)
+        opti.set_value(self.rate_max, self.rudder.rate)
+        opti.set_value(self.angle_max, self.rudder.max_angle)
+        Xg, Ug = self.initial_guess(p)
+        opti.set_initial(self.Xs, (Xg / self.scale).T)
+        opti.set_initial(self.U, Ug)
+        start = time.perf_counter()
+        try:
+            sol = opti.solve()
+            value, success = sol.value, True
+        except RuntimeError:
+            value, success = opti.debug.value, False
+        wall = time.perf_counter() - start
+        stats = opti.stats()
+        X = np.array(value(self.X)).T
+        U = np.atleast_1d(np.array(value(self.U)).ravel())
+        res = OCPResult(
+            t=model.scenario.simulation.t_start + self.h * np.arange(self.N + 1), states=X, rate=U,
+            success=success and stats.get("success", False), status=stats.get("return_status", "unknown"),
+            iterations=int(stats.get("iter_count", -1)), solve_time=wall, objective=float(value(self.J)), model=model, p=p,
+        )
+        if not res.success:
+            res.message = self.diagnose(res)
+        return res
+
+    def diagnose(self, res: OCPResult) -> str:
+        """Which constraint binds in a failed solve, in words."""
+        tol = 1e-6
+        at_angle = np.abs(res.states[:, self.i_delta]) >= self.rudder.max_angle * (1 - tol)
+        at_rate = np.abs(res.rate) >= self.rudder.rate * (1 - tol)
+        parts = [f"IPOPT: {res.status}"]
+        if at_angle.any():
+            parts.append(f"rudder angle limit ±{self.rudder.max_angle / DEG:.0f}° binds at {int(at_angle.sum())} of "
+                         f"{len(at_angle)} nodes (from t = {res.t[np.argmax(at_angle)]:.0f} s)")
+        if at_rate.any():
+            parts.append(f"rudder rate limit ±{self.rudder.rate / DEG:.2f}°/s binds on {int(at_rate.sum())} intervals")
+        nxt = np.array([self.F(res.states[k], res.rate[k], res.t[k], res.p, self.model.derived(res.p)).full().ravel()
+                        for k in range(self.N)])
+        defect = np.max(np.abs((nxt - res.states[1:]) / self.scale))
+        if defect > 1e-6:
+            parts.append(f"the dynamics are not satisfied (largest scaled defect {defect:.2g})")
+        parts.append(f"max |ψ − ψ_ref| = {np.max(np.abs(res.psi() - self.spec.heading)) / DEG:.2f}°")
+        return "; ".join(parts)
+
+
+def solve_heading_ocp(spec: OCPSpec, overrides: dict[str, float] | None = None) -> OCPResult:
+    """Build and solve the OCP of a spec, with parameter overrides (e.g. {'rudder.area': 100.0})."""
+    ocp = HeadingOCP(load_scenario(spec.ship), spec)
+    return ocp.solve(ocp.model.parameter_values(overrides))
+
+
+def node_outputs(res: OCPResult) -> dict[str, np.ndarray]:
+    """The model's output channels at the OCP nodes (rudder forces, Euler angles, …), by name."""
+    model, ocp_rate = res.model, np.append(res.rate, res.rate[-1])
+    k = model.params.index([n for n in model.params.names if n.endswith(".command_rate")][0])
+    P = np.tile(res.p[:, None], (1, len(res.t)))
+    P[k, :] = ocp_rate
+    Y = model.outputs.map(len(res.t))(res.t, res.states.T, P).full()
+    return {c.name: Y[i] for i, c in enumerate(model.channels)}
+
+
+def to_dataset(res: OCPResult, spec: OCPSpec):
+    """The OCP solution as an xarray Dataset on the node times."""
+    import xarray as xr
+
+    from shipsym import __version__
+
+    model = res.model
+    data = {n: ("time", res.states[:, i], {"units": u}) for i, (n, u) in enumerate(zip(model.state_names, model.state_units))}
+    for c in model.channels:
+        data.setdefault(c.name, ("time", node_outputs(res)[c.name], {"units": c.unit, "long_name": c.long_name}))
+    data["rudder_rate"] = ("time", np.append(res.rate, np.nan), {"units": "rad/s", "long_name": "optimal rudder rate"})
+    attrs = {"title": f"shipsym OCP: {spec.name}", "scenario": spec.text, "ship_scenario": model.scenario.text,
+             "shipsym_version": __version__, "ipopt_status": res.status, "iterations": res.iterations,
+             "solve_time_s": res.solve_time, "objective": res.objective, "success": int(res.success)}
+    return xr.Dataset(data, coords={"time": ("time", res.t, {"units": "s"})}, attrs=attrs)
