@@ -47,6 +47,7 @@ class OCPSpec:
     compare: list[Path] = field(default_factory=list)
     text: str = ""
     max_iter: int = 300
+    heading_tolerance: float | None = None  #: optional hard bound on |psi - psi_ref| [rad]
 
 
 def load_ocp_spec(path: str | Path) -> OCPSpec:
@@ -70,6 +71,7 @@ def load_ocp_spec(path: str | Path) -> OCPSpec:
         name=name, ship=ship, horizon=o.quantity("horizon", "time", 300.0), interval=o.quantity("interval", "time", 1.0),
         substeps=int(o.number("substeps", 2, positive=True, integer=True)), heading=o.quantity("heading", "angle", 0.0),
         text=text, max_iter=int(o.number("max_iterations", 300, positive=True, integer=True)),
+        heading_tolerance=o.quantity("heading_tolerance", "angle", None),
     )
     w = o.node("weights", {})
     spec.w_heading = w.number("heading", 1.0, positive=True)
@@ -165,6 +167,8 @@ class HeadingOCP:
         opti.subject_to(opti.bounded(-self.angle_max, self.X[self.i_delta, :], self.angle_max))
         q = self.X[3:7, 1:]
         psi = ca.atan2(2 * (q[1, :] * q[2, :] + q[0, :] * q[3, :]), 1 - 2 * (q[2, :] ** 2 + q[3, :] ** 2))
+        if spec.heading_tolerance is not None:
+            opti.subject_to(opti.bounded(-spec.heading_tolerance, psi - spec.heading, spec.heading_tolerance))
         err = (psi - spec.heading) / DEG
         J = h * (spec.w_heading * ca.sumsqr(err) + spec.w_rate * ca.sumsqr(self.U / self.rate_max))
         opti.minimize(J)
@@ -233,7 +237,7 @@ class HeadingOCP:
 
     def diagnose(self, res: OCPResult) -> str:
         """Which constraint binds in a failed solve, in words."""
-        tol = 1e-6
+        tol = 1e-3
         at_angle = np.abs(res.states[:, self.i_delta]) >= self.rudder.max_angle * (1 - tol)
         at_rate = np.abs(res.rate) >= self.rudder.rate * (1 - tol)
         parts = [f"IPOPT: {res.status}"]
@@ -247,7 +251,8 @@ class HeadingOCP:
         defect = np.max(np.abs((nxt - res.states[1:]) / self.scale))
         if defect > 1e-6:
             parts.append(f"the dynamics are not satisfied (largest scaled defect {defect:.2g})")
-        parts.append(f"max |ψ − ψ_ref| = {np.max(np.abs(res.psi() - self.spec.heading)) / DEG:.2f}°")
+        parts.append(f"max |ψ − ψ_ref| = {np.max(np.abs(res.psi() - self.spec.heading)) / DEG:.2f}°"
+                     + (f" (bound {self.spec.heading_tolerance / DEG:g}°)" if self.spec.heading_tolerance else ""))
         return "; ".join(parts)
 
 

@@ -1,0 +1,88 @@
+"""The heading OCP: dynamics and constraints satisfied, re-simulation, and agreement with the forcing force."""
+import copy
+
+import numpy as np
+import pytest
+
+from ocp import HeadingOCP, load_ocp_spec
+from ocp.compare import compare_with_forcing
+from shipsym.cli import main
+from shipsym.model import ShipModel
+from shipsym.scenario import load_scenario, parse_scenario
+from shipsym.simulate import simulate
+
+from ..conftest import SCENARIOS
+
+DEG = np.pi / 180
+
+
+@pytest.fixture(scope="module")
+def solved():
+    spec = load_ocp_spec(SCENARIOS / "ocp_heading_wind.yaml")
+    spec.horizon = 120.0
+    problem = HeadingOCP(load_scenario(spec.ship), spec)
+    return problem, problem.solve()
+
+
+def test_solution_satisfies_dynamics_and_constraints(solved):
+    problem, res = solved
+    assert res.success and res.iterations < 50
+    p, d = res.p, problem.model.derived(res.p)
+    x = res.states[0]
+    for k in range(problem.N):  # integrate the shooting intervals from x0 with the optimal controls
+        x = problem.F(x, res.rate[k], res.t[k], p, d).full().ravel()
+        np.testing.assert_allclose(x / problem.scale, res.states[k + 1] / problem.scale, atol=1e-6)
+    assert np.all(np.abs(res.rate) <= problem.rudder.rate * (1 + 1e-6))
+    assert np.all(np.abs(res.states[:, problem.i_delta]) <= problem.rudder.max_angle * (1 + 1e-6))
+    assert np.max(np.abs(res.psi())) < 0.05 * DEG
+
+
+def test_resimulating_the_optimal_rudder_reproduces_the_states(solved, tmp_path):
+    problem, res = solved
+    delta = res.states[:, problem.i_delta]
+    (tmp_path / "delta.csv").write_text("time,delta\n" + "".join(f"{t:.6f},{d:.17g}\n" for t, d in zip(res.t, delta)))
+    text = (SCENARIOS / "forced_heading_free.yaml").read_text().replace(
+        "command: {type: constant, angle: 0 deg}",
+        f"command: {{type: table, angle: {{file: {tmp_path}/delta.csv, value_unit: rad}}}}\n    servo_time_constant: 0.005 s")
+    model = ShipModel(parse_scenario(text, SCENARIOS / "x.yaml"))
+    model.scenario.simulation.rtol = model.scenario.simulation.atol = 1e-9
+    sim = simulate(model, t_end=res.t[-1], solver="cvodes", progress=False)
+    idx = np.searchsorted(sim.t, res.t)
+    names = [c.name for c in model.channels]
+    psi_sim = sim.outputs[idx, names.index("psi")]
+    np.testing.assert_allclose(psi_sim, res.psi(), atol=2e-3 * DEG)  # the servo lags by T * rate ≈ 0.01 deg
+    np.testing.assert_allclose(sim.states[idx, 0], res.states[:, 0], rtol=1e-5)
+    np.testing.assert_allclose(sim.states[idx, 1], res.states[:, 1], atol=0.05)
+
+
+def test_optimal_rudder_force_converges_to_the_perfect_rudder_forcing_force():
+    """Constant disturbance (wind on the sails, calm water): the optimal rudder's side force and yaw moment
+    settle on the perfect-rudder forcing's. Tolerances: 3 % on the side force; 10 % on the yaw moment, whose
+    residual comes from the real rudder's lever arm (x_R + a_H x_H = -206 m about midship) and drag versus the
+    forcing's chi_rd = -170 m."""
+    spec = load_ocp_spec(SCENARIOS / "ocp_heading_wind.yaml")
+    c = compare_with_forcing(spec, horizon=300.0)
+    run = c.forced["forced_heading_perfect_rudder"]
+    w = (c.ocp.t > 150) & (c.ocp.t < 250)
+    Y_opt = (c.ocp_out["rudder_Y"] - run["rudder_Y"])[w].mean()
+    N_opt = (c.ocp_out["rudder_N"] - run["rudder_N"])[w].mean()
+    assert Y_opt == pytest.approx(run["mu_psi"][w].mean(), rel=0.03)
+    assert N_opt == pytest.approx(run["extra_force_N"][w].mean(), rel=0.10)
+    assert abs(N_opt) > 1e6  # a real disturbance: tens of MN m
+
+
+def test_failed_solve_names_the_binding_constraint(tmp_path, capsys):
+    ship = (SCENARIOS / "forced_heading_free.yaml").read_text().replace(
+        "command: {type: constant, angle: 0 deg}", "command: {type: constant, angle: 0 deg}\n    area: 0.2 m^2"
+    ).replace("vessels/kvlcc2.yaml", str(SCENARIOS / "vessels" / "kvlcc2.yaml"))
+    (tmp_path / "ship.yaml").write_text(ship)
+    (tmp_path / "ocp.yaml").write_text(f"""
+name: too_small_rudder
+ship: {tmp_path}/ship.yaml
+ocp: {{horizon: 120 s, interval: 1 s, heading_tolerance: 1 deg, max_iterations: 40}}
+""")
+    code = main(["ocp", str(tmp_path / "ocp.yaml"), "-o", str(tmp_path / "o.nc")])
+    err = capsys.readouterr().err
+    assert code == 1 and "Traceback" not in err
+    assert "the OCP failed" in err and "rudder angle limit ±35° binds" in err
+    assert not (tmp_path / "o.nc").exists()
