@@ -31,7 +31,7 @@ HEADING_TOLERANCE = 1.0 * DEG
 @dataclass
 class AreaResult:
     area: float
-    forcing_max_delta: float  #: (a) max |delta| needed [rad] (nan if beyond the rudder's stall-free range)
+    forcing_max_delta: float  #: (a) max |delta| needed [rad] (inf where no angle within the limit gives mu)
     ocp_max_delta: float  #: (b) max |delta| of the optimal rudder [rad]
     ocp_max_heading_error: float  #: [rad]
     ocp_success: bool
@@ -56,13 +56,17 @@ def required_angle_from_forcing(forcing_scenario: Path, area: float, horizon: fl
     Y = model.outputs(0.0, s_d, p)[iY]
     g = ca.Function("g", [delta, s], [Y, ca.jacobian(Y, delta)]).map(len(res.t))
     d = np.zeros(len(res.t))
-    for _ in range(30):  # Newton on all times at once
+    limit = model.scenario.forces[[f.kind for f in model.scenario.forces].index("rudder")].max_angle
+    for _ in range(40):  # Newton on all times at once, within the stall-free range +-60 deg
         y, dy = (v.full().ravel() for v in g(d, res.states.T))
         step = (y - target) / np.where(np.abs(dy) > 1e-9, dy, np.nan)
-        d = np.clip(d - step, -np.pi / 3, np.pi / 3)
+        d = np.clip(d - np.nan_to_num(step), -np.pi / 3, np.pi / 3)
         if np.nanmax(np.abs(step)) < 1e-10:
             break
-    return d
+    y, _ = (v.full().ravel() for v in g(d, res.states.T))
+    # where no angle within the limits gives the force, the rudder cannot deliver mu: infinite requirement
+    unreachable = (np.abs(d) > limit) | (np.abs(y - target) > 1e-6 * np.max(np.abs(target)) + 1.0)
+    return np.where(unreachable, np.inf, d)
 
 
 def study_area(args: tuple[str, float]) -> AreaResult:
@@ -73,7 +77,7 @@ def study_area(args: tuple[str, float]) -> AreaResult:
     d_forcing = required_angle_from_forcing(perfect, area, spec.horizon)
     res = solve_heading_ocp(spec, {"rudder.area": area})
     i_delta = res.model.state_names.index("rudder_delta")
-    return AreaResult(area, float(np.nanmax(np.abs(d_forcing))), float(np.max(np.abs(res.states[:, i_delta]))),
+    return AreaResult(area, float(np.max(np.abs(d_forcing))), float(np.max(np.abs(res.states[:, i_delta]))),
                       float(np.max(np.abs(res.psi() - spec.heading))), res.success)
 
 
@@ -107,12 +111,14 @@ def plot_design(results: list[AreaResult], path: Path, max_angle: float) -> None
 
     A = [r.area for r in results]
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    ax.plot(A, [np.degrees(r.forcing_max_delta) for r in results], "o-", label="(a) from the forcing force (MMG inverted)")
+    need = [np.degrees(r.forcing_max_delta) if np.isfinite(r.forcing_max_delta) else np.nan for r in results]
+    ax.plot(A, need, "o-", label="(a) from the forcing force (MMG inverted; missing: > limit)")
     ax.plot(A, [np.degrees(r.ocp_max_delta) for r in results], "s-", label="(b) optimal rudder (OCP)")
     ax.axhline(np.degrees(max_angle), color="k", ls="--", lw=0.8, label="angle limit")
     best = smallest_area(results)
     if best is not None:
         ax.axvline(best, color="C2", ls=":", label=f"smallest area holding |ψ| ≤ 1°: {best:g} m²")
+    ax.set_xscale("log")
     ax.set_xlabel("rudder area [m²]")
     ax.set_ylabel("required max |δ| [deg]")
     ax.grid(alpha=0.3)

@@ -93,7 +93,24 @@ def run_benchmarks(quick: bool = False) -> dict[str, float]:
           f"≥ {TARGET_RK4_STEPS:,.0f} RK4 steps/s: {'met' if ok_steps else 'NOT met'}")
     run_turning_benchmark()
     results.update(run_sweep_benchmark(200 if quick else 1000))
+    results.update(run_ocp_benchmark())
     return results
+
+
+def run_ocp_benchmark() -> dict[str, float]:
+    """The heading OCP, 300 s at 1 s intervals: solve time, iterations, time per iteration."""
+    from ocp import HeadingOCP, load_ocp_spec
+    from .scenario import load_scenario
+
+    spec = load_ocp_spec(_scenario_path("ocp_heading_wind.yaml"))
+    problem = HeadingOCP(load_scenario(spec.ship), spec)
+    problem.solve()  # first solve builds CasADi's derivative functions
+    res = problem.solve()
+    per = res.solve_time / max(res.iterations, 1)
+    print(f"\nheading OCP (KVLCC2, 6 DOF, {problem.N} intervals of {problem.h:g} s, {spec.substeps} RK4 steps each, "
+          f"exact Hessian): IPOPT {res.status}, {res.iterations} iterations, {res.solve_time:.2f} s "
+          f"({per:.2f} s/iteration; target < 10 s)")
+    return {"ocp_s": res.solve_time}
 
 
 def _turning_model(three_dof: bool) -> ShipModel:

@@ -164,7 +164,8 @@ def _rudder_design(args: argparse.Namespace) -> int:
 
     print(f"{'area [m^2]':>11}{'(a) forcing max|δ| [deg]':>26}{'(b) OCP max|δ| [deg]':>22}{'OCP max|ψ| [deg]':>18}")
     for r in results:
-        print(f"{r.area:>11.1f}{np.degrees(r.forcing_max_delta):>26.2f}{np.degrees(r.ocp_max_delta):>22.2f}"
+        need = f"{np.degrees(r.forcing_max_delta):.2f}" if np.isfinite(r.forcing_max_delta) else "> limit"
+        print(f"{r.area:>11.1f}{need:>26}{np.degrees(r.ocp_max_delta):>22.2f}"
               f"{np.degrees(r.ocp_max_heading_error):>18.3f}")
     best = smallest_area(results)
     print("smallest area holding |psi| <= 1 deg: " + (f"{best:g} m^2" if best else "none of those given"))

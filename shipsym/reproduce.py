@@ -180,7 +180,74 @@ def reproduce(out: str | Path = "reports") -> Path:
             lim = six.criteria.get(key, (None, None, None))[1]
             limit = next((f"≤ {c[1]:.1f}" for k, c in six.criteria.items() if k.startswith(key.split(" [")[0])), "")
             lines.append(f"| {name} | {key} | {v:.3f} | {three.values[key]:.3f} | {limit if lim is None else f'≤ {lim:.1f}'} |")
+    lines += ocp_section(out)
     lines += ["", "Figures: " + ", ".join(sorted(p.name for p in out.glob("*.png"))), ""]
     report = out / "paper_reproduction.md"
     _atomic_write(report, lambda tmp: Path(tmp).write_text("\n".join(lines)))
     return report
+
+
+def ocp_section(out: Path) -> list[str]:
+    """The optimal rudder against the forcing (300 s and 1200 s) and the rudder design study."""
+    from ocp import load_ocp_spec
+    from ocp.compare import compare_with_forcing
+    from ocp.design import plot_design, rudder_design, smallest_area
+
+    spec = load_ocp_spec(_scenarios_dir() / "ocp_heading_wind.yaml")
+    lines = ["", "## Optimal rudder versus forcing (heading 0°, wind on the sails, no waves)", ""]
+    for horizon in (300.0, 1200.0):
+        c = compare_with_forcing(spec, horizon)
+        res = c.ocp
+        lines += [f"### Horizon {horizon:.0f} s: IPOPT {res.status}, {res.iterations} iterations, {res.solve_time:.1f} s", "",
+                  "| quantity | optimal rudder (mean) | forcing (mean) | RMS difference |", "| --- | --- | --- | --- |"]
+        for name, a, b, rms in c.table:
+            fmt = lambda v: "" if v != v else f"{v:.3g}"  # noqa: E731
+            lines.append(f"| {name.replace('|', chr(92) + '|')} | {fmt(a)} | {fmt(b)} | {fmt(rms)} |")
+        lines.append("")
+        fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
+        t = res.t
+        i_d = res.model.state_names.index("rudder_delta")
+        axes[0, 0].plot(t, np.degrees(res.psi()), label="optimal rudder")
+        axes[0, 0].axhline(0, color="k", ls="--", lw=0.8, label="forced ψ = 0")
+        axes[0, 0].set_ylabel("ψ [deg]")
+        axes[0, 1].plot(t, np.degrees(res.states[:, i_d]))
+        axes[0, 1].set_ylabel("optimal rudder angle δ [deg]")
+        pr, ym = c.forced["forced_heading_perfect_rudder"], c.forced["forced_heading_yaw_moment"]
+        axes[1, 0].plot(t, (c.ocp_out["rudder_Y"] - pr["rudder_Y"]) / 1e3, label="optimal rudder: Y_R − Y_R(δ = 0)")
+        axes[1, 0].plot(t, pr["mu_psi"] / 1e3, "--", label="μ, perfect-rudder forcing")
+        axes[1, 0].set_ylabel("side force [kN]")
+        axes[1, 1].plot(t, (c.ocp_out["rudder_N"] - pr["rudder_N"]) / 1e6, label="optimal rudder: N_R − N_R(δ = 0)")
+        axes[1, 1].plot(t, pr["extra_force_N"] / 1e6, "--", label="perfect-rudder forcing: χ_rd μ")
+        axes[1, 1].plot(t, ym["mu_psi"] / 1e6, ":", label="μ, pure-yaw-moment forcing")
+        axes[1, 1].set_ylabel("yaw moment at G [MN m]")
+        for ax in axes.ravel():
+            ax.grid(alpha=0.3)
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(fontsize=7)
+        for ax in axes[-1]:
+            ax.set_xlabel("time [s]")
+        fig.suptitle(f"Optimal rudder vs forcing, {horizon:.0f} s horizon")
+        _save(fig, out / f"ocp_vs_forcing_{horizon:.0f}s.png")
+    lines += [
+        "The optimal rudder's side force follows μ of the perfect-rudder forcing closely: both hold the heading with a "
+        "side force at the stern, and the hull's drift response is the same. Its yaw moment differs from χ_rd μ by the "
+        "real rudder's lever arm (x_R + a_H x_H = −206 m about midship, including the hull interaction a_H, against "
+        "χ_rd = −170 m about G) and its drag X_R; the pure-yaw-moment forcing needs a markedly larger moment, because "
+        "without a side force the ship does not take up the drift whose hull yaw moment helps the rudder — the paper's "
+        "point that a pure moment is a poor model of a rudder.",
+        "",
+    ]
+    areas = [1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 112.5]
+    results = rudder_design(_scenarios_dir() / "ocp_heading_wind.yaml", areas)
+    plot_design(results, out / "rudder_design.png", 35 * np.pi / 180)
+    best = smallest_area(results)
+    lines += ["## Rudder design study (300 s, `shipsym rudder-design`)", "",
+              "| area [m²] | (a) forcing: max \\|δ\\| [deg] | (b) OCP: max \\|δ\\| [deg] | OCP: max \\|ψ\\| [deg] |",
+              "| --- | --- | --- | --- |"]
+    for r in results:
+        need = f"{np.degrees(r.forcing_max_delta):.2f}" if np.isfinite(r.forcing_max_delta) else "> 35 (cannot deliver μ)"
+        lines.append(f"| {r.area:g} | {need} | {np.degrees(r.ocp_max_delta):.2f} | "
+                     f"{np.degrees(r.ocp_max_heading_error):.3f} |")
+    lines += ["", f"Smallest area holding |ψ| ≤ 1° within ±35° and 2.34°/s: {best:g} m² (of those studied)." if best
+              else "No studied area holds |ψ| ≤ 1°.", ""]
+    return lines
