@@ -249,5 +249,9 @@ def ocp_section(out: Path) -> list[str]:
         lines.append(f"| {r.area:g} | {need} | {np.degrees(r.ocp_max_delta):.2f} | "
                      f"{np.degrees(r.ocp_max_heading_error):.3f} |")
     lines += ["", f"Smallest area holding |ψ| ≤ 1° within ±35° and 2.34°/s: {best:g} m² (of those studied)." if best
-              else "No studied area holds |ψ| ≤ 1°.", ""]
+              else "No studied area holds |ψ| ≤ 1°.", "",
+              "Method (a) asks the rudder to deliver the forcing force exactly at every instant, heading error zero, "
+              "including the start-up transient; method (b) lets the heading err within the 1° band and saturates the "
+              "rudder for a while, so it accepts smaller rudders. Where both are within the limits they agree to a few "
+              "hundredths of a degree: the perfect-rudder forcing force is what the real rudder has to deliver.", ""]
     return lines
