@@ -43,7 +43,8 @@ def generate_source(functions: list[ca.Function], name: str, *, with_header: boo
 
 
 def compile_functions(
-    functions: list[ca.Function], name: str, *, native: bool = False, warn: bool = True
+    functions: list[ca.Function], name: str, *, native: bool = False, warn: bool = True,
+    flags: tuple[str, ...] | None = None,
 ) -> dict[str, ca.Function]:
     """The functions compiled to C and loaded with casadi.external, keyed by function name.
 
@@ -58,7 +59,7 @@ def compile_functions(
                 stacklevel=2,
             )
         return {f.name(): f for f in functions}
-    flags = list(DEFAULT_FLAGS) + (["-march=native"] if native else [])
+    flags = list(DEFAULT_FLAGS if flags is None else (*flags, "-fPIC", "-shared")) + (["-march=native"] if native else [])
     source = generate_source(functions, name)[f"{name}.c"]
     digest = hashlib.sha256((source + " ".join(flags) + cc).encode()).hexdigest()[:20]
     lib = cache_dir() / f"{name}_{digest}.so"
