@@ -9,7 +9,10 @@ delta(t). Each interval is integrated by `substeps` RK4 steps of the model's rig
     minimise  sum_k h [ w_heading ((psi_k - psi_ref) / 1 deg)^2 + w_rate (delta_dot_k / rate_limit)^2 ]
 
 subject to the shooting constraints X_{k+1} = F(X_k, delta_dot_k), X_0 = initial state, and the bounds.
-States are scaled for IPOPT. The initial guess comes from a simulation with a PID autopilot.
+States are scaled for IPOPT. The initial guess comes from a simulation with a PID autopilot. By default
+F and its Jacobian are generated C (cached), and IPOPT uses the Gauss-Newton Hessian of the
+least-squares objective; `hessian: exact` uses CasADi's exact Lagrangian Hessian instead (evaluated by its
+SX virtual machine: generated C for it is ~80 MB, too large to compile).
 """
 from __future__ import annotations
 
@@ -22,6 +25,7 @@ import casadi as ca
 import numpy as np
 import yaml
 
+from shipsym.compiled import compile_functions
 from shipsym.errors import ScenarioError
 from shipsym.forces.rudder import Rudder
 from shipsym.model import ShipModel
@@ -48,6 +52,7 @@ class OCPSpec:
     text: str = ""
     max_iter: int = 300
     heading_tolerance: float | None = None  #: optional hard bound on |psi - psi_ref| [rad]
+    hessian: str = "gauss-newton"  #: or "exact" (CasADi's exact Lagrangian Hessian, SX virtual machine)
 
 
 def load_ocp_spec(path: str | Path) -> OCPSpec:
@@ -72,6 +77,7 @@ def load_ocp_spec(path: str | Path) -> OCPSpec:
         substeps=int(o.number("substeps", 2, positive=True, integer=True)), heading=o.quantity("heading", "angle", 0.0),
         text=text, max_iter=int(o.number("max_iterations", 300, positive=True, integer=True)),
         heading_tolerance=o.quantity("heading_tolerance", "angle", None),
+        hessian=o.string("hessian", "gauss-newton", choices=("gauss-newton", "exact")),
     )
     w = o.node("weights", {})
     spec.w_heading = w.number("heading", 1.0, positive=True)
@@ -146,7 +152,13 @@ class HeadingOCP:
             sa = step(sa, t0, dt, Pu, d)
         # an SX function: CasADi differentiates it exactly (constraint Jacobian and Lagrangian Hessian are
         # maps of its derivatives over the intervals, evaluated by CasADi's SX virtual machine)
-        self.F = ca.Function("interval", [x, u, t0, P, d], [sa[:ns]], {"cse": True})
+        F = ca.Function("interval", [x, u, t0, P, d], [sa[:ns]], {"cse": True})
+        self.hessian = spec.hessian
+        if spec.hessian == "gauss-newton":
+            # generated C for the interval map and its Jacobian, cached by source hash: IPOPT's constraints and
+            # their Jacobian are maps of these compiled functions
+            F = compile_functions([F, F.jacobian()], "ocp_interval", flags=("-O1",))["interval"]
+        self.F = F
         self.scale = _state_scale(model)
         opti = self.opti = ca.Opti()
         Xs = opti.variable(ns, N + 1)
@@ -170,10 +182,19 @@ class HeadingOCP:
         if spec.heading_tolerance is not None:
             opti.subject_to(opti.bounded(-spec.heading_tolerance, psi - spec.heading, spec.heading_tolerance))
         err = (psi - spec.heading) / DEG
-        J = h * (spec.w_heading * ca.sumsqr(err) + spec.w_rate * ca.sumsqr(self.U / self.rate_max))
+        residual = ca.vertcat(ca.vec(np.sqrt(h * spec.w_heading) * err), ca.vec(np.sqrt(h * spec.w_rate) * self.U / self.rate_max))
+        J = ca.sumsqr(residual)
         opti.minimize(J)
         self.J = J
-        opti.solver("ipopt", {"print_time": False, "expand": False},
+        options = {"print_time": False, "expand": False}
+        if spec.hessian == "gauss-newton":
+            # the objective is a sum of squares: its Gauss-Newton Hessian 2 J_r^T J_r stands for the Lagrangian's
+            # (the constraints' curvature is left out; the converged solution satisfies the same KKT conditions)
+            lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", opti.ng)
+            Jr = ca.jacobian(residual, opti.x)
+            options["hess_lag"] = ca.Function("hess_gauss_newton", [opti.x, opti.p, lam_f, lam_g],
+                                              [ca.triu(2 * lam_f * ca.mtimes(Jr.T, Jr))])
+        opti.solver("ipopt", options,
                     {"print_level": 0, "sb": "yes", "max_iter": spec.max_iter, "tol": 1e-8, "acceptable_tol": 1e-6,
                      "mu_strategy": "adaptive"})
 

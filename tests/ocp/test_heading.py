@@ -86,3 +86,17 @@ ocp: {{horizon: 120 s, interval: 1 s, heading_tolerance: 1 deg, max_iterations: 
     assert code == 1 and "Traceback" not in err
     assert "the OCP failed" in err and "rudder angle limit ±35° binds" in err
     assert not (tmp_path / "o.nc").exists()
+
+
+def test_gauss_newton_and_exact_hessian_reach_the_same_optimum():
+    spec = load_ocp_spec(SCENARIOS / "ocp_heading_wind.yaml")
+    spec.horizon = 60.0
+    gn = HeadingOCP(load_scenario(spec.ship), spec)
+    assert gn.F.class_name() == "External"  # generated C, cached
+    a = gn.solve()
+    spec_exact = copy.copy(spec)
+    spec_exact.hessian = "exact"
+    b = HeadingOCP(load_scenario(spec.ship), spec_exact).solve()
+    assert a.success and b.success
+    np.testing.assert_allclose(a.rate, b.rate, atol=1e-7)  # rad/s
+    assert a.objective == pytest.approx(b.objective, rel=1e-5)
