@@ -41,6 +41,7 @@ class VesselSpec:
     scaling: FroudeScaling | None = None
     rho: float = 1025.0  #: water density of the scenario (for derived vessel data)
     g: float = 9.81
+    waves: object = None  #: the scenario's incident waves (shipsym.waves.Waves), for wave force models
 
     def particular(self, key: str, path: str) -> float:
         if key not in self.particulars:
@@ -52,6 +53,7 @@ class VesselSpec:
 class EnvironmentSpec:
     rho: float = 1025.0
     g: float = 9.81
+    waves: "Waves | None" = None  # noqa: F821
 
 
 @dataclass
@@ -196,10 +198,37 @@ def _vessel(node: Node, finish: bool = True) -> VesselSpec:
     return spec
 
 
+def _waves(node: Node, g: float) -> "Waves":  # noqa: F821
+    """`waves: {type: regular, height, period, direction}` or `{type: irregular, spectrum, hs, tp, …}`."""
+    from .waves import Waves
+
+    kind = node.string("type", choices=("regular", "irregular"))
+    depth = node.quantity("water_depth", "length", np.inf)
+    direction = node.quantity("direction", "angle")
+    if kind == "regular":
+        w = Waves.regular(node.quantity("height", "length"), node.quantity("period", "time"), direction,
+                          node.quantity("phase", "angle", 0.0), depth, g)
+    else:
+        spread = node.node("spreading", {})
+        s = spread.number("s", None)
+        nd = int(spread.number("directions", 1, positive=True, integer=True))
+        spread.finish()
+        w = Waves.irregular(node.string("spectrum", "jonswap", choices=("jonswap", "pierson_moskowitz")),
+                            node.quantity("hs", "length"), node.quantity("tp", "time"), direction,
+                            gamma=node.number("gamma", 3.3, positive=True),
+                            n_frequencies=int(node.number("components", 50, positive=True, integer=True)),
+                            spreading_s=s, n_directions=nd, seed=int(node.number("seed", 0, integer=True)),
+                            depth=depth, g=g)
+    node.finish()
+    return w
+
+
 def _environment(node: Node) -> EnvironmentSpec:
     env = EnvironmentSpec(node.quantity("water_density", "density", 1025.0), node.quantity("gravity", "acceleration", 9.81))
     if env.rho <= 0 or env.g <= 0:
         raise ScenarioError(node.path, "water_density and gravity must be positive")
+    if node.has("waves"):
+        env.waves = _waves(node.node("waves"), env.g)
     node.finish()
     return env
 
@@ -369,7 +398,7 @@ def parse_scenario(text: str, path: Path | None = None) -> Scenario:
     environment = _environment(top.node("environment", {}))
     vnode = top.node("vessel")
     vessel = _vessel_file(vnode, environment) if vnode.has("file") else _vessel(vnode)
-    vessel.rho, vessel.g = environment.rho, environment.g
+    vessel.rho, vessel.g, vessel.waves = environment.rho, environment.g, environment.waves
     forces = _forces(top.list("forces", []), "forces", base, vessel)
     forcing = _forcing(top.node("forcing")) if top.has("forcing") else None
     initial = _initial(top.node("initial", {}), forcing.forced if forcing else ())

@@ -22,5 +22,6 @@ from . import propeller  # noqa: E402,F401
 from . import rudder  # noqa: E402,F401
 from . import holtrop_mennen  # noqa: E402,F401
 from . import wind  # noqa: E402,F401
+from . import froude_krylov  # noqa: E402,F401
 
 __all__ = ["REGISTRY", "register", "ForceContext", "ForceModel", "ForceResult", "Scope"]

@@ -1,0 +1,111 @@
+"""Nonlinear hydrostatics on a mesh: a box at large heel (closed form) and small motions (linear stiffness)."""
+import casadi as ca
+import numpy as np
+import pytest
+
+from shipsym.hull import HullForm, Mesh, hull_mesh, mesh_hydrostatics
+from shipsym.kinematics import quaternion_from_euler
+from shipsym.model import ShipModel
+from shipsym.scenario import parse_scenario
+
+L, B, D, FREEBOARD = 100.0, 20.0, 8.0, 8.0
+
+
+def box_mesh(L, B, d, f, n=6) -> Mesh:
+    """A closed-sided box (no deck) from z = -f to the keel z = d, outward normals."""
+    xs, zs, ys = np.linspace(-L / 2, L / 2, n + 1), np.linspace(-f, d, n + 1), np.linspace(-B / 2, B / 2, n + 1)
+    verts, faces = [], []
+
+    def grid(P):
+        base = sum(len(v) for v in verts)
+        verts.append(P.reshape(-1, 3))
+        n0, n1 = P.shape[0], P.shape[1]
+        for i in range(n0 - 1):
+            for j in range(n1 - 1):
+                faces.append([base + i * n1 + j, base + i * n1 + j + 1, base + (i + 1) * n1 + j + 1, base + (i + 1) * n1 + j])
+
+    X, Z = np.meshgrid(xs, zs, indexing="ij")
+    grid(np.stack([X, np.full_like(X, B / 2), Z], -1))
+    grid(np.stack([X, np.full_like(X, -B / 2), Z], -1)[:, ::-1])
+    Xb, Yb = np.meshgrid(xs, ys, indexing="ij")
+    grid(np.stack([Xb, Yb, np.full_like(Xb, d)], -1)[:, ::-1])
+    Yt, Zt = np.meshgrid(ys, zs, indexing="ij")
+    grid(np.stack([np.full_like(Yt, L / 2), Yt, Zt], -1)[:, ::-1])
+    grid(np.stack([np.full_like(Yt, -L / 2), Yt, Zt], -1))
+    return Mesh(np.vstack(verts), np.array(faces))
+
+
+def _model(tmp_path, mesh: Mesh, mass_t: float, cog_z: float, extra: str = "") -> ShipModel:
+    mesh.write(tmp_path / "hull.stl")
+    text = f"""
+name: nl
+vessel:
+  mass: {mass_t!r} t
+  centre_of_gravity: {{x: 0 m, y: 0 m, z: {cog_z!r} m}}
+  radii_of_gyration: {{kxx: 7 m, kyy: 25 m, kzz: 25 m}}
+forces:
+  - model: nonlinear_hydrostatics
+    mesh: {{file: hull.stl}}
+{extra}
+simulation: {{t_end: 1 s, dt: 0.1 s}}
+"""
+    return ShipModel(parse_scenario(text, tmp_path / "nl.yaml"))
+
+
+def _force_at_origin(model, xi):
+    """Force (body axes) and moment about the body origin of the hydrostatic model at DOFs xi."""
+    p = model.parameter_values()
+    s = model.initial_state(p)
+    s[0:3] = xi[0:3]
+    s[3:7] = np.ravel(ca.DM(quaternion_from_euler(*xi[3:6])))
+    tau = model.force_sum(0.0, s, p).full().ravel()
+    rG = model.scenario.vessel.cog
+    return tau[:3], tau[3:] + np.cross(rG, tau[:3])  # back from G to the origin
+
+
+@pytest.mark.parametrize("phi_deg", [10.0, 20.0, 30.0])
+def test_box_buoyancy_at_large_heel_matches_the_wall_sided_formula(tmp_path, phi_deg):
+    model = _model(tmp_path, box_mesh(L, B, D, FREEBOARD), 1000.0, 0.0)
+    rho, g = 1025.0, 9.81
+    phi = np.radians(phi_deg)
+    assert B / 2 * np.tan(phi) < min(D, FREEBOARD)  # neither deck edge nor bilge crosses the waterline
+    F, M = _force_at_origin(model, np.array([0, 0, 0, phi, 0, 0]))
+    V, BM = L * B * D, B**2 / (12 * D)
+    r_B = np.array([0.0, BM * np.tan(phi), D / 2 - BM / 2 * np.tan(phi) ** 2])  # body axes, from the origin
+    R = np.array([[1, 0, 0], [0, np.cos(phi), -np.sin(phi)], [0, np.sin(phi), np.cos(phi)]])
+    F_exact = R.T @ np.array([0, 0, -rho * g * V])
+    np.testing.assert_allclose(F, F_exact, rtol=1e-9, atol=1e-6 * rho * g * V)
+    np.testing.assert_allclose(M, np.cross(r_B, F_exact), rtol=1e-9, atol=1e-6 * rho * g * V)
+
+
+def test_small_motions_match_the_linear_stiffness_of_the_mesh(tmp_path):
+    form = HullForm().solved()
+    mesh = hull_mesh(form, 24, 6, freeboard=4.0)
+    h = mesh_hydrostatics(mesh, form.draught)
+    rho, g = 1025.0, 9.81
+    zG = 2.2  # KG = 18.6 m: a stable hull (GM about 4 m), so the check is not on a small difference
+    model = _model(tmp_path, mesh, float(rho * h.volume / 1000), zG, extra="  - model: gravity")
+    model.scenario.vessel.cog[0] = h.lcb
+    model = ShipModel(model.scenario)
+
+    def gen_force(xi):  # generalised restoring force about the origin: (Z, K, M)
+        F, M = _force_at_origin(model, xi)
+        return np.array([F[2], M[0], M[1]])
+
+    eps = np.array([1e-3, 1e-4, 1e-5])
+    K = np.zeros((3, 3))
+    for j, (dof, e) in enumerate(zip((2, 3, 4), eps)):
+        xp, xm = np.zeros(6), np.zeros(6)
+        xp[dof], xm[dof] = e, -e
+        K[:, j] = -(gen_force(xp) - gen_force(xm)) / (2 * e)
+    KB, KG = h.kb, form.draught - zG
+    awp, xf = h.waterplane_area, h.lcf
+    K33 = rho * g * awp
+    K44 = rho * g * h.volume * (KB + h.bm_t - KG)
+    K55 = rho * g * h.volume * (KB + h.bm_l - KG) + rho * g * awp * xf**2
+    K35 = -rho * g * awp * xf
+    assert K[0, 0] == pytest.approx(K33, rel=1e-3)
+    assert K[1, 1] == pytest.approx(K44, rel=2e-3)
+    assert K[2, 2] == pytest.approx(K55, rel=2e-3)
+    assert K[0, 2] == pytest.approx(K35, rel=5e-3)
+    assert K[2, 0] == pytest.approx(K35, rel=5e-3)
