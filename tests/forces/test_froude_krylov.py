@@ -109,3 +109,32 @@ def test_small_motions_match_the_linear_stiffness_of_the_mesh(tmp_path):
     assert K[2, 2] == pytest.approx(K55, rel=2e-3)
     assert K[0, 2] == pytest.approx(K35, rel=5e-3)
     assert K[2, 0] == pytest.approx(K35, rel=5e-3)
+
+
+def test_froude_krylov_heave_force_of_a_box_in_a_long_wave(tmp_path):
+    """Long wave (kL << 1): the wave part of the vertical force is the bottom pressure rho g a e^{-k d} L B cos(theta)."""
+    Lb, Bb, d = 20.0, 10.0, 4.0
+    extra = "environment:\n  waves: {type: regular, height: 1 m, period: 30 s, direction: 0 deg}\n"
+    mesh = box_mesh(Lb, Bb, d, 3.0, n=4)
+    mesh.write(tmp_path / "hull.stl")
+    text = f"""
+name: fk
+vessel:
+  mass: 820 t
+  radii_of_gyration: {{kxx: 3 m, kyy: 6 m, kzz: 6 m}}
+{extra}forces:
+  - model: nonlinear_hydrostatics
+    mesh: {{file: hull.stl}}
+simulation: {{t_end: 1 s, dt: 0.1 s}}
+"""
+    model = ShipModel(parse_scenario(text, tmp_path / "fk.yaml"))
+    p = model.parameter_values()
+    s = model.initial_state(p)
+    rho, g, a = 1025.0, 9.81, 0.5
+    w = 2 * np.pi / 30
+    k = w**2 / g
+    static = -rho * g * Lb * Bb * d
+    for t in (0.0, 7.5, 12.0):
+        Fz = model.force_sum(t, s, p).full().ravel()[2]
+        expected = static - rho * g * a * np.exp(-k * d) * Lb * Bb * np.cos(-w * t)
+        assert Fz == pytest.approx(expected, abs=0.01 * rho * g * a * Lb * Bb)
