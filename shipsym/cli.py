@@ -175,6 +175,39 @@ def _rudder_design(args: argparse.Namespace) -> int:
     return 0
 
 
+def _hydrodb_build(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    try:
+        from .hydrodb import build_database, write_database
+    except ImportError:  # pragma: no cover
+        raise ScenarioError("", "Capytaine is needed: pip install -e '.[bem]'") from None
+    from .hull import HullForm, hull_mesh
+    from .scenario import EnvironmentSpec, _vessel_file
+    from .schema import Node
+
+    path = Path(args.vessel)
+    if not path.is_file():
+        raise ScenarioError("", f"no such vessel file: {path}")
+    vessel = _vessel_file(Node({"file": str(path.resolve())}, "vessel", path.parent), EnvironmentSpec())
+    vp = vessel.particulars
+    form = HullForm(lpp=vp["lpp"], beam=vp["beam"], draught=vp["draught"],
+                    block_coefficient=vp.get("block_coefficient", 0.81)).solved()
+    mesh = hull_mesh(form, args.stations, args.levels)
+    omegas = np.linspace(args.omega_min, args.omega_max, args.n_omega)
+    headings = np.radians([float(h) for h in args.headings.split(",")])
+    try:
+        import capytaine  # noqa: F401
+    except ImportError:
+        raise ScenarioError("", "Capytaine is needed: pip install -e '.[bem]'") from None
+    ds = build_database(mesh, omegas, headings, water_depth=args.water_depth, lid=not args.no_lid)
+    ds.attrs["shipsym_mesh"] = f"parametric {vessel.name}: {args.stations} stations x {args.levels} levels"
+    write_database(ds, args.output)
+    print(f"wrote {args.output}: {len(omegas)} frequencies {args.omega_min:g}–{args.omega_max:g} rad/s, "
+          f"{len(headings)} headings, {len(mesh.faces)} panels, rotation centre at the body origin")
+    return 0
+
+
 def _bench(args: argparse.Namespace) -> int:
     from .bench import run_benchmarks
 
@@ -227,6 +260,20 @@ def build_parser() -> argparse.ArgumentParser:
     rep = sub.add_parser("reproduce", help="the paper's cases: figures and paper_reproduction.md")
     rep.add_argument("-o", "--output", default="reports", help="output directory (default reports/)")
     rep.set_defaults(func=_reproduce)
+    hdb = sub.add_parser("hydrodb", help="hydrodynamic database (Capytaine)")
+    hsub = hdb.add_subparsers(dest="hydrodb_command", required=True)
+    hb = hsub.add_parser("build", help="run Capytaine on the vessel's parametric hull mesh")
+    hb.add_argument("vessel", help="a vessel file, e.g. scenarios/vessels/kvlcc2.yaml")
+    hb.add_argument("-o", "--output", required=True)
+    hb.add_argument("--omega-min", type=float, default=0.1, help="rad/s")
+    hb.add_argument("--omega-max", type=float, default=1.6, help="rad/s")
+    hb.add_argument("--n-omega", type=int, default=31)
+    hb.add_argument("--headings", default="0,30,60,90,120,150,180", help="degrees, relative to the bow")
+    hb.add_argument("--stations", type=int, default=40)
+    hb.add_argument("--levels", type=int, default=10)
+    hb.add_argument("--water-depth", type=float, default=float("inf"), help="m (default deep water)")
+    hb.add_argument("--no-lid", action="store_true", help="no interior lid against irregular frequencies")
+    hb.set_defaults(func=_hydrodb_build)
     bench = sub.add_parser("bench", help="measure compiled C vs interpreter vs numpy, and RK4 steps/s")
     bench.add_argument("--quick", action="store_true", help="fewer repetitions")
     bench.set_defaults(func=_bench)
