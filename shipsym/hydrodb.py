@@ -56,9 +56,9 @@ class HydroDB:
 def _to_capytaine(mesh: Mesh):
     import capytaine as cpt
 
-    V = mesh.vertices * np.array([1.0, -1.0, -1.0])  # y to port, z up
-    faces = mesh.faces[:, ::-1]  # the reflection flips orientation: keep normals outward
-    return cpt.Mesh(vertices=V, faces=faces, name="hull")
+    # y to port, z up: a rotation by 180 deg about x, which keeps the faces' orientation (normals outward)
+    V = mesh.vertices * np.array([1.0, -1.0, -1.0])
+    return cpt.Mesh(vertices=V, faces=mesh.faces, name="hull")
 
 
 def build_database(mesh: Mesh, omegas, headings, *, rho: float = 1025.0, g: float = 9.81,
