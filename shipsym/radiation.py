@@ -21,9 +21,12 @@ from .hydrodb import HydroDB
 
 def retardation_function(db: HydroDB, t: np.ndarray) -> np.ndarray:
     """Eq. 35 (zero speed): K(t) [n_t x 6 x 6] by trapezoidal cosine transform of B over the database band
-    (B taken to 0 at omega = 0)."""
-    w = np.concatenate([[0.0], db.omega])
-    B = np.concatenate([np.zeros((1, 6, 6)), db.damping])
+    (B taken to 0 at omega = 0), on a grid 20 times finer than the database's (B interpolated linearly), so
+    that the transform's aliasing period 2 pi / d omega lies far beyond the memory used."""
+    w0 = np.concatenate([[0.0], db.omega])
+    B0 = np.concatenate([np.zeros((1, 6, 6)), db.damping])
+    w = np.linspace(0.0, w0[-1], 20 * len(w0))
+    B = np.stack([np.stack([np.interp(w, w0, B0[:, i, j]) for j in range(6)], -1) for i in range(6)], -2)
     c = np.cos(np.outer(t, w))  # n_t x n_w
     dw = np.diff(w)
     weights = np.zeros_like(w)

@@ -1,0 +1,95 @@
+"""Radiation: state-space memory force against direct convolution; heave decay shows the database damping."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from shipsym.hydrodb import read_database
+from shipsym.model import ShipModel
+from shipsym.radiation import convolution_force, retardation_function
+from shipsym.scenario import parse_scenario
+from shipsym.simulate import simulate
+
+from ..conftest import SCENARIOS
+
+DB = SCENARIOS / "hydrodb" / "kvlcc2.nc"
+
+
+def _model(extra: str, initial: str = "") -> ShipModel:
+    text = f"""
+name: radiation_test
+vessel: {{file: vessels/kvlcc2.yaml}}
+forces:
+  - model: gravity
+  - model: linear_hydrostatics
+  - model: radiation
+    database: hydrodb/kvlcc2.nc
+    dofs: [heave, pitch]
+{extra}
+initial: {{{initial}}}
+simulation: {{t_end: 200 s, dt: 0.05 s, output_step: 0.25 s}}
+"""
+    return ShipModel(parse_scenario(text, SCENARIOS / "x.yaml"))
+
+
+def test_state_space_fit_quality_meets_the_target():
+    model = _model("")
+    fits = next(f for f in model.scenario.forces if f.kind == "radiation").fit_quality
+    assert set(fits) >= {(2, 2), (4, 4), (2, 4), (4, 2)}
+    for (i, j), (r2_a, r2_b) in fits.items():
+        assert r2_a >= 0.99 and r2_b >= 0.99, (i, j, r2_a, r2_b)
+
+
+def test_state_space_memory_force_equals_the_convolution_on_a_prescribed_heave():
+    forcing = """forcing:
+  dofs:
+    z: {motion: harmonic, amplitude: 0.5 m, period: 11 s}
+    theta: {motion: constant, value: 0 deg}
+  extra_force: [force_z, moment_m]"""
+    model = _model(forcing)
+    res = simulate(model, progress=False)
+    names = [c.name for c in model.channels]
+    F_ss = res.outputs[:, names.index("radiation_memory_Z")]
+    db = read_database(DB)
+    dt = res.t[1] - res.t[0]
+    K = retardation_function(db, np.arange(0, 120, dt))
+    V = np.zeros((len(res.t), 6))
+    V[:, 2] = res.states[:, 9]  # heave velocity (pitch forced to 0: the origin moves like G)
+    F_conv = convolution_force(K, dt, V)[:, 2]
+    # the radiation force, -A_inf z_ddot + memory, with the prescribed z = 0.5 sin(omega t)
+    omega = 2 * np.pi / 11
+    inertia = -db.added_mass_inf[2, 2] * (-0.5 * omega**2 * np.sin(omega * res.t))
+    late = res.t > 120  # once the convolution's 120 s memory is filled
+    total_ss, total_conv = inertia + F_ss, inertia + F_conv
+    amp = np.max(np.abs(total_conv[late]))
+    assert np.max(np.abs(total_ss[late] - total_conv[late])) <= 0.02 * amp
+    # the memory parts alone agree within 5 % (the cosine transform misses B beyond the 1.6 rad/s band)
+    assert np.max(np.abs(F_ss[late] - F_conv[late])) <= 0.05 * np.max(np.abs(F_conv[late]))
+    assert np.max(np.abs(F_conv[late])) > 1e7  # a real force: ~ B33 omega a
+
+
+def test_heave_decay_of_the_hull_shows_the_database_damping():
+    from scipy.signal import find_peaks
+
+    # pitch held (forcing) so that the heave decays alone, as the single-DOF estimate assumes
+    model = _model("""forcing:
+  dofs:
+    theta: {motion: constant, value: 0 deg}
+  extra_force: [moment_m]""", initial="z: 0.5 m")
+    res = simulate(model, progress=False)
+    z = res.states[:, 2]
+    peaks, _ = find_peaks(z)
+    t_pk, z_pk = res.t[peaks][:4], z[peaks][:4]
+    period = np.mean(np.diff(t_pk))
+    zeta_sim = np.log(z_pk[0] / z_pk[1]) / (2 * np.pi)
+    db = read_database(DB)
+    m = model.scenario.vessel.mass
+    K33 = 1025 * 9.81 * 16160
+    # natural frequency with the frequency-dependent added mass, and the damping ratio it implies
+    w = np.linspace(0.3, 0.8, 2001)
+    A = np.interp(w, db.omega, db.added_mass[:, 2, 2])
+    wn = w[np.argmin(np.abs(w**2 * (m + A) - K33))]
+    B = np.interp(wn, db.omega, db.damping[:, 2, 2])
+    zeta_db = B / (2 * (m + np.interp(wn, db.omega, db.added_mass[:, 2, 2])) * wn)
+    assert period == pytest.approx(2 * np.pi / wn, rel=0.03)
+    assert zeta_sim == pytest.approx(zeta_db, rel=0.15)
