@@ -24,5 +24,6 @@ from . import holtrop_mennen  # noqa: E402,F401
 from . import wind  # noqa: E402,F401
 from . import froude_krylov  # noqa: E402,F401
 from . import radiation  # noqa: E402,F401
+from . import diffraction  # noqa: E402,F401
 
 __all__ = ["REGISTRY", "register", "ForceContext", "ForceModel", "ForceResult", "Scope"]

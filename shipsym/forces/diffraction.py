@@ -1,0 +1,78 @@
+"""Diffraction forces (paper Eq. 36) from the hydrodynamic database, for the scenario's incident waves.
+
+For each wave component i (amplitude a_i, frequency omega_i, wave number k_i, direction gamma_i, phase phi_i):
+
+    tau_dif = Re( sum_i F_dif(omega_e,i, beta_i) a_i exp(i theta_i) ),   theta_i = k_i (x cos gamma_i + y sin gamma_i) - omega_i t + phi_i
+
+at the database's reference point (the body origin, position (x, y) in NED), with the relative heading
+beta_i = gamma_i - psi and the encounter frequency omega_e,i = omega_i - k_i U cos(gamma_i - psi) for the
+forward speed U (a parameter). F_dif per unit amplitude is interpolated linearly in (omega_e, |beta|);
+port headings use the port-starboard mirror (sway, roll and yaw change sign). Capytaine's time factor
+exp(-i omega t) matches theta's.
+"""
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from ..errors import ScenarioError
+from ..hydrodb import read_database
+from ..kinematics import skew
+from . import register
+from .base import ForceContext, ForceModel, ForceResult, Scope
+
+MIRROR = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
+
+
+@register
+class Diffraction(ForceModel):
+    kind = "diffraction"
+
+    def __init__(self, name, node, vessel):
+        super().__init__(name, node, vessel)
+        path = node.path_to("database")
+        if not path.is_file():
+            raise ScenarioError(node.sub("database"), f"no such database: {path}")
+        db = read_database(path)
+        if vessel.scaling is not None:
+            db = db.froude_scaled(vessel.scaling.scale, vessel.scaling.density_ratio)
+        if vessel.waves is None:
+            raise ScenarioError(node.path, "diffraction needs incident waves: add environment.waves")
+        self.waves = vessel.waves
+        self.forward_speed = node.quantity("forward_speed", "speed", 0.0)
+        node.finish()
+        order = np.argsort(db.heading)
+        beta = db.heading[order]
+        if beta[0] < -1e-9 or beta[-1] < np.pi - 1e-6:
+            raise ScenarioError(node.sub("database"), "the database needs headings covering 0 … 180 deg")
+        self.beta = beta
+        self.omega = db.omega
+        self.table = db.diffraction[:, order, :]  # n_omega x n_beta x 6
+
+    def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
+        U = scope.scalar("forward_speed", self.forward_speed, "m/s")
+        psi = ctx.euler[2]
+        grid = [self.omega, self.beta]
+        interp = []
+        for k in range(6):
+            for part in (np.real, np.imag):
+                values = part(self.table[:, :, k]).ravel(order="F")  # casadi: first grid dimension fastest
+                interp.append(ca.interpolant(f"{scope.prefix}_dif{k}{part.__name__}", "linear", grid, values))
+        F = ca.SX.zeros(6)
+        w = self.waves
+        for a, om, kk, gam, ph in zip(w.amplitude, w.omega, w.k, w.direction, w.phase):
+            rel = ca.atan2(ca.sin(gam - psi), ca.cos(gam - psi))
+            we = om - kk * U * ca.cos(gam - psi)
+            we_c = ca.fmin(ca.fmax(we, self.omega[0]), self.omega[-1])
+            b = ca.fabs(rel)
+            theta = kk * (ctx.X[0] * np.cos(gam) + ctx.X[1] * np.sin(gam)) - om * ctx.t + ph
+            c, s = ca.cos(theta), ca.sin(theta)
+            for k in range(6):
+                re = interp[2 * k](ca.vertcat(we_c, b))
+                im = interp[2 * k + 1](ca.vertcat(we_c, b))
+                sign = ca.if_else(rel < 0, MIRROR[k], 1.0)
+                F[k] += sign * a * (re * c - im * s)
+        T = ca.SX.eye(6)
+        T[0:3, 3:6] = skew(ctx.r_G)
+        tau = ca.mtimes(T.T, F)  # at the body origin -> at G
+        return ForceResult(tau, {f"at_origin_{c}": (F[k], "N" if k < 3 else "N*m") for k, c in enumerate("XYZKMN")})
