@@ -3,13 +3,18 @@ description: >
   Paper §3.2: oblique towing of the 1/110 KVLCC2 model (Lpp 2.909 m) at U = 0.763 m/s (15 kn full scale),
   x = U t, y = 0, phi = 0, psi = 15 deg forced (Eq. 37), heave and pitch free (Eq. 38), propeller at 0 rpm,
   no wind or waves. T_tau_mu along X, Y, K and N (Eq. 39 as corrected in ERRATA item 5).
-  Heave/roll/pitch damping: a fraction of critical, until the radiation issue replaces it.
+  Heave and pitch: radiation from the Capytaine database (Froude-scaled to 1/110): A(inf) and the
+  state-space memory damp the heave and pitch oscillations (the paper's Fig. 3).
 vessel: {file: vessels/kvlcc2.yaml, scale: 110}
 environment: {water_density: 1000 kg/m^3}
 forces:
   - model: gravity
   - model: linear_hydrostatics
   - model: linear_damping
+    critical_fraction: {roll: 0.05}      # roll is forced; heave and pitch are damped by radiation
+  - model: radiation
+    database: hydrodb/kvlcc2.nc
+    dofs: [heave, pitch]
   - model: mmg_hull
     resistance: none                 # Holtrop-Mennen below, as in the paper
   - model: holtrop_mennen

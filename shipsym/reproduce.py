@@ -180,6 +180,7 @@ def reproduce(out: str | Path = "reports") -> Path:
             lim = six.criteria.get(key, (None, None, None))[1]
             limit = next((f"≤ {c[1]:.1f}" for k, c in six.criteria.items() if k.startswith(key.split(" [")[0])), "")
             lines.append(f"| {name} | {key} | {v:.3f} | {three.values[key]:.3f} | {limit if lim is None else f'≤ {lim:.1f}'} |")
+    lines += waves_section(out)
     lines += ocp_section(out)
     lines += ["", "Figures: " + ", ".join(sorted(p.name for p in out.glob("*.png"))), ""]
     report = out / "paper_reproduction.md"
@@ -255,3 +256,38 @@ def ocp_section(out: Path) -> list[str]:
               "rudder for a while, so it accepts smaller rudders. Where both are within the limits they agree to a few "
               "hundredths of a degree: the perfect-rudder forcing force is what the real rudder has to deliver.", ""]
     return lines
+
+
+def waves_section(out: Path) -> list[str]:
+    """The paper's §3.3 with the regular wave: nonlinear Froude-Krylov, radiation, diffraction (Figs. 5–7)."""
+    free = run_case("forced_heading_waves_free", out)
+    yaw = run_case("forced_heading_waves_yaw_moment", out)
+    rud = run_case("forced_heading_waves_perfect_rudder", out)
+    figure_motions({"heading free": free, "heading forced (yaw moment)": yaw},
+                   "Heading free vs forced to 0° in wind and waves (cf. paper Fig. 5)", out / "fig5_waves_heading_free_vs_forced.png")
+    figure_motions({"pure yaw moment": yaw, "perfect rudder (χ_rd = −170 m)": rud},
+                   "Forced heading in wind and waves: two T_τμ (cf. paper Fig. 6)", out / "fig6_waves_forced_heading_motions.png")
+    figure_forces({"pure yaw moment": yaw, "perfect rudder (χ_rd = −170 m)": rud},
+                  "Forced heading in wind and waves: extra force (cf. paper Fig. 7)", out / "fig7_waves_forced_heading_extra_force.png")
+    psi = np.degrees(np.unwrap(free.psi.values))
+    t = free.time.values
+    return [
+        "", "## §3.3 in wind and waves (regular wave T = 8 s, H = 2 m towards 120°)", "",
+        "Nonlinear hydrostatics and Froude-Krylov on the parametric hull mesh (≈ 900 triangles), radiation "
+        "(state space fitted to the committed Capytaine database) and diffraction (Eq. 36), plus a viscous roll "
+        "damping (the radiation roll damping of a ship is small).", "",
+        "| quantity | paper | shipsym |", "| --- | --- | --- |",
+        f"| ψ at 300 s, heading free | −5° | {np.interp(300, t, psi):.1f}° |",
+        f"| ψ at 1200 s, heading free | −68° | {psi[-1]:.1f}° |",
+        f"| max \\|ψ\\| with the heading forced | 0 | {np.degrees(np.abs(yaw.psi).max()):.1e}° |",
+        f"| heave, standard deviation 600–1200 s (forced heading) | Fig. 5 | {float(yaw.z.sel(time=slice(600, 1200)).std()):.3f} m |",
+        f"| roll, max 600–1200 s (forced heading) | Fig. 5 | {np.degrees(float(np.abs(yaw.phi.sel(time=slice(600, 1200))).max())):.2f}° |",
+        f"| pitch, max 600–1200 s (forced heading) | Fig. 5 | {np.degrees(float(np.abs(yaw.theta.sel(time=slice(600, 1200))).max())):.2f}° |",
+        f"| mean yaw moment 600–1200 s (pure yaw moment) | Fig. 7 | {float(yaw.extra_force_N.sel(time=slice(600, 1200)).mean()) / 1e6:.2f} MN m |",
+        f"| mean side force μ 600–1200 s (perfect rudder) | Fig. 7 | {float(rud.mu_psi.sel(time=slice(600, 1200)).mean()) / 1e3:.1f} kN |",
+        f"| max \\|y\\| difference, yaw moment vs perfect rudder | hardly visible | {float(np.abs(yaw.y - rud.y).max()):.1f} m |",
+        "", "As without waves, the free heading drifts towards the wind faster than in the paper; the wave adds the "
+        "first-order heave, roll and pitch motions but little mean yaw moment. The departures listed above (hull "
+        "lines and resistance, sail height, initial speed) explain the difference; the hull mesh here is the "
+        "parametric KVLCC2-like form, not the model's lines.", "",
+    ]

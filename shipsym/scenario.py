@@ -252,6 +252,9 @@ def _forces(items: list, path: str, base: Path, vessel: VesselSpec) -> list[Forc
         if kind in vessel.model_data:
             # the vessel file's data for this model (Froude-scaled), overridden key by key by the scenario's
             defaults, scaling = vessel.model_data[kind]
+            for group in REGISTRY[kind].exclusive_keys:
+                if group & set(item):
+                    defaults = {k: v for k, v in defaults.items() if k not in group}
             merged = {**defaults, **item}
             node = Node(merged, f"{path}[{k}]", base, scaling, {key for key in defaults if key not in item})
             node.raw("model"), node.raw("name", None)

@@ -183,7 +183,7 @@ def simulate(
             states.append(S[:-1].T)
             outputs.append(res[1].full().T)
             sa = S[:, -1]
-            bar.update(K)
+            bar.update(min(K, n_out - c * K))
         steps = n_chunks * K * m
     elif solver == "cvodes":
         if model.has_discrete:
@@ -204,7 +204,7 @@ def simulate(
             states.append(S.T)
             outputs.append(res[0].full().T)
             x0 = S[:, -1]
-            bar.update(K)
+            bar.update(min(K, n_out - c * K))
         start = time.perf_counter() - elapsed  # wall time of the integration itself
         steps = 0
     else:

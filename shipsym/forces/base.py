@@ -99,6 +99,9 @@ class ForceModel(ABC):
     """Base of all force models; subclasses register themselves with `forces.register`."""
 
     kind: ClassVar[str]
+    #: groups of alternative keys: a scenario giving one drops the vessel file's others (e.g. damping given
+    #: as a diagonal replaces the file's critical fractions)
+    exclusive_keys: ClassVar[tuple[frozenset[str], ...]] = ()
     #: names and units of internal states, if any
     state_names: tuple[str, ...] = ()
     state_units: tuple[str, ...] = ()

@@ -62,6 +62,7 @@ def critical_damping(node: Node, vessel) -> np.ndarray:
 @register
 class LinearDamping(ForceModel):
     kind = "linear_damping"
+    exclusive_keys = (frozenset({"critical_fraction", "diagonal", "matrix_si"}),)
 
     def __init__(self, name, node, vessel):
         super().__init__(name, node, vessel)

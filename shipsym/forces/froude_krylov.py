@@ -67,7 +67,8 @@ def clipped_triangle_function() -> ca.Function:
     F3, M3 = _sub_triangle(v[0], v[1], v[2], p[0], p[1], p[2], n)
     F = ca.if_else(nw == 3, F3, ca.if_else(nw == 2, F2a + F2b, ca.if_else(nw == 1, F1, ca.SX.zeros(3))))
     M = ca.if_else(nw == 3, M3, ca.if_else(nw == 2, M2a + M2b, ca.if_else(nw == 1, M1, ca.SX.zeros(3))))
-    return ca.Function("clipped_triangle", [*v, n, d, p], [F, M])
+    # never inlined: the right-hand side calls it once per triangle, so generated code stays small
+    return ca.Function("clipped_triangle", [*v, n, d, p], [F, M], {"never_inline": True, "cse": True})
 
 
 def triangles(mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:

@@ -36,6 +36,8 @@ def _yaw_rotation(c: ca.SX, s: ca.SX) -> ca.SX:
 @register
 class LinearHydrostatics(ForceModel):
     kind = "linear_hydrostatics"
+    exclusive_keys = (frozenset({"stiffness_matrix_si", "waterplane_area", "gm_transverse", "gm_longitudinal",
+                                 "centre_of_flotation_x"}),)
 
     def __init__(self, name, node, vessel):
         super().__init__(name, node, vessel)

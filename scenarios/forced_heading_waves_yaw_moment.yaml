@@ -1,0 +1,38 @@
+name: forced_heading_waves_yaw_moment
+description: >
+  Paper §3.3 with waves: full-scale KVLCC2 with three soft sails, true wind 10 m/s towards the East, regular
+  wave T = 8 s, H = 2 m travelling towards 120 deg, propeller at 99 rpm, rudder fixed at 0 deg, 1200 s,
+  heading forced to 0 deg by a pure yaw moment. Nonlinear hydrostatics and Froude-Krylov on the parametric hull mesh, radiation (state space) and
+  diffraction from the committed Capytaine database. Initial speed 15 kn (assumed).
+vessel: {file: vessels/kvlcc2.yaml}
+environment:
+  waves: {type: regular, height: 2 m, period: 8 s, direction: 120 deg}
+forces:
+  - model: gravity
+  - model: nonlinear_hydrostatics
+    mesh: {parametric: kvlcc2, stations: 30, levels: 6, freeboard: 6 m}
+  - model: radiation
+    database: hydrodb/kvlcc2.nc
+    dofs: [heave, roll, pitch]
+  - model: diffraction
+    database: hydrodb/kvlcc2.nc
+    forward_speed: 15 kn
+  - model: linear_damping
+    diagonal: {roll: 2.0e9 N*m*s}        # viscous roll damping (radiation roll damping is small)
+  - model: mmg_hull
+    resistance: none
+  - model: holtrop_mennen
+  - model: propeller
+    speed: 99 rpm
+  - model: rudder
+    command: {type: constant, angle: 0 deg}
+  - model: wind
+    speed: 10 m/s
+    direction: 90 deg
+  - model: sails
+forcing:
+  dofs:
+    psi: {motion: constant, value: 0 deg}
+  extra_force: [moment_n]
+initial: {u: 15 kn}
+simulation: {t_end: 1200 s, dt: 0.1 s, output_step: 1 s}
