@@ -94,7 +94,23 @@ def run_benchmarks(quick: bool = False) -> dict[str, float]:
     run_turning_benchmark()
     results.update(run_sweep_benchmark(200 if quick else 1000))
     results.update(run_ocp_benchmark())
+    results.update(run_waves_benchmark())
     return results
+
+
+def run_waves_benchmark() -> dict[str, float]:
+    """The paper's 1200 s full-scale case in wind and waves: nonlinear Froude-Krylov on the mesh, state-space
+    radiation, diffraction, MMG, sails; RK4 at 0.1 s. Wall time of the loop and the real-time factor."""
+    from .scenario import load_scenario
+
+    model = ShipModel(load_scenario(_scenario_path("forced_heading_waves_free.yaml")))
+    simulate(model, t_end=10.0, progress=False)  # compile once
+    res = simulate(model, progress=False)
+    rt = res.t[-1] / res.wall_time
+    print(f"\nforced heading in wind and waves, 1200 s, RK4 dt = {res.dt:g} s ({res.steps} steps, "
+          f"{model.rhs_core.n_instructions():,} instructions per right-hand side): {res.wall_time:.2f} s, "
+          f"{rt:,.0f}× real time (target ≥ 1000×)")
+    return {"waves_realtime": rt}
 
 
 def run_ocp_benchmark() -> dict[str, float]:
