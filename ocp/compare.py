@@ -55,6 +55,10 @@ def compare_with_forcing(spec: OCPSpec, horizon: float | None = None) -> Compari
     window = res.t >= res.t[0] + 0.1 * spec.horizon  # leave out the first transient
     for name, run in forced.items():
         if "perfect_rudder" in name:
+            opt, frc = out["rudder_N"] - run["rudder_N"], run["extra_force_N"]
+            d = (opt - frc)[window]
+            rows.append((f"yaw moment at G [MN m]: optimal rudder vs {name} (chi_rd mu)", float(np.mean(opt[window]) / 1e6),
+                         float(np.mean(frc[window]) / 1e6), float(np.sqrt(np.mean(d**2)) / 1e6)))
             opt, frc, what = out["rudder_Y"] - run["rudder_Y"], run["mu_psi"], "side force [kN]"
             scale = 1e-3
         else:

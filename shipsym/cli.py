@@ -132,8 +132,17 @@ def _ocp(args: argparse.Namespace) -> int:
     spec = load_ocp_spec(args.scenario)
     if args.horizon:
         spec.horizon = args.horizon
-    problem = HeadingOCP(load_scenario(spec.ship), spec)
-    res = problem.solve()
+    comparison = None
+    if spec.compare:
+        from ocp.compare import compare_with_forcing
+
+        comparison = compare_with_forcing(spec)
+        res = comparison.ocp
+        i_delta = res.model.state_names.index("rudder_delta")
+    else:
+        problem = HeadingOCP(load_scenario(spec.ship), spec)
+        res = problem.solve()
+        i_delta = problem.i_delta
     print(f"{spec.name}: IPOPT {res.status} after {res.iterations} iterations in {res.solve_time:.2f} s "
           f"({res.solve_time / max(res.iterations, 1):.3f} s/iteration), objective {res.objective:.4g}")
     if not res.success:
@@ -143,7 +152,12 @@ def _ocp(args: argparse.Namespace) -> int:
     import numpy as np
 
     print(f"max |psi - psi_ref| = {np.degrees(psi_err):.4f} deg; rudder angle "
-          f"{np.degrees(res.states[:, problem.i_delta].min()):.2f} … {np.degrees(res.states[:, problem.i_delta].max()):.2f} deg")
+          f"{np.degrees(res.states[:, i_delta].min()):.2f} … {np.degrees(res.states[:, i_delta].max()):.2f} deg")
+    if comparison is not None:
+        print(f"\n{'comparison with the forcing scenarios':<78}{'optimal':>10}{'forcing':>10}{'RMS diff':>10}")
+        for name, a, b, rms in comparison.table:
+            cell = lambda v: f"{v:>10.3g}" if v == v else f"{'':>10}"  # noqa: E731
+            print(f"{name:<78}{cell(a)}{cell(b)}{cell(rms)}")
     out = Path(args.output) if args.output else Path("out") / f"{spec.name}.nc"
     write_netcdf(ocp_dataset(res, spec), out)
     print(f"wrote {out}")
