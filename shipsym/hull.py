@@ -143,6 +143,31 @@ def hull_mesh(form: HullForm, n_x: int = 80, n_z: int = 16, freeboard: float = 0
     return Mesh(np.vstack(verts), np.array(faces))
 
 
+def box_mesh(L: float, B: float, d: float, freeboard: float = 0.0, n: int = 6) -> Mesh:
+    """A rectangular box from z = -freeboard to the keel z = d (sides, ends and bottom; open top), outward normals."""
+    xs, zs, ys = np.linspace(-L / 2, L / 2, n + 1), np.linspace(-freeboard, d, n + 1), np.linspace(-B / 2, B / 2, n + 1)
+    verts: list[np.ndarray] = []
+    faces: list[list[int]] = []
+
+    def grid(P: np.ndarray) -> None:
+        base = sum(len(v) for v in verts)
+        verts.append(P.reshape(-1, 3))
+        n0, n1 = P.shape[0], P.shape[1]
+        for i in range(n0 - 1):
+            for j in range(n1 - 1):
+                faces.append([base + i * n1 + j, base + i * n1 + j + 1, base + (i + 1) * n1 + j + 1, base + (i + 1) * n1 + j])
+
+    X, Z = np.meshgrid(xs, zs, indexing="ij")
+    grid(np.stack([X, np.full_like(X, B / 2), Z], -1))
+    grid(np.stack([X, np.full_like(X, -B / 2), Z], -1)[:, ::-1])
+    Xb, Yb = np.meshgrid(xs, ys, indexing="ij")
+    grid(np.stack([Xb, Yb, np.full_like(Xb, d)], -1)[:, ::-1])
+    Yt, Zt = np.meshgrid(ys, zs, indexing="ij")
+    grid(np.stack([np.full_like(Yt, L / 2), Yt, Zt], -1)[:, ::-1])
+    grid(np.stack([np.full_like(Yt, -L / 2), Yt, Zt], -1))
+    return Mesh(np.vstack(verts), np.array(faces))
+
+
 @dataclass
 class Hydrostatics:
     volume: float

@@ -111,3 +111,16 @@ def read_database(path: str | Path) -> HydroDB:
     order = np.argsort(om[finite])
     return HydroDB(om[finite][order], A[order], B[order], A_inf, A_0, heading, FK[order], DF[order],
                    float(ds["rho"].values), float(ds["g"].values), float(ds["water_depth"].values))
+
+
+def load_for_vessel(node, vessel) -> HydroDB:
+    """The database named by a force model's `database:` key, Froude-scaled to the vessel's scale."""
+    from .errors import ScenarioError
+
+    path = node.path_to("database")
+    if not path.is_file():
+        raise ScenarioError(node.sub("database"), f"no such database: {path}")
+    db = read_database(path)
+    if vessel.scaling is not None:
+        db = db.froude_scaled(vessel.scaling.scale, vessel.scaling.density_ratio)
+    return db

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from shipsym.hull import HullForm, Mesh, hull_mesh, mesh_hydrostatics
+from shipsym.hull import HullForm, Mesh, box_mesh, hull_mesh, mesh_hydrostatics
 
 
 @pytest.fixture(scope="module")
@@ -46,25 +46,7 @@ def test_mesh_hydrostatics_match_the_exact_integrals(form):
 def test_box_mesh_hydrostatics_are_exact():
     """A wall-sided box (q -> infinity is a box): volume L B d, KB d/2, BM_T B^2/(12 d)."""
     L, B, d = 100.0, 20.0, 8.0
-    xs, zs = np.linspace(-L / 2, L / 2, 11), np.linspace(0, d, 5)
-    verts, faces = [], []
-    def grid(P):  # noqa: E306
-        base = sum(len(v) for v in verts)
-        verts.append(P.reshape(-1, 3))
-        n0, n1 = P.shape[0], P.shape[1]
-        for i in range(n0 - 1):
-            for j in range(n1 - 1):
-                faces.append([base + i * n1 + j, base + i * n1 + j + 1, base + (i + 1) * n1 + j + 1, base + (i + 1) * n1 + j])
-    X, Z = np.meshgrid(xs, zs, indexing="ij")
-    grid(np.stack([X, np.full_like(X, B / 2), Z], -1))          # starboard side
-    grid(np.stack([X, np.full_like(X, -B / 2), Z], -1)[:, ::-1])  # port side (reversed: outward)
-    ys = np.linspace(-B / 2, B / 2, 5)
-    Xb, Yb = np.meshgrid(xs, ys, indexing="ij")
-    grid(np.stack([Xb, Yb, np.full_like(Xb, d)], -1)[:, ::-1])   # bottom
-    Yt, Zt = np.meshgrid(ys, zs, indexing="ij")
-    grid(np.stack([np.full_like(Yt, L / 2), Yt, Zt], -1)[:, ::-1])  # bow
-    grid(np.stack([np.full_like(Yt, -L / 2), Yt, Zt], -1))        # stern
-    h = mesh_hydrostatics(Mesh(np.vstack(verts), np.array(faces)), d)
+    h = mesh_hydrostatics(box_mesh(L, B, d, 0.0, n=10), d)
     assert h.volume == pytest.approx(L * B * d, rel=1e-12)
     assert h.waterplane_area == pytest.approx(L * B, rel=1e-12)
     assert h.kb == pytest.approx(d / 2, rel=1e-12)

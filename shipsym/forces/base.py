@@ -52,6 +52,12 @@ class ForceContext:
         """NED position of a body-fixed point given from O_b."""
         return self.X[0:3] + ca.mtimes(self.R, point)
 
+    def origin_transform(self) -> ca.SX:
+        """T with V_O = T V_u (velocity of the body origin and omega); generalised forces at O map to G by T^T."""
+        T = ca.SX.eye(6)
+        T[0:3, 3:6] = skew(self.r_G)
+        return T
+
     def at_G(self, force: ca.SX, point: ca.SX, moment: ca.SX | None = None) -> ca.SX:
         """A force (body axes) applied at a body point, plus a free moment, as a 6-vector at G."""
         m = ca.mtimes(skew(point - self.r_G), force)

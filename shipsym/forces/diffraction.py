@@ -16,8 +16,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ScenarioError
-from ..hydrodb import read_database
-from ..kinematics import skew
+from ..hydrodb import load_for_vessel
 from . import register
 from .base import ForceContext, ForceModel, ForceResult, Scope
 
@@ -30,12 +29,7 @@ class Diffraction(ForceModel):
 
     def __init__(self, name, node, vessel):
         super().__init__(name, node, vessel)
-        path = node.path_to("database")
-        if not path.is_file():
-            raise ScenarioError(node.sub("database"), f"no such database: {path}")
-        db = read_database(path)
-        if vessel.scaling is not None:
-            db = db.froude_scaled(vessel.scaling.scale, vessel.scaling.density_ratio)
+        db = load_for_vessel(node, vessel)
         if vessel.waves is None:
             raise ScenarioError(node.path, "diffraction needs incident waves: add environment.waves")
         self.waves = vessel.waves
@@ -72,7 +66,6 @@ class Diffraction(ForceModel):
                 im = interp[2 * k + 1](ca.vertcat(we_c, b))
                 sign = ca.if_else(rel < 0, MIRROR[k], 1.0)
                 F[k] += sign * a * (re * c - im * s)
-        T = ca.SX.eye(6)
-        T[0:3, 3:6] = skew(ctx.r_G)
+        T = ctx.origin_transform()
         tau = ca.mtimes(T.T, F)  # at the body origin -> at G
         return ForceResult(tau, {f"at_origin_{c}": (F[k], "N" if k < 3 else "N*m") for k, c in enumerate("XYZKMN")})

@@ -13,8 +13,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ScenarioError
-from ..hydrodb import read_database
-from ..kinematics import skew
+from ..hydrodb import load_for_vessel
 from ..radiation import fit_state_space
 from . import register
 from .base import ForceContext, ForceModel, ForceResult, Scope
@@ -28,12 +27,7 @@ class Radiation(ForceModel):
 
     def __init__(self, name, node, vessel):
         super().__init__(name, node, vessel)
-        path = node.path_to("database")
-        if not path.is_file():
-            raise ScenarioError(node.sub("database"), f"no such database: {path}")
-        db = read_database(path)
-        if vessel.scaling is not None:
-            db = db.froude_scaled(vessel.scaling.scale, vessel.scaling.density_ratio)
+        db = load_for_vessel(node, vessel)
         names = node.list("dofs", ["heave", "roll", "pitch"])
         for k, d in enumerate(names):
             if d not in _DOF:
@@ -58,8 +52,7 @@ class Radiation(ForceModel):
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
         # V at the body origin: v_O = v_G + r_G x omega
-        T = ca.SX.eye(6)
-        T[0:3, 3:6] = skew(ctx.r_G)
+        T = ctx.origin_transform()
         V_O = ca.mtimes(T, ctx.V)
         F = ca.SX.zeros(6)
         rates = []

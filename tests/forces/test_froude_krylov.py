@@ -3,36 +3,12 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from shipsym.hull import HullForm, Mesh, hull_mesh, mesh_hydrostatics
+from shipsym.hull import HullForm, Mesh, box_mesh, hull_mesh, mesh_hydrostatics
 from shipsym.kinematics import quaternion_from_euler
 from shipsym.model import ShipModel
 from shipsym.scenario import parse_scenario
 
 L, B, D, FREEBOARD = 100.0, 20.0, 8.0, 8.0
-
-
-def box_mesh(L, B, d, f, n=6) -> Mesh:
-    """A closed-sided box (no deck) from z = -f to the keel z = d, outward normals."""
-    xs, zs, ys = np.linspace(-L / 2, L / 2, n + 1), np.linspace(-f, d, n + 1), np.linspace(-B / 2, B / 2, n + 1)
-    verts, faces = [], []
-
-    def grid(P):
-        base = sum(len(v) for v in verts)
-        verts.append(P.reshape(-1, 3))
-        n0, n1 = P.shape[0], P.shape[1]
-        for i in range(n0 - 1):
-            for j in range(n1 - 1):
-                faces.append([base + i * n1 + j, base + i * n1 + j + 1, base + (i + 1) * n1 + j + 1, base + (i + 1) * n1 + j])
-
-    X, Z = np.meshgrid(xs, zs, indexing="ij")
-    grid(np.stack([X, np.full_like(X, B / 2), Z], -1))
-    grid(np.stack([X, np.full_like(X, -B / 2), Z], -1)[:, ::-1])
-    Xb, Yb = np.meshgrid(xs, ys, indexing="ij")
-    grid(np.stack([Xb, Yb, np.full_like(Xb, d)], -1)[:, ::-1])
-    Yt, Zt = np.meshgrid(ys, zs, indexing="ij")
-    grid(np.stack([np.full_like(Yt, L / 2), Yt, Zt], -1)[:, ::-1])
-    grid(np.stack([np.full_like(Yt, -L / 2), Yt, Zt], -1))
-    return Mesh(np.vstack(verts), np.array(faces))
 
 
 def _model(tmp_path, mesh: Mesh, mass_t: float, cog_z: float, extra: str = "") -> ShipModel:
