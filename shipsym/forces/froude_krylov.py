@@ -83,6 +83,26 @@ def triangles(mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:
     return tri[keep], nrm[keep] / norm[keep, None]
 
 
+def mesh_from_node(mesh_node, vessel) -> Mesh:
+    """`mesh: {file: hull.stl}` (body axes, m) or `mesh: {parametric: kvlcc2, stations, levels, freeboard}`
+    (the parametric hull sized by the vessel's particulars)."""
+    if mesh_node.has("file"):
+        path = mesh_node.path_to("file")
+        if not path.is_file():
+            raise ScenarioError(mesh_node.sub("file"), f"no such mesh file: {path}")
+        mesh = Mesh.read(path)
+    else:
+        mesh_node.string("parametric", choices=("kvlcc2",))
+        vp = vessel.particulars
+        form = HullForm(lpp=vp.get("lpp", 320.0), beam=vp.get("beam", 58.0), draught=vp.get("draught", 20.8),
+                        block_coefficient=vp.get("block_coefficient", 0.81)).solved()
+        mesh = hull_mesh(form, int(mesh_node.number("stations", 40, positive=True, integer=True)),
+                         int(mesh_node.number("levels", 10, positive=True, integer=True)),
+                         mesh_node.quantity("freeboard", "length", 0.0))
+    mesh_node.finish()
+    return mesh
+
+
 @register
 class NonlinearHydrostatics(ForceModel):
     """Pressure integration over the instantaneous wetted surface; with the scenario's waves: Froude-Krylov."""
@@ -91,21 +111,7 @@ class NonlinearHydrostatics(ForceModel):
 
     def __init__(self, name, node, vessel):
         super().__init__(name, node, vessel)
-        mesh_node = node.node("mesh")
-        if mesh_node.has("file"):
-            path = mesh_node.path_to("file")
-            if not path.is_file():
-                raise ScenarioError(mesh_node.sub("file"), f"no such mesh file: {path}")
-            self.mesh = Mesh.read(path)
-        else:
-            kind = mesh_node.string("parametric", choices=("kvlcc2",))
-            vp = vessel.particulars
-            form = HullForm(lpp=vp.get("lpp", 320.0), beam=vp.get("beam", 58.0), draught=vp.get("draught", 20.8),
-                            block_coefficient=vp.get("block_coefficient", 0.81)).solved() if kind == "kvlcc2" else None
-            self.mesh = hull_mesh(form, int(mesh_node.number("stations", 40, positive=True, integer=True)),
-                                  int(mesh_node.number("levels", 10, positive=True, integer=True)),
-                                  mesh_node.quantity("freeboard", "length", 0.0))
-        mesh_node.finish()
+        self.mesh = mesh_from_node(node.node("mesh"), vessel)
         self.use_waves = node.raw("waves", True) and vessel.waves is not None
         self.waves = vessel.waves if self.use_waves else None
         node.finish()

@@ -14,7 +14,7 @@ matrix or from the waterplane:
     K55 = rho g V GM_L + rho g A_wp x_F**2   (GM_L about the centre of flotation, moved to P)
 
 with x_F the longitudinal position of the centre of flotation from P (positive forward; pitch
-positive bow up).
+positive bow up). With `mesh:` the waterplane, volume, KB and BM come from a hull mesh (GM = KB + BM - KG).
 """
 from __future__ import annotations
 
@@ -37,7 +37,7 @@ def _yaw_rotation(c: ca.SX, s: ca.SX) -> ca.SX:
 class LinearHydrostatics(ForceModel):
     kind = "linear_hydrostatics"
     exclusive_keys = (frozenset({"stiffness_matrix_si", "waterplane_area", "gm_transverse", "gm_longitudinal",
-                                 "centre_of_flotation_x"}),)
+                                 "centre_of_flotation_x", "mesh"}),)
 
     def __init__(self, name, node, vessel):
         super().__init__(name, node, vessel)
@@ -52,7 +52,19 @@ class LinearHydrostatics(ForceModel):
         self.phi_eq = eq.quantity("phi", "angle", 0.0)
         self.theta_eq = eq.quantity("theta", "angle", 0.0)
         eq.finish()
-        if node.has("stiffness_matrix_si"):
+        if node.has("mesh"):
+            # the waterplane and volume of a mesh: GM from KB + BM - KG, KG from the vessel's G
+            from ..hull import mesh_hydrostatics
+            from .froude_krylov import mesh_from_node
+
+            mesh = mesh_from_node(node.node("mesh"), vessel)
+            depth = float(np.max(mesh.vertices[:, 2]))
+            h = mesh_hydrostatics(mesh, depth)
+            kg = depth - float(vessel.cog[2])
+            self.K = None
+            self.volume = h.volume
+            self.waterplane = (h.waterplane_area, h.kb + h.bm_t - kg, h.kb + h.bm_l - kg, h.lcf)
+        elif node.has("stiffness_matrix_si"):
             K = np.asarray(node.raw("stiffness_matrix_si"), dtype=float)
             if K.shape != (6, 6):
                 raise ScenarioError(node.sub("stiffness_matrix_si"), f"expected a 6x6 matrix; got shape {K.shape}")

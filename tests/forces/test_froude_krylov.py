@@ -114,3 +114,29 @@ simulation: {{t_end: 1 s, dt: 0.1 s}}
         Fz = model.force_sum(t, s, p).full().ravel()[2]
         expected = static - rho * g * a * np.exp(-k * d) * Lb * Bb * np.cos(-w * t)
         assert Fz == pytest.approx(expected, abs=0.01 * rho * g * a * Lb * Bb)
+
+
+def test_linear_hydrostatics_takes_its_waterplane_volume_and_gm_from_a_mesh(tmp_path):
+    """`linear_hydrostatics: {mesh: …}`: A_wp, V and GM of a box mesh against the closed form."""
+    mesh = box_mesh(L, B, D, FREEBOARD)
+    mesh.write(tmp_path / "hull.stl")
+    text = """
+name: lin_from_mesh
+vessel:
+  mass: 13120 t
+  centre_of_gravity: {x: 0 m, y: 0 m, z: -1 m}
+  radii_of_gyration: {kxx: 7 m, kyy: 25 m, kzz: 25 m}
+forces:
+  - model: linear_hydrostatics
+    mesh: {file: hull.stl}
+simulation: {t_end: 1 s, dt: 0.1 s}
+"""
+    model = ShipModel(parse_scenario(text, tmp_path / "lin.yaml"))
+    hydro = model.scenario.forces[0]
+    V, BM, KG = L * B * D, B**2 / (12 * D), D + 1.0
+    assert hydro.volume == pytest.approx(V, rel=1e-12)
+    awp, gmt, gml, xf = hydro.waterplane
+    assert awp == pytest.approx(L * B, rel=1e-12)
+    assert gmt == pytest.approx(D / 2 + BM - KG, rel=1e-9)
+    assert gml == pytest.approx(D / 2 + L**2 / (12 * D) - KG, rel=1e-9)
+    assert xf == pytest.approx(0.0, abs=1e-9)
