@@ -230,12 +230,14 @@ def ocp_section(out: Path) -> list[str]:
         fig.suptitle(f"Optimal rudder vs forcing, {horizon:.0f} s horizon")
         _save(fig, out / f"ocp_vs_forcing_{horizon:.0f}s.png")
     lines += [
-        "The optimal rudder's side force follows μ of the perfect-rudder forcing closely: both hold the heading with a "
-        "side force at the stern, and the hull's drift response is the same. Its yaw moment differs from χ_rd μ by the "
-        "real rudder's lever arm (x_R + a_H x_H = −206 m about midship, including the hull interaction a_H, against "
-        "χ_rd = −170 m about G) and its drag X_R; the pure-yaw-moment forcing needs a markedly larger moment, because "
-        "without a side force the ship does not take up the drift whose hull yaw moment helps the rudder — the paper's "
-        "point that a pure moment is a poor model of a rudder.",
+        "The optimal rudder's side force follows μ of the perfect-rudder forcing closely, and so does its yaw "
+        "moment about G with χ_rd μ (about 0.5 %): both hold the heading with a side force at the stern and the hull "
+        "takes up the same drift. The residual is the real rudder's effective lever arm: with Y_R = −(1 + a_H) F_N "
+        "and N_R = −(x_R + a_H x_H) L F_N about midship, the moment about G over the side force is "
+        "[(x_R + a_H x_H) L − x_G (1 + a_H)] / (1 + a_H) ≈ −168 m against χ_rd = −170 m; the rudder's drag X_R "
+        "(absent from the forcing) slows the ship slightly. The pure-yaw-moment forcing needs a markedly larger "
+        "moment, because without a side force the ship does not take up the drift whose hull yaw moment helps the "
+        "rudder — the paper's point that a pure moment is a poor model of a rudder.",
         "",
     ]
     areas = [1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 112.5]

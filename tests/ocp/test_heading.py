@@ -57,9 +57,9 @@ def test_resimulating_the_optimal_rudder_reproduces_the_states(solved, tmp_path)
 
 def test_optimal_rudder_force_converges_to_the_perfect_rudder_forcing_force():
     """Constant disturbance (wind on the sails, calm water): the optimal rudder's side force and yaw moment
-    settle on the perfect-rudder forcing's. Tolerances: 3 % on the side force; 10 % on the yaw moment, whose
-    residual comes from the real rudder's lever arm (x_R + a_H x_H = -206 m about midship) and drag versus the
-    forcing's chi_rd = -170 m."""
+    settle on the perfect-rudder forcing's. Tolerances: 3 % on the side force; 3 % on the yaw moment, whose
+    residual comes from the real rudder's effective lever arm about G, [(x_R + a_H x_H) L - x_G (1 + a_H)] /
+    (1 + a_H) = -168 m, and its drag, versus the forcing's chi_rd = -170 m (about 1 %)."""
     spec = load_ocp_spec(SCENARIOS / "ocp_heading_wind.yaml")
     c = compare_with_forcing(spec, horizon=300.0)
     run = c.forced["forced_heading_perfect_rudder"]
@@ -67,7 +67,7 @@ def test_optimal_rudder_force_converges_to_the_perfect_rudder_forcing_force():
     Y_opt = (c.ocp_out["rudder_Y"] - run["rudder_Y"])[w].mean()
     N_opt = (c.ocp_out["rudder_N"] - run["rudder_N"])[w].mean()
     assert Y_opt == pytest.approx(run["mu_psi"][w].mean(), rel=0.03)
-    assert N_opt == pytest.approx(run["extra_force_N"][w].mean(), rel=0.10)
+    assert N_opt == pytest.approx(run["extra_force_N"][w].mean(), rel=0.03)
     assert abs(N_opt) > 1e6  # a real disturbance: tens of MN m
 
 
