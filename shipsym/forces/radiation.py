@@ -1,11 +1,16 @@
-"""Radiation from the hydrodynamic database (Eqs. 32, 34, 35 at zero speed): A(inf) into M_T and the
-memory force by fitted state-space models whose states are part of the ship model.
+"""Radiation from the hydrodynamic database (Eqs. 32, 34, 35): A(inf) into M_T, the memory force by fitted
+state-space models whose states are part of the ship model, and the forward-speed correction.
 
-    tau_rad,i = -sum_j C_ij x_ij,  x_ij_dot = A_ij x_ij + B_ij v_j   (v: velocity of the database's
-    reference point, the body origin; tau moved to G)
+    tau_rad = -A_inf V_dot + A_inf L_S(V_bar) (V - V_bar) - int K(t', V_bar) (V(t - t') - V_bar) dt'
+    K(t, V_bar) = K_B(t) - K_A(t) L_S(V_bar),   K_B = 2/pi int B cos,   K_A = 2/pi int (A - A_inf) cos
 
+with (ERRATA item 7) (L_S V)_1 = -v_bar r, (L_S V)_2 = u_bar r, (L_S V)_3 = v_bar p - u_bar q. Each DOF pair's
+K_B is the impulse response of the fitted H(s) = C (sI - A)^-1 B with H(0) = 0, so K_A(t) = int_0^t K_B,
+whose transfer function is H(s)/s: the same (A, B) with the numerator shifted (C_A). The K_B part is driven
+by V - V_bar, the K_A part by L_S(V_bar)(V - V_bar) (its own states, only when V_bar is not zero). V is the
+velocity of the database's reference point (the body origin); forces are moved to G. V_bar = (u_bar, v_bar)
+is the mean horizontal velocity, a parameter (`mean_velocity`, default zero: the zero-speed model).
 The database's A(inf) for the radiating DOFs replaces the vessel's own added masses for those DOFs.
-The forward-speed correction terms (L_S of ERRATA item 7) are not included yet.
 """
 from __future__ import annotations
 
@@ -34,6 +39,9 @@ class Radiation(ForceModel):
                 raise ScenarioError(f"{node.sub('dofs')}[{k}]", f"unknown DOF {d!r}; expected one of {', '.join(_DOF)}")
         self.dofs = sorted(_DOF[d] for d in names)
         order = int(node.number("order", 4, positive=True, integer=True))
+        mv = node.node("mean_velocity", {})
+        self.mean_velocity = (mv.quantity("u", "speed", 0.0), mv.quantity("v", "speed", 0.0))
+        mv.finish()
         node.finish()
         self.A_inf = np.zeros((6, 6))
         idx = np.ix_(self.dofs, self.dofs)
@@ -47,23 +55,41 @@ class Radiation(ForceModel):
                     ss = fit_state_space(db.omega, db.added_mass[:, i, j], db.damping[:, i, j], db.added_mass_inf[i, j], order)
                     self.pairs.append((i, j, ss))
         self.fit_quality = {(i, j): (ss.r2_added_mass, ss.r2_damping) for i, j, ss in self.pairs}
-        self.state_names = tuple(f"x{i}{j}_{k}" for i, j, ss in self.pairs for k in range(len(ss.A)))
-        self.state_units = tuple("m*s" if j < 3 else "rad*s" for i, j, ss in self.pairs for _ in range(len(ss.A)))
+        self.forward_speed = any(self.mean_velocity)
+        # states: the K_B part of every pair, then (with a mean velocity) the K_A part of every pair
+        parts = ("B", "A") if self.forward_speed else ("B",)
+        self.state_names = tuple(f"x{part}{i}{j}_{k}" for part in parts for i, j, ss in self.pairs for k in range(len(ss.A)))
+        self.state_units = tuple("m*s" if j < 3 else "rad*s" for _ in parts for i, j, ss in self.pairs for _ in range(len(ss.A)))
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
         # V at the body origin: v_O = v_G + r_G x omega
         T = ctx.origin_transform()
         V_O = ca.mtimes(T, ctx.V)
+        u_bar = scope.scalar("mean_velocity_u", self.mean_velocity[0], "m/s")
+        v_bar = scope.scalar("mean_velocity_v", self.mean_velocity[1], "m/s")
+        dV = V_O - ca.vertcat(u_bar, v_bar, 0, 0, 0, 0)
+        p, q, r = dV[3], dV[4], dV[5]
+        LS_dV = ca.vertcat(-v_bar * r, u_bar * r, v_bar * p - u_bar * q, 0, 0, 0)  # ERRATA item 7
         F = ca.SX.zeros(6)
         rates = []
         k = 0
         for i, j, ss in self.pairs:
             n = len(ss.A)
             x = states[k:k + n]
-            rates.append(ca.mtimes(ca.DM(ss.A), x) + ca.DM(ss.B) * V_O[j])
+            rates.append(ca.mtimes(ca.DM(ss.A), x) + ca.DM(ss.B) * dV[j])
             F[i] -= ca.mtimes(ca.DM(ss.C), x)
             k += n
+        if self.forward_speed:
+            for i, j, ss in self.pairs:
+                n = len(ss.A)
+                x = states[k:k + n]
+                C_A = np.append(ss.C.ravel()[1:], 0.0)[None, :]  # H(s) / s: the numerator shifted by one power
+                rates.append(ca.mtimes(ca.DM(ss.A), x) + ca.DM(ss.B) * LS_dV[j])
+                F[i] += ca.mtimes(ca.DM(C_A), x)
+                k += n
+        A_inf = ca.DM(self.A_inf)
+        F += ca.mtimes(A_inf, LS_dV)
         tau = ca.mtimes(T.T, F)  # generalised force at O -> at G
-        A_G = ca.mtimes(T.T, ca.mtimes(ca.DM(self.A_inf), T))
+        A_G = ca.mtimes(T.T, ca.mtimes(A_inf, T))
         outputs = {f"memory_{c}": (F[d], "N" if d < 3 else "N*m") for c, d in zip("XYZKMN", range(6)) if d in self.dofs}
         return ForceResult(tau, outputs, state_rates=ca.vertcat(*rates), added_mass=A_G)

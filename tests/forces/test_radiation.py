@@ -93,3 +93,38 @@ def test_heave_decay_of_the_hull_shows_the_database_damping():
     zeta_db = B / (2 * (m + np.interp(wn, db.omega, db.added_mass[:, 2, 2])) * wn)
     assert period == pytest.approx(2 * np.pi / wn, rel=0.03)
     assert zeta_sim == pytest.approx(zeta_db, rel=0.15)
+
+
+def test_forward_speed_memory_kernel_is_the_integral_of_the_zero_speed_kernel():
+    """K_A(t) = 2/pi int (A - A_inf) cos(omega t) d omega equals int_0^t K_B: the state space realises it as H(s)/s."""
+    from shipsym.radiation import fit_state_space
+    from scipy.linalg import expm
+
+    db = read_database(DB)
+    ss = fit_state_space(db.omega, db.added_mass[:, 2, 2], db.damping[:, 2, 2], db.added_mass_inf[2, 2], 4)
+    C_A = np.append(ss.C.ravel()[1:], 0.0)
+    t = np.linspace(0.5, 40, 80)
+    K_A_ss = np.array([C_A @ expm(ss.A * tt) @ ss.B.ravel() for tt in t])
+    w0 = np.concatenate([[0.0], db.omega])
+    A0 = np.concatenate([[db.added_mass[0, 2, 2]], db.added_mass[:, 2, 2]]) - db.added_mass_inf[2, 2]
+    w = np.linspace(0, w0[-1], 4000)
+    K_A_num = 2 / np.pi * np.trapezoid(np.interp(w, w0, A0)[None, :] * np.cos(np.outer(t, w)), w, axis=1)
+    scale = np.max(np.abs(K_A_num))
+    # the band ends at 1.6 rad/s: the truncated transform ripples; compare where K_A is significant
+    assert np.max(np.abs(K_A_ss - K_A_num)) <= 0.1 * scale
+
+
+def test_forward_speed_terms_vanish_at_zero_mean_velocity_and_act_with_it():
+    zero = _model("")
+    moving = _model("    mean_velocity: {u: 7 m/s, v: 0 m/s}")
+    assert len(moving.state_names) > len(zero.state_names)
+    p0, p1 = zero.parameter_values(), moving.parameter_values()
+    s0, s1 = zero.initial_state(p0), moving.initial_state(p1)
+    s0[11] = s1[11] = 0.01  # pitch rate q
+    names0, names1 = [c.name for c in zero.channels], [c.name for c in moving.channels]
+    f0 = zero.outputs(0.0, s0, p0).full().ravel()[names0.index("radiation_Z")]
+    f1 = moving.outputs(0.0, s1, p1).full().ravel()[names1.index("radiation_Z")]
+    assert f0 == pytest.approx(0.0, abs=1e-6)  # memory states at rest: no force at zero speed
+    # (A_inf L_S V)_3 = -A_inf,33 u_bar q: the pitch rate at forward speed gives a heave force
+    db = read_database(DB)
+    assert f1 == pytest.approx(db.added_mass_inf[2, 2] * (-7.0 * 0.01), rel=1e-6)
