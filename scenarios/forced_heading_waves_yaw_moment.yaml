@@ -14,6 +14,7 @@ forces:
   - model: radiation
     database: hydrodb/kvlcc2.nc
     dofs: [heave, roll, pitch]
+    mean_velocity: {u: 15 kn, v: 0 m/s}   # forward-speed correction about the mean speed (assumed, as the start)
   - model: diffraction
     database: hydrodb/kvlcc2.nc
     forward_speed: 15 kn

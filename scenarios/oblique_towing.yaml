@@ -15,6 +15,7 @@ forces:
   - model: radiation
     database: hydrodb/kvlcc2.nc
     dofs: [heave, pitch]
+    mean_velocity: {u: 0.737 m/s, v: -0.197 m/s}   # U (cos 15 deg, -sin 15 deg): forward speed and drift, body axes
   - model: mmg_hull
     resistance: none                 # Holtrop-Mennen below, as in the paper
   - model: holtrop_mennen

@@ -160,15 +160,16 @@ def reproduce(out: str | Path = "reports") -> Path:
         "",
         "- Hull lines: the MMG coefficients of Yasukawa & Yoshimura (2015) with R'_0 = 0 and Holtrop-Mennen resistance "
         "(bulb area and C_M assumed); the paper's exact resistance set-up is not given.",
-        "- Sails: centre of effort assumed 40 m above the waterline (the paper does not give it); ORC soft-sail table.",
+        "- Sails: centre of effort assumed 40 m above the waterline (the paper does not give it; the height changes "
+        "the heel, not the yaw drift: see the sensitivity table); ORC soft-sail table.",
         "- Heave/roll/pitch: added masses estimated and damping a fraction of critical; no radiation memory yet, so "
         "the transient oscillations of the paper's Fig. 3 decay with a different rate.",
         "- Initial speed of the §3.3 cases: 15 kn assumed. With 99 rpm and the sails the ship settles near "
         f"{float(yaw.u[-1]) * 3600 / 1852:.1f} kn when the heading is held.",
         "- No waves: the paper's Fig. 5 also has a regular wave (T = 8 s, H = 2 m, towards 120°).",
         "- Hence the free-heading drift is faster than the paper's (−5° at 300 s is matched in sign and order of "
-        "magnitude, the 1200 s value is not): the yaw balance between sails and hull is sensitive to the sail height "
-        "and the hull's N'_v.",
+        "magnitude, the 1200 s value is not): the yaw balance between sails and hull is sensitive to the sails' "
+        "longitudinal position, the speed and the hull's N'_v (sensitivity table below).",
         "",
         "## Manoeuvres (full scale, 15.5 kn, self-propulsion rpm): 6 DOF and 3 DOF (z, φ, θ forced to 0)",
         "",
@@ -180,6 +181,7 @@ def reproduce(out: str | Path = "reports") -> Path:
             lim = six.criteria.get(key, (None, None, None))[1]
             limit = next((f"≤ {c[1]:.1f}" for k, c in six.criteria.items() if k.startswith(key.split(" [")[0])), "")
             lines.append(f"| {name} | {key} | {v:.3f} | {three.values[key]:.3f} | {limit if lim is None else f'≤ {lim:.1f}'} |")
+    lines += sensitivity_section()
     lines += waves_section(out)
     lines += ocp_section(out)
     lines += ["", "Figures: " + ", ".join(sorted(p.name for p in out.glob("*.png"))), ""]
@@ -293,3 +295,41 @@ def waves_section(out: Path) -> list[str]:
         "lines and resistance, sail height, initial speed) explain the difference; the hull mesh here is the "
         "parametric KVLCC2-like form, not the model's lines.", "",
     ]
+
+
+def sensitivity_section() -> list[str]:
+    """How much the free-heading drift moves with the assumptions the paper leaves open (one compiled model:
+    sail height is a parameter, the initial speed an initial state)."""
+    import copy
+
+    sc = load_scenario(_scenarios_dir() / "forced_heading_free.yaml")
+    model = ShipModel(sc)
+    names = [n for n in model.params.names if n.startswith("sails.sail") and n.endswith("position[2]")]
+    rows = []
+    for height in (30.0, 40.0, 50.0):
+        p = model.parameter_values({n: -height for n in names})
+        res = simulate(model, p=p, progress=False)
+        psi = np.degrees(np.unwrap(res.outputs[:, [c.name for c in model.channels].index("psi")]))
+        rows.append((f"sail centre of effort {height:g} m above the waterline", np.interp(300, res.t, psi), psi[-1]))
+    xnames = [n for n in model.params.names if n.startswith("sails.sail") and n.endswith("position[0]")]
+    x0 = {n: model.parameter_values()[model.params.index(n)] for n in xnames}
+    for shift in (-10.0, 10.0):
+        p = model.parameter_values({n: v + shift for n, v in x0.items()})
+        res = simulate(model, p=p, progress=False)
+        psi = np.degrees(np.unwrap(res.outputs[:, [c.name for c in model.channels].index("psi")]))
+        rows.append((f"sails moved {abs(shift):g} m {'aft' if shift < 0 else 'forward'}", np.interp(300, res.t, psi), psi[-1]))
+    base_u = sc.initial.velocity["u"]
+    for kn in (12.0, 18.0):
+        model.scenario.initial = copy.copy(sc.initial)
+        model.scenario.initial.velocity = dict(sc.initial.velocity, u=kn * 1852 / 3600)
+        res = simulate(model, progress=False)
+        psi = np.degrees(np.unwrap(res.outputs[:, [c.name for c in model.channels].index("psi")]))
+        rows.append((f"initial speed {kn:g} kn (sails at 40 m)", np.interp(300, res.t, psi), psi[-1]))
+    model.scenario.initial.velocity = dict(sc.initial.velocity, u=base_u)
+    lines = ["", "## Sensitivity of the free-heading drift to the assumptions (no waves)", "",
+             "| assumption | ψ at 300 s | ψ at 1200 s |", "| --- | --- | --- |"]
+    lines += [f"| {name} | {a:.1f}° | {b:.1f}° |" for name, a, b in rows]
+    lines += ["", "Paper: −5° at 300 s and −68° at 1200 s. The sail height changes the heel, not the yaw balance; "
+              "the sails' longitudinal position and the initial speed move the drift markedly. One compiled model "
+              "serves these sweeps (the centres of effort are parameters).", ""]
+    return lines
