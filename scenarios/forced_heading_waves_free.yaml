@@ -11,6 +11,7 @@ forces:
   - model: gravity
   - model: nonlinear_hydrostatics
     mesh: {parametric: kvlcc2, stations: 30, levels: 6, freeboard: 6 m}
+    always_wet_below: 8 m              # deeper triangles stay wet in these motions: no clipping needed
   - model: radiation
     database: hydrodb/kvlcc2.nc
     dofs: [heave, roll, pitch]

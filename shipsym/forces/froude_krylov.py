@@ -71,6 +71,20 @@ def clipped_triangle_function() -> ca.Function:
     return ca.Function("clipped_triangle", [*v, n, d, p], [F, M], {"never_inline": True, "cse": True})
 
 
+def always_wet_weights(V: np.ndarray, tri: np.ndarray, nrm: np.ndarray) -> np.ndarray:
+    """6 x n_vertices W with [F; M_O] = -W p for triangles wet everywhere (linear pressure, exact)."""
+    W = np.zeros((6, len(V)))
+    a = V[tri]  # k x 3 x 3
+    area = 0.5 * np.linalg.norm(np.cross(a[:, 1] - a[:, 0], a[:, 2] - a[:, 0]), axis=1)
+    rsum = a.sum(axis=1)
+    for c in range(3):
+        idx = tri[:, c]
+        np.add.at(W[0:3].T, idx, (area / 3)[:, None] * nrm)
+        R = (area / 12)[:, None] * (a[:, c] + rsum)  # d(integral p r dA)/dp_c
+        np.add.at(W[3:6].T, idx, np.cross(R, nrm))
+    return W
+
+
 def triangles(mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:
     """Triangles (k x 3 vertex indices) of a quad/triangle mesh, without degenerate ones, and unit normals."""
     f = mesh.faces
@@ -112,6 +126,8 @@ class NonlinearHydrostatics(ForceModel):
     def __init__(self, name, node, vessel):
         super().__init__(name, node, vessel)
         self.mesh = mesh_from_node(node.node("mesh"), vessel)
+        #: triangles whose vertices all lie deeper than this (body z) are always wet: integrated without clipping
+        self.always_wet_below = node.quantity("always_wet_below", "length", None)
         self.use_waves = node.raw("waves", True) and vessel.waves is not None
         self.waves = vessel.waves if self.use_waves else None
         node.finish()
@@ -129,11 +145,24 @@ class NonlinearHydrostatics(ForceModel):
         else:
             depth = z
             p = ctx.rho * ctx.g * z
-        fn = clipped_triangle_function().map(len(tri))
-        args = [ca.DM(V[tri[:, k]].T) for k in range(3)] + [ca.DM(nrm.T)]
-        dmat = ca.vertcat(*[depth[0, tri[:, k].tolist()] for k in range(3)])
-        pmat = ca.vertcat(*[p[0, tri[:, k].tolist()] for k in range(3)])
-        F, M = fn(*args, dmat, pmat)
-        F_b, M_b = ca.sum2(F), ca.sum2(M)
+        deep = np.zeros(len(tri), dtype=bool)
+        if self.always_wet_below is not None:
+            deep = np.all(V[tri, 2] > self.always_wet_below, axis=1)
+        F_b, M_b = ca.SX.zeros(3), ca.SX.zeros(3)
+        if np.any(~deep):
+            t = tri[~deep]
+            fn = clipped_triangle_function().map(len(t))
+            args = [ca.DM(V[t[:, k]].T) for k in range(3)] + [ca.DM(nrm[~deep].T)]
+            dmat = ca.vertcat(*[depth[0, t[:, k].tolist()] for k in range(3)])
+            pmat = ca.vertcat(*[p[0, t[:, k].tolist()] for k in range(3)])
+            F, M = fn(*args, dmat, pmat)
+            F_b, M_b = ca.sum2(F), ca.sum2(M)
+        if np.any(deep):
+            # always-wet triangles: force and moment are linear in the vertex pressures, one constant matrix
+            W = always_wet_weights(V, tri[deep], nrm[deep])
+            used = np.unique(tri[deep])
+            # a deep vertex above the surface in an extreme motion gets no suction
+            FM = -ca.mtimes(ca.DM(W[:, used]), ca.fmax(p[0, used.tolist()], 0).T)
+            F_b, M_b = F_b + FM[0:3], M_b + FM[3:6]
         tau = ctx.at_G(F_b, ca.DM.zeros(3), M_b)
-        return ForceResult(tau, {"panels": (ca.DM(len(tri)), "1")})
+        return ForceResult(tau, {"panels": (ca.DM(len(tri)), "1"), "clipped_panels": (ca.DM(int(np.sum(~deep))), "1")})

@@ -140,3 +140,17 @@ simulation: {t_end: 1 s, dt: 0.1 s}
     assert gmt == pytest.approx(D / 2 + BM - KG, rel=1e-9)
     assert gml == pytest.approx(D / 2 + L**2 / (12 * D) - KG, rel=1e-9)
     assert xf == pytest.approx(0.0, abs=1e-9)
+
+
+def test_always_wet_triangles_integrated_linearly_give_the_clipped_result(tmp_path):
+    """`always_wet_below`: triangles deeper than the splash zone skip clipping; the force is unchanged."""
+    mesh = box_mesh(L, B, D, FREEBOARD)
+    a = _model(tmp_path, mesh, 1000.0, 0.0)
+    b = _model(tmp_path, mesh, 1000.0, 0.0, extra="")
+    b.scenario.forces[0].always_wet_below = 3.0
+    b = ShipModel(b.scenario)
+    for xi in (np.array([0, 0, 0.5, np.radians(12), np.radians(2), 0.3]), np.zeros(6)):
+        Fa, Ma = _force_at_origin(a, xi)
+        Fb, Mb = _force_at_origin(b, xi)
+        np.testing.assert_allclose(Fb, Fa, rtol=1e-10, atol=1e-6)
+        np.testing.assert_allclose(Mb, Ma, rtol=1e-10, atol=1e-5)
