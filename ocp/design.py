@@ -22,7 +22,7 @@ from shipsym.model import ShipModel
 from shipsym.scenario import load_scenario
 from shipsym.simulate import simulate
 
-from .heading import OCPSpec, load_ocp_spec, solve_heading_ocp
+from .heading import load_ocp_spec, solve_heading_ocp
 
 DEG = np.pi / 180
 HEADING_TOLERANCE = 1.0 * DEG

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import time
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -144,7 +143,6 @@ def _peer_turning(ds, tol: float):
     from .forces.propeller import Propeller
     from .forces.rudder import Rudder
 
-    sc = ds.attrs  # noqa: F841
     model = _turning_model(False)
     f = {type(m): m for m in model.scenario.forces}
     hull, prop, rud = f[MMGHull], f[Propeller], f[Rudder]
@@ -249,7 +247,7 @@ def run_sweep_benchmark(n_cases: int = 1000, dt: float = 0.5) -> dict[str, float
     out = sweep(S0, 0.0, dt, P).full()
     wall = time.perf_counter() - start
     out = out.reshape(6, n_cases, n_out) if out.shape[1] == n_cases * n_out else out.reshape(6, n_out, n_cases).transpose(0, 2, 1)
-    x, y, q = out[0], out[1], out[2:]
+    y, q = out[1], out[2:]
     psi = np.unwrap(np.arctan2(2 * (q[1] * q[2] + q[0] * q[3]), 1 - 2 * (q[2] ** 2 + q[3] ** 2)), axis=1)
     td = np.full(n_cases, np.nan)
     for k in range(n_cases):

@@ -51,17 +51,23 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _plot(args: argparse.Namespace) -> int:
+def _results(path_text: str):
+    """A results file, loaded (a one-line error if it is missing)."""
     import xarray as xr
 
-    from .plotting import plot_run
-
-    path = Path(args.results)
+    path = Path(path_text)
     if not path.is_file():
         raise ScenarioError("", f"no such results file: {path}")
     with xr.open_dataset(path) as ds:
-        fig = Path(args.output) if args.output else path.with_suffix(".png")
-        plot_run(ds.load(), fig)
+        return path, ds.load()
+
+
+def _plot(args: argparse.Namespace) -> int:
+    from .plotting import plot_run
+
+    path, ds = _results(args.results)
+    fig = Path(args.output) if args.output else path.with_suffix(".png")
+    plot_run(ds, fig)
     print(f"wrote {fig}")
     return 0
 
@@ -100,17 +106,12 @@ def _trim(args: argparse.Namespace) -> int:
 
 
 def _manoeuvre(args: argparse.Namespace) -> int:
-    import xarray as xr
-
     from .manoeuvres import indices
 
-    path = Path(args.results)
-    if not path.is_file():
-        raise ScenarioError("", f"no such results file: {path}")
-    with xr.open_dataset(path) as ds:
-        if "vessel_lpp" not in ds.attrs or "rudder_command" not in ds.attrs:
-            raise ScenarioError("", f"{path} is not a manoeuvre run (needs a vessel with lpp and a rudder)")
-        print(indices(ds.load()).report())
+    path, ds = _results(args.results)
+    if "vessel_lpp" not in ds.attrs or "rudder_command" not in ds.attrs:
+        raise ScenarioError("", f"{path} is not a manoeuvre run (needs a vessel with lpp and a rudder)")
+    print(indices(ds).report())
     return 0
 
 
@@ -193,10 +194,11 @@ def _hydrodb_build(args: argparse.Namespace) -> int:
     import numpy as np
 
     try:
-        from .hydrodb import build_database, write_database
-    except ImportError:  # pragma: no cover
+        import capytaine  # noqa: F401
+    except ImportError:
         raise ScenarioError("", "Capytaine is needed: pip install -e '.[bem]'") from None
     from .hull import HullForm, hull_mesh
+    from .hydrodb import build_database, write_database
     from .scenario import EnvironmentSpec, _vessel_file
     from .schema import Node
 
@@ -210,10 +212,6 @@ def _hydrodb_build(args: argparse.Namespace) -> int:
     mesh = hull_mesh(form, args.stations, args.levels)
     omegas = np.linspace(args.omega_min, args.omega_max, args.n_omega)
     headings = np.radians([float(h) for h in args.headings.split(",")])
-    try:
-        import capytaine  # noqa: F401
-    except ImportError:
-        raise ScenarioError("", "Capytaine is needed: pip install -e '.[bem]'") from None
     ds = build_database(mesh, omegas, headings, water_depth=args.water_depth, lid=not args.no_lid)
     ds.attrs["shipsym_mesh"] = f"parametric {vessel.name}: {args.stations} stations x {args.levels} levels"
     write_database(ds, args.output)

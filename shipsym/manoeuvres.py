@@ -70,7 +70,6 @@ def turning_indices(ds: xr.Dataset, lpp: float, rudder: str = "rudder") -> Indic
 
 
 def zigzag_indices(ds: xr.Dataset, lpp: float, rudder: str = "rudder") -> Indices:
-    t = ds["time"].values
     cmd = ds[f"{rudder}_delta_command"].values
     psi = np.degrees(np.unwrap(ds["psi"].values))
     i0 = int(np.argmax(np.abs(cmd) > 1e-9))

@@ -56,10 +56,6 @@ def _symmetric_inertia(params: Parameters, I: np.ndarray) -> ca.SX:
     return out
 
 
-def _structural_matrix(params: Parameters, name: str, M: np.ndarray, unit: str = "") -> ca.SX:
-    return Scope(params, "vessel").matrix(name, M, unit) if name else None
-
-
 def _function(name: str, inputs: list, outputs: list, in_names: list[str], out_names: list[str]) -> ca.Function:
     """A CasADi function with common-subexpression elimination (identical trig calls merged)."""
     return ca.Function(name, inputs, outputs, in_names, out_names, {"cse": True})

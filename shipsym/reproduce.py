@@ -45,6 +45,15 @@ def _save(fig, path: Path) -> None:
     plt.close(fig)
 
 
+def _finish_grid(fig, axes, title: str, path: Path) -> None:
+    """Legend, time axis labels and title of a 3 x 2 time-series figure, then save it."""
+    axes[0, 0].legend(fontsize=7)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    fig.suptitle(title)
+    _save(fig, path)
+
+
 def figure_motions(runs: dict[str, xr.Dataset], title: str, path: Path, prescribed: bool = False) -> None:
     fig, axes = plt.subplots(3, 2, figsize=(11, 8), sharex=True)
     for ax, (var, label, scale) in zip(axes.T.ravel(), MOTIONS):
@@ -57,11 +66,7 @@ def figure_motions(runs: dict[str, xr.Dataset], title: str, path: Path, prescrib
                 ax.plot(ds.time, ds[f"{var}_prescribed"].values * scale, "k--", lw=0.8, label=f"{lab}: prescribed")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-    axes[0, 0].legend(fontsize=7)
-    for ax in axes[-1]:
-        ax.set_xlabel("time [s]")
-    fig.suptitle(title)
-    _save(fig, path)
+    _finish_grid(fig, axes, title, path)
 
 
 def figure_forces(runs: dict[str, xr.Dataset], title: str, path: Path) -> None:
@@ -71,11 +76,7 @@ def figure_forces(runs: dict[str, xr.Dataset], title: str, path: Path) -> None:
             ax.plot(ds.time, ds[f"extra_force_{c}"], label=lab)
         ax.set_ylabel(f"τ̂ {c} [{unit}]")
         ax.grid(alpha=0.3)
-    axes[0, 0].legend(fontsize=7)
-    for ax in axes[-1]:
-        ax.set_xlabel("time [s]")
-    fig.suptitle(title)
-    _save(fig, path)
+    _finish_grid(fig, axes, title, path)
 
 
 def ship_outline(L: float, B: float) -> np.ndarray:
@@ -305,26 +306,25 @@ def sensitivity_section() -> list[str]:
     sc = load_scenario(_scenarios_dir() / "forced_heading_free.yaml")
     model = ShipModel(sc)
     names = [n for n in model.params.names if n.startswith("sails.sail") and n.endswith("position[2]")]
-    rows = []
-    for height in (30.0, 40.0, 50.0):
-        p = model.parameter_values({n: -height for n in names})
+    i_psi = [c.name for c in model.channels].index("psi")
+
+    def drift(label: str, p=None) -> tuple[str, float, float]:
         res = simulate(model, p=p, progress=False)
-        psi = np.degrees(np.unwrap(res.outputs[:, [c.name for c in model.channels].index("psi")]))
-        rows.append((f"sail centre of effort {height:g} m above the waterline", np.interp(300, res.t, psi), psi[-1]))
+        psi = np.degrees(np.unwrap(res.outputs[:, i_psi]))
+        return label, float(np.interp(300, res.t, psi)), float(psi[-1])
+
+    rows = [drift(f"sail centre of effort {h:g} m above the waterline", model.parameter_values({n: -h for n in names}))
+            for h in (30.0, 40.0, 50.0)]
     xnames = [n for n in model.params.names if n.startswith("sails.sail") and n.endswith("position[0]")]
     x0 = {n: model.parameter_values()[model.params.index(n)] for n in xnames}
     for shift in (-10.0, 10.0):
-        p = model.parameter_values({n: v + shift for n, v in x0.items()})
-        res = simulate(model, p=p, progress=False)
-        psi = np.degrees(np.unwrap(res.outputs[:, [c.name for c in model.channels].index("psi")]))
-        rows.append((f"sails moved {abs(shift):g} m {'aft' if shift < 0 else 'forward'}", np.interp(300, res.t, psi), psi[-1]))
+        rows.append(drift(f"sails moved {abs(shift):g} m {'aft' if shift < 0 else 'forward'}",
+                          model.parameter_values({n: v + shift for n, v in x0.items()})))
     base_u = sc.initial.velocity["u"]
     for kn in (12.0, 18.0):
         model.scenario.initial = copy.copy(sc.initial)
         model.scenario.initial.velocity = dict(sc.initial.velocity, u=kn * 1852 / 3600)
-        res = simulate(model, progress=False)
-        psi = np.degrees(np.unwrap(res.outputs[:, [c.name for c in model.channels].index("psi")]))
-        rows.append((f"initial speed {kn:g} kn (sails at 40 m)", np.interp(300, res.t, psi), psi[-1]))
+        rows.append(drift(f"initial speed {kn:g} kn (sails at 40 m)"))
     model.scenario.initial.velocity = dict(sc.initial.velocity, u=base_u)
     lines = ["", "## Sensitivity of the free-heading drift to the assumptions (no waves)", "",
              "| assumption | ψ at 300 s | ψ at 1200 s |", "| --- | --- | --- |"]

@@ -122,20 +122,13 @@ def _vessel_file(node: Node, env: EnvironmentSpec) -> VesselSpec:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         raise ScenarioError(node.sub("file"), f"{path.name}: not valid YAML ({exc})") from None
-    top = Node(data, f"{path.name}:", path.parent)
-    top.path = ""  # paths inside the file read 'kvlcc2.yaml: mass'
-    rho_ref = top.quantity("reference_density", "density", 1025.0)
+    vnode = Node(data, "", path.parent)
+    rho_ref = vnode.quantity("reference_density", "density", 1025.0)  # read before scaling is switched on
     scaling = FroudeScaling(scale, env.rho / rho_ref) if (scale != 1.0 or env.rho != rho_ref) else None
-    vnode = Node(data, "", path.parent, scaling)
-    vnode.raw("reference_density", None)
+    vnode.scaling = scaling
     vnode.string("name", path.stem)
     vnode.string("source", "")
-    spec = _vessel(vnode, finish=False)
-    part = vnode.node("particulars", {})
-    for key in list(part.data):
-        dim = _PARTICULARS.get(key, "length")
-        spec.particulars[key] = part.number(key) if dim is None else part.quantity(key, dim)
-    part.finish()
+    spec = _vessel(vnode, finish=False)  # mass, inertia, added mass and particulars, Froude-scaled
     models = vnode.node("models", {})
     for kind in list(models.data):
         models.raw(kind)
@@ -263,8 +256,6 @@ def _forces(items: list, path: str, base: Path, vessel: VesselSpec) -> list[Forc
 
 
 def _extra_force_column(item, path: str) -> tuple[list[float], str]:
-    from .units import parse_quantity
-
     if isinstance(item, str):
         if item not in _FORCE_SHORTHANDS:
             raise ScenarioError(path, f"unknown shorthand {item!r}; expected one of {', '.join(_FORCE_SHORTHANDS)}, "

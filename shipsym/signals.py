@@ -5,10 +5,7 @@ prescribed motions, which need a C² spline for their second derivative.
 """
 from __future__ import annotations
 
-from typing import Any
-
 import casadi as ca
-import numpy as np
 
 from .errors import ScenarioError
 from .forces.base import Scope
@@ -19,9 +16,11 @@ from .schema import Node
 class Signal:
     """A scalar input of time: constant (a parameter) or a table (linear, held at the ends)."""
 
-    def __init__(self, value: Any, path: str, node: Node, key: str, dimension: str) -> None:
-        self.dimension = dimension
+    def __init__(self, node: Node, key: str, dimension: str) -> None:
+        value = node.raw(key)
         if isinstance(value, dict):
+            if "file" not in value:
+                raise ScenarioError(node.sub(key), "expected a value with a unit or {file: …, value_unit: …}")
             sub = node.node(key)
             self.table = _read_table(sub.path_to("file"), sub, dimension)
             sub.finish()
@@ -34,22 +33,10 @@ class Signal:
         if self.table is None:
             return scope.scalar(name, self.constant, unit)
         time, value = self.table
-        spline = ca.interpolant(f"{scope.prefix}_{name}".replace(".", "_"), "linear", [time], value)
-        return spline(ca.fmin(ca.fmax(t, time[0]), time[-1]))
+        table = ca.interpolant(f"{scope.prefix}_{name}".replace(".", "_"), "linear", [time], value)
+        return table(ca.fmin(ca.fmax(t, time[0]), time[-1]))
 
 
-def read_signal(node: Node, key: str, dimension: str, default: float | None = None) -> Signal | None:
-    if not node.has(key):
-        if default is None:
-            return None
-        node.raw(key, None)
-        s = Signal.__new__(Signal)
-        s.dimension, s.table, s.constant = dimension, None, default
-        return s
-    value = node.raw(key)
-    if isinstance(value, dict) and "file" not in value:
-        raise ScenarioError(node.sub(key), "expected a value with a unit or {file: …, value_unit: …}")
-    return Signal(value, node.sub(key), node, key, dimension)
-
-
-__all__ = ["Signal", "read_signal", "np"]
+def read_signal(node: Node, key: str, dimension: str) -> Signal:
+    """The signal under `key` (required: a missing key is a one-line error with its path)."""
+    return Signal(node, key, dimension)

@@ -184,7 +184,7 @@ def simulate(
             outputs.append(res[1].full().T)
             sa = S[:, -1]
             bar.update(min(K, n_out - c * K))
-        steps = n_chunks * K * m
+        wall = time.perf_counter() - start
     elif solver == "cvodes":
         if model.has_discrete:
             raise ValueError("this scenario has switching logic (e.g. a zig-zag rudder): use solver rk4")
@@ -205,13 +205,11 @@ def simulate(
             outputs.append(res[0].full().T)
             x0 = S[:, -1]
             bar.update(min(K, n_out - c * K))
-        start = time.perf_counter() - elapsed  # wall time of the integration itself
-        steps = 0
+        wall = elapsed  # the integration itself, not the output evaluation
     else:
         raise ValueError(f"unknown solver {solver!r}; expected rk4 or cvodes")
     bar.close()
-    wall = time.perf_counter() - start
     n_keep = n_out + 1
     t_grid = t0 + dt * m * np.arange(n_keep)
     return SimulationResult(model, p, t_grid, np.vstack(states)[:n_keep], np.vstack(outputs)[:n_keep], solver, dt,
-                            n_out * m if solver == "rk4" else steps, wall)
+                            n_out * m if solver == "rk4" else 0, wall)

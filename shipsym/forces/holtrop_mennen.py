@@ -76,7 +76,7 @@ class HoltropMennenHull:
 def holtrop_mennen_components(hull: HoltropMennenHull, V, rho: float, nu: float, g: float = 9.81) -> dict:
     """R_F, 1+k1, R_APP, R_W, R_B, R_TR, R_A and R_T [N] at speed V (float or CasADi symbol)."""
     c = hull.geometry_coefficients()
-    L, B, T = hull.L, hull.B, hull.T
+    L, B = hull.L, hull.B
     Fn = V / ca.sqrt(g * L)
     Re = V * L / nu
     CF = 0.075 / (ca.log10(Re) - 2) ** 2

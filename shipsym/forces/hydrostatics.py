@@ -33,6 +33,15 @@ def _yaw_rotation(c: ca.SX, s: ca.SX) -> ca.SX:
     return ca.vertcat(ca.horzcat(c, -s, 0), ca.horzcat(s, c, 0), ca.horzcat(0, 0, 1))
 
 
+def waterplane_stiffness(K, rho, g, volume, awp, gmt, gml, xf):
+    """The module docstring's K33, K35 = K53, K44, K55 written into K (numpy or CasADi), returned."""
+    K[2, 2] = rho * g * awp
+    K[2, 4] = K[4, 2] = -rho * g * awp * xf
+    K[3, 3] = rho * g * volume * gmt
+    K[4, 4] = rho * g * volume * gml + rho * g * awp * xf**2
+    return K
+
+
 @register
 class LinearHydrostatics(ForceModel):
     kind = "linear_hydrostatics"
@@ -84,14 +93,8 @@ class LinearHydrostatics(ForceModel):
         """K as numbers (for derived inputs such as a fraction of critical damping)."""
         if self.K is not None:
             return self.K
-        awp, gmt, gml, xf = self.waterplane
         vol = mass / rho if self.volume is None else self.volume
-        K = np.zeros((6, 6))
-        K[2, 2] = rho * g * awp
-        K[2, 4] = K[4, 2] = -rho * g * awp * xf
-        K[3, 3] = rho * g * vol * gmt
-        K[4, 4] = rho * g * vol * gml + rho * g * awp * xf**2
-        return K
+        return waterplane_stiffness(np.zeros((6, 6)), rho, g, vol, *self.waterplane)
 
     def stiffness(self, scope: Scope, rho: ca.SX, g: ca.SX, volume: ca.SX) -> ca.SX:
         """The 6x6 stiffness matrix K about the reference point."""
@@ -102,12 +105,7 @@ class LinearHydrostatics(ForceModel):
         gmt = scope.scalar("gm_transverse", gmt_v, "m")
         gml = scope.scalar("gm_longitudinal", gml_v, "m")
         xf = scope.scalar("centre_of_flotation_x", xf_v, "m")
-        K = ca.SX.zeros(6, 6)
-        K[2, 2] = rho * g * awp
-        K[2, 4] = K[4, 2] = -rho * g * awp * xf
-        K[3, 3] = rho * g * volume * gmt
-        K[4, 4] = rho * g * volume * gml + rho * g * awp * xf**2
-        return K
+        return waterplane_stiffness(ca.SX.zeros(6, 6), rho, g, volume, awp, gmt, gml, xf)
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
         volume = ctx.mass / ctx.rho if self.volume is None else scope.scalar("displacement_volume", self.volume, "m^3")

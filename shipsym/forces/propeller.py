@@ -67,9 +67,7 @@ class Propeller(ForceModel):
         self.pitch_ratio = node.number("pitch_ratio", 0.7)
         self.area_ratio = node.number("area_ratio", 0.5)
         self.shaft_depth = node.quantity("shaft_depth", "length", None)
-        self.speed = read_signal(node, "speed", "angular_speed")
-        if self.speed is None:
-            raise ScenarioError(node.sub("speed"), "missing required field (propeller speed, e.g. '99 rpm')")
+        self.speed = read_signal(node, "speed", "angular_speed")  # e.g. '99 rpm' or a table
         node.finish()
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:

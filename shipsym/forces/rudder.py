@@ -19,7 +19,6 @@ from __future__ import annotations
 import casadi as ca
 
 from ..errors import ScenarioError
-from ..schema import Node
 from ..signals import read_signal
 from . import register
 from .base import ForceContext, ForceModel, ForceResult, Scope

@@ -1,6 +1,4 @@
 """Radiation: state-space memory force against direct convolution; heave decay shows the database damping."""
-from pathlib import Path
-
 import numpy as np
 import pytest
 

@@ -1,5 +1,4 @@
 """Rudder design study: both methods agree on the angle needed; process pool and Dask give the same."""
-import numpy as np
 import pytest
 
 from ocp.design import rudder_design, smallest_area
