@@ -1,6 +1,6 @@
 """shipsym: a 6-DOF ship simulator with the forcing method of Babarit & Charlou (2023).
 
-Commands: run, plot, manoeuvre, trim, equilibrium, codegen, ocp, rudder-design, hydrodb (build, convert), reproduce, bench.
+Commands: run, plot, manoeuvre, trim, equilibrium, stability, codegen, ocp, rudder-design, hydrodb (build, convert), reproduce, bench.
 Values with units are accepted where a quantity is asked for ('15 kn', '10 min').
 """
 from __future__ import annotations
@@ -162,6 +162,39 @@ def _equilibrium(args: argparse.Namespace) -> int:
     speed = parse_quantity(args.speed, "speed", "--speed") if args.speed else None
     eq = solve_equilibrium(ShipModel(load_scenario(args.scenario)), solve=solve, speed=speed)
     print(eq.report())
+    return 0
+
+
+def _stability(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from .analysis.stability import analyse_stability
+    from .io.files import checked_output
+    from .io.plotting import save_figure, spiral_figure
+    from .scenario.load import load_scenario
+    from .scenario.units import parse_quantity
+
+    solve = tuple(s for s in (args.solve or "rudder").split(",") if s and s != "none")
+    speed = parse_quantity(args.speed, "speed", "--speed") if args.speed else None
+    scenario = load_scenario(args.scenario)
+    figure = None
+    if args.spiral:
+        figure = checked_output(args.output or f"out/{scenario.name}_spiral.png", "-o/--output", ".png")
+    spiral_range = parse_quantity(args.spiral_range, "angle", "--spiral-range")
+    hold = parse_quantity(args.hold, "time", "--hold") if args.hold else None
+    rudder = next((f for f in scenario.forces if f.kind == "rudder"), None)
+    largest = rudder.max_angle if rudder is not None else np.pi
+    if not 0 < spiral_range <= largest:
+        raise ScenarioError("--spiral-range", f"expected an angle in (0, {np.degrees(largest):.3g}] deg (the rudder's "
+                                              f"limit); got {np.degrees(spiral_range):.3g} deg")
+    if hold is not None and not hold > 0:
+        raise ScenarioError("--hold", f"expected a positive time; got {hold:g} s")
+    analysis = analyse_stability(scenario, solve=solve, speed=speed, spiral=args.spiral, spiral_range=spiral_range,
+                                 hold=hold)
+    print(analysis.report())
+    if figure is not None:
+        save_figure(spiral_figure(analysis.reverse, analysis.dieudonne, f"{scenario.name}: spiral tests"), figure)
+        print(f"wrote {figure}")
     return 0
 
 
@@ -364,6 +397,17 @@ def build_parser() -> argparse.ArgumentParser:
     eqp.add_argument("--solve", help="controls to solve for: rudder (a straight course), rpm (needs --speed), or both")
     eqp.add_argument("--speed", help="target speed with a unit, e.g. '15 kn' (with --solve rpm)")
     eqp.set_defaults(func=_equilibrium)
+    st = sub.add_parser("stability", help="exact linearisation about a steady state: modes, course stability (C', "
+                        "Nomoto), spiral tests")
+    st.add_argument("scenario", help="a scenario file (YAML) of the free ship; its rudder is held at a constant angle")
+    st.add_argument("--solve", help="controls of the steady state: rudder (default: a straight course), rudder,rpm "
+                                    "(with --speed), or none (a steady turn at the scenario's rudder angle)")
+    st.add_argument("--speed", help="target speed with a unit (with --solve rudder,rpm)")
+    st.add_argument("--spiral", action="store_true", help="also run the reverse and Dieudonné spiral tests, and plot them")
+    st.add_argument("--spiral-range", default="10 deg", help="largest rudder angle of the spirals (default 10 deg)")
+    st.add_argument("--hold", help="how long each Dieudonné rudder angle is held (default 90 L/U)")
+    st.add_argument("-o", "--output", help="the spiral figure (.png); default out/<name>_spiral.png")
+    st.set_defaults(func=_stability)
     man = sub.add_parser("manoeuvre", help="turning-circle or zig-zag indices of a results file, with IMO criteria")
     man.add_argument("results", help="a results file of a turning circle or zig-zag run (.nc)")
     man.set_defaults(func=_manoeuvre)

@@ -205,6 +205,18 @@ CASES = {
     "rudder-design --dask unreachable": (
         lambda t: ["rudder-design", ocp_file(t), "--areas", "5", "--dask", "tcp://127.0.0.1:1", "-o", str(t / "f.png")],
         "--dask: cannot reach a Dask scheduler at 'tcp://127.0.0.1:1'"),
+    # steady states and stability
+    "stability of a forced ship": (lambda t: ["stability", str(SCENARIOS / "forced_heading_perfect_rudder.yaml")],
+                                   "a stability analysis needs the free ship: this scenario forces psi"),
+    "stability without a rudder": (lambda t: ["stability", str(SCENARIOS / "towed_box.yaml")],
+                                   "the course-stability analysis needs a rudder model"),
+    "stability --spiral-range 0": (lambda t: ["stability", str(SCENARIOS / TURN), "--spiral", "--spiral-range", "0 deg",
+                                              "-o", str(t / "s.png")], "--spiral-range: expected an angle in (0, 35] deg"),
+    "stability --hold negative": (lambda t: ["stability", str(SCENARIOS / TURN), "--spiral", "--hold", "-5 s",
+                                             "-o", str(t / "s.png")], "--hold: expected a positive time"),
+    "equilibrium: a turn in wind": (lambda t: ["equilibrium", scenario(t, "forced_heading_free.yaml",
+                                                                       {"forces.rudder.command.angle": "10 deg"})],
+                                    "a turn is not a steady state"),
     "rudder-design areas not positive": (lambda t: ["rudder-design", ocp_file(t), "--areas", "5,-1", "-o", str(t / "f.png")],
                                          "--areas: areas must be positive"),
 }

@@ -64,77 +64,133 @@ class Equilibrium:
 _CONTROLS = {"rudder": ("command_angle", "rudder"), "rpm": ("speed", "propeller")}
 
 
+class SteadyProblem:
+    """The steady-state equations of a model for one choice of unknowns, built once and symbolic in the
+    parameters p, the heading psi and the targets (speed, course rate): one function serves a whole sweep
+    (spiral, polar)."""
+
+    def __init__(self, model: ShipModel, solve: tuple[str, ...] = (), *, speed: bool = False,
+                 t: float | None = None) -> None:
+        self.model, self.solve_for, self.t = model, tuple(solve), model.simulation.t_end if t is None else t
+        forced = model.layout is not None and 5 in model.layout.forced
+        if "rpm" in solve and not speed:
+            raise AnalysisError("solving for the propeller speed needs the target speed")
+        controls = []
+        for what in solve:
+            if what not in _CONTROLS:
+                raise AnalysisError(f"cannot solve for {what!r}; expected one of {', '.join(_CONTROLS)}")
+            key, kind = _CONTROLS[what]
+            model_name = next((f.name for f in model.forces if f.kind == kind), None)
+            if model_name is None or f"{model_name}.{key}" not in model.parameters:
+                raise ScenarioError("forces", f"solving for the {what} needs a {kind} model with a constant {key}")
+            controls.append(model.parameters.index(f"{model_name}.{key}"))
+        self.controls = tuple(controls)
+        #: the course rate psi_dot is prescribed (a straight course or a given turn) unless the turn is free
+        self.course_given = forced or "rudder" in solve
+        self.speed_given = speed
+        self.n_internal = model.n_states - 13
+        n_z = 9 + self.n_internal + len(controls)
+        z, p, psi = ca.SX.sym("z", n_z), ca.SX.sym("p", model.parameters.size), ca.SX.sym("psi")
+        targets = ca.SX.sym("targets", 2)  # speed, course rate
+        q = normalised(quaternion_from_euler(z[1], z[2], psi))
+        V = z[3:9]
+        s = ca.vertcat(ca.SX.zeros(2), z[0], q, V, z[9:9 + self.n_internal])
+        P = ca.vertcat(*[z[9 + self.n_internal + controls.index(k)] if k in controls else p[k]
+                         for k in range(model.parameters.size)])
+        s_dot = model.rhs(self.t, s, P)
+        r_G = ca.vertcat(*[p[model.parameters.index(f"vessel.cog[{i}]")] for i in range(3)])
+        rates = dof_rates(q, V, r_G)
+        eqs = [s_dot[7:13], s_dot[2], rates[3], rates[4], s_dot[13:]]
+        if self.course_given:
+            eqs.append(rates[5] - targets[1])
+        if speed:
+            eqs.append(V[0] - targets[0])
+        F = ca.vertcat(*eqs)
+        self.function = ca.Function("steady", [z, p, psi, targets], [F, ca.jacobian(F, z), ca.jacobian(F, psi)])
+
+    def guess_from(self, s: np.ndarray, p: np.ndarray, t: float | None = None) -> np.ndarray:
+        """The unknowns of state s with parameters p (a starting point)."""
+        y = self.model.outputs(self.t if t is None else t, s, p).full().ravel()
+        ch = self.model.channel_index
+        return np.concatenate([[s[2], y[ch("phi")], y[ch("theta")]], s[7:13], s[13:], [p[k] for k in self.controls]])
+
+    def solve(self, p: np.ndarray | None = None, *, psi: float | None = None, speed: float | None = None,
+              course_rate: float = 0.0, guess: "Equilibrium | None" = None, tol: float = 1e-9) -> "Equilibrium":
+        """The steady state for parameters p (default: the scenario's), from `guess` or the initial state."""
+        model = self.model
+        p = model.parameter_values() if p is None else np.array(p, float)
+        if self.speed_given and speed is None:
+            raise AnalysisError("this steady problem needs the target speed")
+        if guess is not None:
+            z0 = self.guess_from(guess.s, guess.p)
+            psi = guess["psi"] if psi is None else psi
+        else:
+            s0 = model.initial_state(p)
+            z0 = self.guess_from(s0, p, model.simulation.t_start)
+            y0 = model.outputs(self.t, s0, p).full().ravel()
+            if psi is None:
+                psi = float(y0[model.channel_index("psi")])
+            # a rudder starts at its commanded angle (from its initial angle its rate limit would hold it,
+            # a flat direction for Newton)
+            for f in model.forces:
+                if f.kind == "rudder" and f"{f.name}_delta" in model.state_names:
+                    z0[9 + model.state_names.index(f"{f.name}_delta") - 13] = y0[model.channel_index(f"{f.name}_delta_command")]
+            if speed is not None:
+                z0[3] = speed
+        targets = [0.0 if speed is None else speed, course_rate]
+        fun = lambda x: self.function(x, p, psi, targets)  # noqa: E731
+        scale = np.maximum(np.abs(z0), 1e-3)
+        # equations scaled by their Jacobian rows at the guess: accelerations, rates and speeds weigh alike
+        rows = np.linalg.norm(fun(z0)[1].full() * scale, axis=1)
+        weight = 1.0 / np.maximum(rows, 1e-12 * max(rows.max(), 1e-300))
+        sol = least_squares(lambda x: weight * fun(x * scale)[0].full().ravel(), z0 / scale,
+                            jac=lambda x: weight[:, None] * fun(x * scale)[1].full() * scale, method="lm",
+                            xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=2000)
+        zs = sol.x * scale
+        n_int = self.n_internal
+        s_num = np.concatenate([[0.0, 0.0, zs[0]], ca.DM(quaternion_from_euler(zs[1], zs[2], psi)).full().ravel(),
+                                zs[3:9], zs[9:9 + n_int]])
+        p_num = p.copy()
+        for j, k in enumerate(self.controls):
+            p_num[k] = zs[9 + n_int + j]
+        y = model.outputs(self.t, s_num, p_num).full().ravel()
+        outputs = {ch.name: float(y[i]) for i, ch in enumerate(model.channels)}
+        residual = _relative_residual(model, s_num, p_num, self.t, outputs)
+        if not np.isfinite(residual) or residual > tol:
+            raise AnalysisError(f"no steady state found (relative residual {residual:.2g} after {sol.nfev} "
+                                "iterations); the controls may not balance it within their limits")
+        _, J, J_psi = (v.full() for v in fun(zs))
+        turning = abs(outputs_rate(model, s_num, p_num)) > 1e-9 * max(abs(zs[3]), 1e-3) / _length(model)
+        if turning and np.max(np.abs(weight * J_psi.ravel())) > 1e-6 * np.max(np.abs(weight[:, None] * J * scale)):
+            raise AnalysisError("the forces depend on the heading (wind or waves): a turn is not a steady state; "
+                                "solve for the rudder (a straight course) or force the heading")
+        solved = {model.parameters.names[k]: float(p_num[k]) for k in self.controls}
+        for f in model.forces:
+            angle = solved.get(f"{f.name}.command_angle")
+            if f.kind == "rudder" and angle is not None and abs(angle) > f.max_angle:
+                raise AnalysisError(f"no steady state within the rudder's limits: it would need "
+                                    f"{np.degrees(angle):.3g}°, beyond ±{np.degrees(f.max_angle):.3g}°")
+        return Equilibrium(model, p_num, s_num, solved, residual, outputs)
+
+
+def outputs_rate(model: ShipModel, s: np.ndarray, p: np.ndarray) -> float:
+    """The course rate psi_dot of state s."""
+    r_G = p[[model.parameters.index(f"vessel.cog[{i}]") for i in range(3)]]
+    return float(ca.DM(dof_rates(ca.DM(s[3:7]) / np.linalg.norm(s[3:7]), ca.DM(s[7:13]), ca.DM(r_G))[5]))
+
+
+def _length(model: ShipModel) -> float:
+    """A length scale of the ship (Lpp, else 1 m) for non-dimensional thresholds."""
+    return float(model.scenario.vessel.particulars.get("lpp", 1.0))
+
+
 def solve_equilibrium(model: ShipModel, *, solve: tuple[str, ...] = (), speed: float | None = None,
-                      p: np.ndarray | None = None, t: float | None = None, tol: float = 1e-9) -> Equilibrium:
-    """The steady state of the model (see the module docstring)."""
-    p = model.parameter_values() if p is None else np.array(p, float)
-    t = model.simulation.t_end if t is None else t
-    forced = model.layout is not None and 5 in model.layout.forced
-    if "rpm" in solve and speed is None:
-        raise AnalysisError("solving for the propeller speed needs the target speed")
-    controls = []
-    for what in solve:
-        if what not in _CONTROLS:
-            raise AnalysisError(f"cannot solve for {what!r}; expected one of {', '.join(_CONTROLS)}")
-        key, kind = _CONTROLS[what]
-        model_name = next((f.name for f in model.forces if f.kind == kind), None)
-        if model_name is None or f"{model_name}.{key}" not in model.parameters:
-            raise ScenarioError("forces", f"solving for the {what} needs a {kind} model with a constant {key}")
-        controls.append(model.parameters.index(f"{model_name}.{key}"))
-    straight = forced or "rudder" in solve
-    s0 = model.initial_state(p)
-    y0 = model.outputs(t, s0, p).full().ravel()
-    psi0 = float(y0[model.channel_index("psi")])
-    ns = model.n_states
-    # unknowns: z, phi, theta, V (6), internal states, controls
-    n_int = ns - 13
-    zsym = ca.SX.sym("z", 9 + n_int + len(controls))
-    z_pos, phi, theta = zsym[0], zsym[1], zsym[2]
-    V = zsym[3:9]
-    internal = zsym[9:9 + n_int]
-    q = normalised(quaternion_from_euler(phi, theta, psi0))
-    s = ca.vertcat(s0[0], s0[1], z_pos, q, V, internal)
-    P = ca.DM(p)
-    P = ca.vertcat(*[zsym[9 + n_int + controls.index(k)] if k in controls else P[k] for k in range(len(p))])
-    s_dot = model.rhs(t, s, P)
-    rates = dof_rates(q, V, ca.DM(p[[model.parameters.index(f"vessel.cog[{i}]") for i in range(3)]]))
-    eqs = [s_dot[7:13], s_dot[2], rates[3], rates[4], s_dot[13:]]
-    if straight:
-        eqs.append(rates[5])
-    if speed is not None:
-        eqs.append(V[0] - speed)
-    F = ca.vertcat(*eqs)
-    fun = ca.Function("steady", [zsym], [F, ca.jacobian(F, zsym)])
-    z0 = np.concatenate([[s0[2], y0[model.channel_index("phi")], y0[model.channel_index("theta")]],
-                         s0[7:13], s0[13:], [p[k] for k in controls]])
-    if speed is not None:
-        z0[3] = speed
-    scale = np.maximum(np.abs(z0), 1e-3)
-    # equations scaled by their Jacobian rows at the guess: accelerations, rates and speeds weigh alike
-    rows = np.linalg.norm(fun(z0)[1].full() * scale, axis=1)
-    weight = 1.0 / np.maximum(rows, 1e-12 * max(rows.max(), 1e-300))
-    sol = least_squares(lambda x: weight * fun(x * scale)[0].full().ravel(), z0 / scale,
-                        jac=lambda x: weight[:, None] * fun(x * scale)[1].full() * scale, method="lm",
-                        xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=2000)
-    zs = sol.x * scale
-    s_num = np.concatenate([[s0[0], s0[1], zs[0]], ca.DM(quaternion_from_euler(zs[1], zs[2], psi0)).full().ravel(),
-                            zs[3:9], zs[9:9 + n_int]])
-    p_num = p.copy()
-    for j, k in enumerate(controls):
-        p_num[k] = zs[9 + n_int + j]
-    y = model.outputs(t, s_num, p_num).full().ravel()
-    outputs = {ch.name: float(y[i]) for i, ch in enumerate(model.channels)}
-    residual = _relative_residual(model, s_num, p_num, t, outputs)
-    if not np.isfinite(residual) or residual > tol:
-        raise AnalysisError(f"no steady state found (relative residual {residual:.2g} after {sol.nfev} iterations); "
-                            "the controls may not balance it within their limits")
-    solved = {model.parameters.names[k]: float(p_num[k]) for k in controls}
-    for f in model.forces:
-        angle = solved.get(f"{f.name}.command_angle")
-        if f.kind == "rudder" and angle is not None and abs(angle) > f.max_angle:
-            raise AnalysisError(f"no steady state within the rudder's limits: it would need {np.degrees(angle):.3g}°, "
-                                f"beyond ±{np.degrees(f.max_angle):.3g}°")
-    return Equilibrium(model, p_num, s_num, solved, residual, outputs)
+                      p: np.ndarray | None = None, t: float | None = None, tol: float = 1e-9,
+                      course_rate: float = 0.0) -> Equilibrium:
+    """The steady state of the model (see the module docstring); `course_rate` with the rudder solved: a
+    steady turn at that psi_dot (a reverse-spiral point)."""
+    problem = SteadyProblem(model, solve, speed=speed is not None, t=t)
+    return problem.solve(p, speed=speed, course_rate=course_rate, tol=tol)
 
 
 def _relative_residual(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float, outputs: dict[str, float]) -> float:

@@ -116,7 +116,7 @@ class ShipModel:
 
     Public attributes: `rhs` (t, s, p) -> s_dot and `outputs` (t, s, p) -> y (CasADi functions with named
     inputs and outputs), `parameters` (names, units, default values), `state_names`, `state_units`,
-    `channels` (the output variables), `forced_dofs`, and the scenario it was built from (`scenario`,
+    `channels` (the output variables), `forced_dofs`, `mass_matrix` (p -> M_T), and the scenario it was built from (`scenario`,
     frozen: what a run records as its source).
     """
 
@@ -151,6 +151,8 @@ class ShipModel:
         self.state_units = tuple(STATE_UNITS) + tuple(u for mo in scenario.forces for u in mo.state_units)
         self.parameters: ParameterTable = params.table()
         self._functions(params.vector, M_T_inv, M_T_inv_of_p, s_dot, y, W_expr, prescribed, forces, ctx)
+        #: p -> M_T, the 6x6 generalised mass at G (rigid body and added mass, Eq. 4)
+        self.mass_matrix = _function("mass_matrix", [params.vector], [M_T], ["p"], ["M_T"])
         self._frozen = True
 
     def __setattr__(self, key: str, value: Any) -> None:

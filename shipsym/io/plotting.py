@@ -143,3 +143,27 @@ def run_figure(ds: xr.Dataset) -> Figure:
 def plot_run(ds: xr.Dataset, path: str | Path) -> None:
     """The run's figure, written to `path` (PNG)."""
     save_figure(run_figure(ds), path)
+
+
+def spiral_figure(reverse, dieudonne, title: str) -> Figure:
+    """Spiral tests: r' = psi_dot L/U against the rudder angle, the reverse spiral as a line and the
+    Dieudonné steps as markers (down, then up), with the hysteresis loop widths."""
+    fig = Figure(figsize=(6.4, 4.8))
+    ax = fig.add_subplot()
+    if reverse is not None:
+        ax.plot(np.degrees(reverse.rudder), reverse.rates_nondimensional, "k-",
+                label=f"reverse spiral (loop {np.degrees(reverse.loop_width):.2f}°)")
+    if dieudonne is not None:
+        half = int(np.argmin(dieudonne.rudder))
+        d, r = np.degrees(dieudonne.rudder), dieudonne.rates_nondimensional
+        ax.plot(d[:half + 1], r[:half + 1], "v", color="tab:blue", mfc="none",
+                label=f"Dieudonné, rudder decreasing (loop {np.degrees(dieudonne.loop_width):.2f}°)")
+        ax.plot(d[half:], r[half:], "^", color="tab:red", mfc="none", label="Dieudonné, rudder increasing")
+    ax.axhline(0, color="0.7", lw=0.8)
+    ax.axvline(0, color="0.7", lw=0.8)
+    ax.set_xlabel("rudder angle δ [deg] (positive: to starboard)")
+    ax.set_ylabel("non-dimensional course rate r' = ψ̇ L / U")
+    ax.set_title(title)
+    ax.legend(fontsize="small")
+    _plain(ax)
+    return fig
