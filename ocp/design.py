@@ -11,7 +11,7 @@ scheduler address, on a Dask cluster.
 """
 from __future__ import annotations
 
-from concurrent.futures import Executor, ProcessPoolExecutor
+from concurrent.futures import Executor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -19,7 +19,7 @@ import casadi as ca
 import numpy as np
 
 from shipsym.core.model import ShipModel
-from shipsym.errors import ScenarioError
+from shipsym.parallel import parallel_map
 from shipsym.scenario.load import load_scenario
 from shipsym.solvers.simulate import simulate
 
@@ -27,8 +27,6 @@ from .heading import load_ocp_spec, solve_heading_ocp
 
 DEG = np.pi / 180
 HEADING_TOLERANCE = 1.0 * DEG
-#: how long `--dask ADDRESS` waits for the scheduler before it says it cannot reach it
-DASK_CONNECT_TIMEOUT = 10.0  # s
 
 
 @dataclass
@@ -88,22 +86,7 @@ def rudder_design(spec_path: str | Path, areas: list[float], executor: Executor 
                   dask_address: str | None = None) -> list[AreaResult]:
     """Run the study over the areas in parallel; results in the order of `areas`."""
     work = [(str(spec_path), float(a)) for a in areas]
-    if dask_address:
-        try:
-            from distributed import Client
-        except ImportError:
-            raise ScenarioError("--dask", "Dask is needed: pip install -e '.[dask]'") from None
-        try:
-            client = Client(dask_address, timeout=DASK_CONNECT_TIMEOUT)
-        except (OSError, TimeoutError, ValueError) as exc:
-            raise ScenarioError("--dask", f"cannot reach a Dask scheduler at {dask_address!r} within "
-                                f"{DASK_CONNECT_TIMEOUT:g} s ({exc.__class__.__name__})") from None
-        with client:
-            return client.gather(client.map(study_area, work, pure=False))
-    if executor is not None:
-        return list(executor.map(study_area, work))
-    with ProcessPoolExecutor(max_workers=min(len(work), 2)) as pool:
-        return list(pool.map(study_area, work))
+    return parallel_map(study_area, work, dask_address=dask_address, executor=executor)
 
 
 def smallest_area(results: list[AreaResult]) -> float | None:

@@ -1,6 +1,6 @@
 """shipsym: a 6-DOF ship simulator with the forcing method of Babarit & Charlou (2023).
 
-Commands: run, plot, manoeuvre, trim, equilibrium, stability, codegen, ocp, rudder-design, hydrodb (build, convert), reproduce, bench.
+Commands: run, plot, manoeuvre, trim, equilibrium, stability, polar, codegen, ocp, rudder-design, hydrodb (build, convert), reproduce, bench.
 Values with units are accepted where a quantity is asked for ('15 kn', '10 min').
 """
 from __future__ import annotations
@@ -195,6 +195,33 @@ def _stability(args: argparse.Namespace) -> int:
     if figure is not None:
         save_figure(spiral_figure(analysis.reverse, analysis.dieudonne, f"{scenario.name}: spiral tests"), figure)
         print(f"wrote {figure}")
+    return 0
+
+
+def _polar(args: argparse.Namespace) -> int:
+    from .analysis.polar import compute_polar, load_polar_spec, summary
+    from .io.files import checked_output, write_all
+    from .io.plotting import figure_writer, polar_figure
+    from .io.results import netcdf_writer
+
+    spec = load_polar_spec(args.polar)
+    out = checked_output(args.output or f"out/{spec.name}.nc", "-o/--output", ".nc")
+    items = [(out, None)]
+    if args.csv:
+        items.append((checked_output(args.csv, "--csv", ".csv"), None))
+    if not args.no_plot:
+        items.append((out.with_suffix(".png"), None))
+    print(f"{spec.name}: {len(spec.tws)} TWS x {len(spec.twa)} TWA x {len(spec.conditions)} conditions "
+          f"({len(spec.tws) * len(spec.twa) * len(spec.conditions)} steady states)", file=sys.stderr, flush=True)
+    ds = compute_polar(spec, dask_address=args.dask)
+    writers = [netcdf_writer(ds)]
+    if args.csv:
+        writers.append(lambda tmp: ds.to_dataframe().to_csv(tmp))
+    if not args.no_plot:
+        writers.append(figure_writer(polar_figure(ds)))
+    for path in write_all([(path, w) for (path, _), w in zip(items, writers)]):
+        print(f"wrote {path}")
+    print(summary(ds))
     return 0
 
 
@@ -408,6 +435,13 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--hold", help="how long each Dieudonné rudder angle is held (default 90 L/U)")
     st.add_argument("-o", "--output", help="the spiral figure (.png); default out/<name>_spiral.png")
     st.set_defaults(func=_stability)
+    po = sub.add_parser("polar", help="sailing polar: balanced steady states over true wind speed and angle")
+    po.add_argument("polar", help="a polar file (YAML), e.g. scenarios/kvlcc2_sails_polar.yaml")
+    po.add_argument("-o", "--output", help="the polar (.nc); default out/<name>.nc (figure next to it, .png)")
+    po.add_argument("--csv", help="also write the polar as CSV (one row per condition, TWS, TWA)")
+    po.add_argument("--no-plot", action="store_true", help="do not write the figure")
+    po.add_argument("--dask", help="address of a Dask scheduler (default: a local process pool)")
+    po.set_defaults(func=_polar)
     man = sub.add_parser("manoeuvre", help="turning-circle or zig-zag indices of a results file, with IMO criteria")
     man.add_argument("results", help="a results file of a turning circle or zig-zag run (.nc)")
     man.set_defaults(func=_manoeuvre)

@@ -4,7 +4,8 @@ A steady state holds the velocities, heave, heel, trim and every internal state 
 z_dot = 0, phi_dot = theta_dot = 0, internal-state rates = 0. Which further unknown closes the system:
 - nothing: a steady turn (r is an unknown; the course rate psi_dot follows);
 - `solve=("rudder",)`: a straight course (psi_dot = 0) with the rudder angle that balances the yaw moment;
-- `solve=("rpm",)` with `speed`: the propeller speed that gives u = speed (with "rudder" too: straight);
+- `solve=("rpm",)` with `speed`: the propeller speed that gives that speed through the water, sqrt(u^2 + v^2)
+  (with "rudder" too: straight);
 - a scenario whose heading is forced: a straight course, the forcing force mu balancing the yaw moment.
 The heading psi is that of the scenario's initial state (or its prescription). Solved by Levenberg-Marquardt
 least squares with the exact Jacobian (a forced heading makes the system over-determined but consistent).
@@ -61,6 +62,8 @@ class Equilibrium:
         return {f.name: np.array([self.outputs[f"{f.name}_{c}"] for c in "XYZKMN"]) for f in self.model.forces}
 
 
+#: the rudder angle limit while a rudder angle is solved for (the real limit is checked afterwards)
+RUDDER_SEARCH_LIMIT = np.radians(85.0)  # rad
 _CONTROLS = {"rudder": ("command_angle", "rudder"), "rpm": ("speed", "propeller")}
 
 
@@ -103,8 +106,8 @@ class SteadyProblem:
         eqs = [s_dot[7:13], s_dot[2], rates[3], rates[4], s_dot[13:]]
         if self.course_given:
             eqs.append(rates[5] - targets[1])
-        if speed:
-            eqs.append(V[0] - targets[0])
+        if speed:  # the speed through the water (at G), u with the drift's v
+            eqs.append(ca.sqrt(V[0] ** 2 + V[1] ** 2) - targets[0])
         F = ca.vertcat(*eqs)
         self.function = ca.Function("steady", [z, p, psi, targets], [F, ca.jacobian(F, z), ca.jacobian(F, psi)])
 
@@ -115,8 +118,10 @@ class SteadyProblem:
         return np.concatenate([[s[2], y[ch("phi")], y[ch("theta")]], s[7:13], s[13:], [p[k] for k in self.controls]])
 
     def solve(self, p: np.ndarray | None = None, *, psi: float | None = None, speed: float | None = None,
-              course_rate: float = 0.0, guess: "Equilibrium | None" = None, tol: float = 1e-9) -> "Equilibrium":
-        """The steady state for parameters p (default: the scenario's), from `guess` or the initial state."""
+              course_rate: float = 0.0, guess: "Equilibrium | None" = None, tol: float = 1e-9,
+              check_limits: bool = True) -> "Equilibrium":
+        """The steady state for parameters p (default: the scenario's), from `guess` or the initial state;
+        `check_limits`: refuse a solved rudder angle beyond the rudder's limit (else the caller checks)."""
         model = self.model
         p = model.parameter_values() if p is None else np.array(p, float)
         if self.speed_given and speed is None:
@@ -138,6 +143,11 @@ class SteadyProblem:
             if speed is not None:
                 z0[3] = speed
         targets = [0.0 if speed is None else speed, course_rate]
+        limits = self._rudder_limits()
+        p_given = p
+        if limits:  # solved with the angle limit lifted, so that an angle beyond it is found and named
+            p = p.copy()
+            p[list(limits)] = RUDDER_SEARCH_LIMIT
         fun = lambda x: self.function(x, p, psi, targets)  # noqa: E731
         scale = np.maximum(np.abs(z0), 1e-3)
         # equations scaled by their Jacobian rows at the guess: accelerations, rates and speeds weigh alike
@@ -153,6 +163,10 @@ class SteadyProblem:
         p_num = p.copy()
         for j, k in enumerate(self.controls):
             p_num[k] = zs[9 + n_int + j]
+        # the limit restored: within it, the clip is inactive and the state the same
+        within = all(abs(p_num[k]) <= p_given[lim] for lim, k in limits.items())
+        if within:
+            p_num[list(limits)] = p_given[list(limits)]
         y = model.outputs(self.t, s_num, p_num).full().ravel()
         outputs = {ch.name: float(y[i]) for i, ch in enumerate(model.channels)}
         residual = _relative_residual(model, s_num, p_num, self.t, outputs)
@@ -165,12 +179,23 @@ class SteadyProblem:
             raise AnalysisError("the forces depend on the heading (wind or waves): a turn is not a steady state; "
                                 "solve for the rudder (a straight course) or force the heading")
         solved = {model.parameters.names[k]: float(p_num[k]) for k in self.controls}
-        for f in model.forces:
-            angle = solved.get(f"{f.name}.command_angle")
-            if f.kind == "rudder" and angle is not None and abs(angle) > f.max_angle:
+        for lim, k in limits.items() if check_limits else ():
+            if abs(p_num[k]) > p_given[lim]:
                 raise AnalysisError(f"no steady state within the rudder's limits: it would need "
-                                    f"{np.degrees(angle):.3g}°, beyond ±{np.degrees(f.max_angle):.3g}°")
+                                    f"{np.degrees(p_num[k]):.3g}°, beyond ±{np.degrees(p_given[lim]):.3g}°")
         return Equilibrium(model, p_num, s_num, solved, residual, outputs)
+
+
+    def _rudder_limits(self) -> dict[int, int]:
+        """{index of max_angle: index of command_angle} of the solved rudders."""
+        out = {}
+        for k in self.controls:
+            name = self.model.parameters.names[k]
+            if name.endswith(".command_angle"):
+                limit = name.replace(".command_angle", ".max_angle")
+                if limit in self.model.parameters:
+                    out[self.model.parameters.index(limit)] = k
+        return out
 
 
 def outputs_rate(model: ShipModel, s: np.ndarray, p: np.ndarray) -> float:
@@ -197,10 +222,12 @@ def _relative_residual(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float,
     """The force imbalance on each DOF relative to the largest force acting on it (V_dot times the inertia)."""
     s_dot = model.rhs(t, s, p).full().ravel()
     tau = np.array([[outputs[f"{f.name}_{c}"] for c in "XYZKMN"] for f in model.forces])
-    # a DOF that no model loads (sway in a straight run) is measured against the forces (moments) on the others
+    # a DOF that no model loads (sway in a straight run) is measured against the largest force on the ship
+    # (for moments, times the largest radius of gyration)
     per_dof = np.max(np.abs(tau), axis=0)
-    floor = 1e-6 * np.array([per_dof[:3].max()] * 3 + [per_dof[3:].max()] * 3)
-    scale = np.maximum(np.maximum(per_dof, floor), 1e-300)
     mass = p[model.parameters.index("vessel.mass")]
     inertia = np.array([mass] * 3 + [p[model.parameters.index(f"vessel.I{a}{a}")] for a in "xyz"])
+    force = per_dof[:3].max()
+    floor = 1e-6 * np.array([force] * 3 + [force * np.sqrt(inertia[3:].max() / mass)] * 3)
+    scale = np.maximum(np.maximum(per_dof, floor), 1e-300)
     return float(np.max(np.abs(s_dot[7:13]) * inertia / scale))

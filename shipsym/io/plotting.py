@@ -167,3 +167,55 @@ def spiral_figure(reverse, dieudonne, title: str) -> Figure:
     ax.legend(fontsize="small")
     _plain(ax)
     return fig
+
+
+def polar_figure(ds: xr.Dataset) -> Figure:
+    """Sailing polars, a row per condition: speed (propeller speed held) or delivered power (ship speed held)
+    and the power saving against TWA on polar axes, one curve per TWS; rudder angle and drift angle against
+    TWA. Furled points are hollow; points without a balanced state are marked (x: the rudder beyond its
+    limit, at the angle it would need; square: no steady state)."""
+    n = ds.sizes["condition"]
+    fig = Figure(figsize=(17, 4.4 * n))
+    twa = ds["twa"].values
+    from matplotlib import colormaps
+
+    colours = colormaps["viridis"](np.linspace(0, 0.95, ds.sizes["tws"]))
+    for c, cond in enumerate(ds["condition"].values):
+        sub = ds.sel(condition=cond)
+        held_speed = np.isfinite(float(sub["held_ship_speed"]))
+        first = ("delivered_power", 1e-6, "delivered power [MW]") if held_speed else ("speed", 1 / KN, "ship speed [kn]")
+        panels = [first, ("power_saving", 100.0, "power saving [%]"), ("rudder_angle", 180 / np.pi, "rudder angle [deg]"),
+                  ("drift_angle", 180 / np.pi, "drift (leeway) angle [deg]")]
+        for k, (name, factor, label) in enumerate(panels):
+            polar = k < 2
+            ax = fig.add_subplot(n, 4, 4 * c + k + 1, projection="polar" if polar else None)
+            if polar:
+                ax.set_theta_zero_location("N")
+                ax.set_theta_direction(-1)
+                ax.set_thetamin(0)
+                ax.set_thetamax(180)
+            x = twa if polar else np.degrees(twa)
+            for i, tws in enumerate(ds["tws"].values):
+                y = sub[name].values[i] * factor
+                st = sub["status"].values[i]
+                ax.plot(x, np.where(st <= 1, y, np.nan), "-", color=colours[i], lw=1,
+                        label=f"{tws:g} m/s" if k == 0 else None)
+                ax.plot(x[st == 0], y[st == 0], ".", color=colours[i], ms=4)
+                ax.plot(x[st == 1], y[st == 1], "o", color=colours[i], mfc="none", ms=4)
+                if not polar:
+                    limited = st == 2
+                    ax.plot(x[limited], y[limited], "x", color="red", ms=6)
+                    ax.plot(x[st == 3], np.zeros((st == 3).sum()), "s", color="black", mfc="none", ms=5)
+            ax.set_title(f"{cond}: {label}", fontsize="medium")
+            if k == 0:  # the radial axis over the data's range: a speed that varies by 5 % stays visible
+                values = sub[name].values[sub["status"].values <= 1] * factor
+                if values.size and np.ptp(values) > 0:
+                    pad = 0.05 * np.ptp(values)
+                    ax.set_ylim(values.min() - pad, values.max() + pad)
+            if not polar:
+                ax.set_xlabel("true wind angle [deg] (wind from starboard)")
+                ax.set_ylabel(label)
+                ax.grid(True, alpha=0.3)
+            if k == 0:
+                ax.legend(title="TWS", fontsize="x-small", loc="lower left", bbox_to_anchor=(-0.35, -0.1))
+    return fig

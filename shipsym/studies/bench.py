@@ -22,6 +22,7 @@ REFERENCE = {
     "turning speed-up 3 DOF": 44.0,  # x over shipmmg 0.0.11
     "sweep s": 2.0,
     "ocp s": 0.5,
+    "polar s": 1.0,  # 16 x 19 balanced steady states, 2 worker processes
 }
 
 
@@ -98,7 +99,33 @@ def run_benchmarks(quick: bool = False) -> dict[str, float]:
     results.update(run_sweep_benchmark(200 if quick else 1000))
     results.update(run_ocp_benchmark())
     results.update(run_waves_benchmark())
+    results.update(run_polar_benchmark())
     return results
+
+
+def run_polar_benchmark() -> dict[str, float]:
+    """The sailing polar of scenarios/kvlcc2_sails_polar.yaml at 99 rpm: 16 TWS x 19 TWA (goal: < 10 s)."""
+    import dataclasses
+
+    from ..analysis.polar import compute_polar, load_polar_spec
+
+    spec = load_polar_spec(_scenario_path("kvlcc2_sails_polar.yaml"))
+    spec = dataclasses.replace(spec, speeds=())
+    serial_t = time.perf_counter()
+    serial = compute_polar(spec, workers=1)
+    serial_t = time.perf_counter() - serial_t
+    pool_t = time.perf_counter()
+    pooled = compute_polar(spec, workers=2)
+    pool_t = time.perf_counter() - pool_t
+    n = serial["status"].size
+    balanced = int((serial["status"] <= 1).sum())
+    same = bool(np.allclose(serial["speed"].values, pooled["speed"].values, equal_nan=True, rtol=1e-12))
+    print(f"\nsailing polar (KVLCC2 + 3 sails, 99 rpm): {serial.sizes['tws']} TWS x {serial.sizes['twa']} TWA = {n} "
+          f"steady states ({balanced} balanced, largest residual {float(serial['residual'].max()):.1e})")
+    print(f"  2 worker processes {pool_t:.2f} s (goal < 10 s; reference machine {REFERENCE['polar s']:g} s), "
+          f"serial {serial_t:.2f} s ({1e3 * serial_t / n:.1f} ms per point, models built included); "
+          f"pool equals serial: {same}")
+    return {"polar s": pool_t, "polar serial s": serial_t}
 
 
 def run_waves_benchmark() -> dict[str, float]:

@@ -1,0 +1,324 @@
+"""Sailing-performance polars of a wind-assisted ship: the balanced steady state over true wind speed and
+angle (issue 13).
+
+For each true wind speed (TWS) and angle (TWA, from the bow, wind from starboard; the ship heads north, so
+the wind blows towards TWA + 180 deg) and each condition (a propeller speed held, or a ship speed held),
+the straight-course steady state with the yaw moment balanced by the rudder, heel, leeway, sinkage and
+trim free (`SteadyProblem` with the rudder, and for a speed also the propeller speed, solved). Reported:
+ship speed, drift angle, heel, trim, sinkage, rudder angle, propeller speed, thrust, torque and delivered
+power P_D = 2 pi n Q (B-series K_Q: the ship's propeller must be `kt_model: wageningen`), the sails' thrust
+and side force, and the power saved against the same ship without sails at the same speed.
+
+Where the sails would cost power (or speed: head winds, TWS = 0), they are furled (`furl: true`, the
+default): the point is the ship without sails, flagged. Where no balanced state exists (the rudder angle
+beyond its limit, or no steady state at all), the point is flagged with the reason and its values are NaN
+(for the rudder limit, the angle it would need is kept). Rows of TWA are solved in sequence, each point
+warm-started from its neighbour (continuation); rows run in parallel (process pool or Dask).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from ..core.model import ShipModel
+from ..errors import AnalysisError, ScenarioError
+from ..parallel import parallel_map
+from ..scenario.load import load_edited, read_text, read_yaml
+from ..scenario.schema import Node
+from ..scenario.spec import Scenario
+from ..version import __version__
+from .equilibrium import Equilibrium, SteadyProblem
+
+#: status codes of a polar point (the dataset's `status` variable, CF flag_values / flag_meanings)
+BALANCED, FURLED, RUDDER_LIMIT, NO_STEADY_STATE = 0, 1, 2, 3
+STATUS_MEANINGS = "balanced sails_furled rudder_beyond_its_limit no_steady_state"
+#: the variables of a point, with their units and descriptions
+VARIABLES = {
+    "speed": ("m/s", "ship speed through the water"),
+    "drift_angle": ("rad", "drift (leeway) angle beta = atan2(-v, u)"),
+    "heel": ("rad", "heel angle phi"),
+    "trim": ("rad", "trim angle theta"),
+    "sinkage": ("m", "heave z of the body origin (down positive)"),
+    "rudder_angle": ("rad", "rudder angle that balances the yaw moment (positive: to starboard)"),
+    "propeller_speed": ("1/s", "propeller speed n (revolutions per second)"),
+    "thrust": ("N", "propeller thrust"),
+    "torque": ("N*m", "propeller torque (B-series K_Q)"),
+    "delivered_power": ("W", "delivered power P_D = 2 pi n Q"),
+    "sail_thrust": ("N", "sails' force along the ship (body x, at G)"),
+    "sail_side_force": ("N", "sails' force across the ship (body y, at G)"),
+    "power_without_sails": ("W", "delivered power of the ship without sails at the same speed"),
+    "power_saving": ("1", "1 - P_D / P_D without sails at the same speed"),
+    "residual": ("1", "relative residual of the steady-state equations"),
+}
+
+
+@dataclass(frozen=True)
+class PolarSpec:
+    """A polar file: the ship, the wind grid and the conditions."""
+
+    name: str
+    text: str
+    ship: Scenario
+    tws: np.ndarray  #: m/s
+    twa: np.ndarray  #: rad
+    rpm: tuple[float, ...]  #: propeller speeds held, rad/s
+    speeds: tuple[float, ...]  #: ship speeds held, m/s
+    furl: bool = True
+    path: Path | None = field(default=None, compare=False)
+
+    @property
+    def conditions(self) -> list[tuple[str, float]]:
+        return [("rpm", n) for n in self.rpm] + [("speed", v) for v in self.speeds]
+
+
+def _grid(node: Node, key: str, dimension: str, between: tuple[float, float]) -> np.ndarray:
+    """A list of values with units, or {from, to, step}."""
+    raw = node.raw(key)
+    path = node.sub(key)
+    if isinstance(raw, dict):
+        g = node.node(key)
+        lo, hi = g.quantity("from", dimension), g.quantity("to", dimension)
+        step = g.quantity("step", dimension, positive=True)
+        g.finish()
+        if hi < lo:
+            raise ScenarioError(path, f"empty grid: 'to' ({hi:g}) is below 'from' ({lo:g})")
+        values = lo + step * np.arange(int(np.floor((hi - lo) / step + 1e-9)) + 1)
+    elif isinstance(raw, list):
+        sub = Node({str(k): v for k, v in enumerate(raw)}, path, node.base_dir)
+        values = np.array([sub.quantity(str(k), dimension) for k in range(len(raw))])
+    else:
+        raise ScenarioError(path, "expected a list of values with units or {from, to, step}")
+    if not len(values):
+        raise ScenarioError(path, "empty grid: expected at least one value")
+    for v in values:
+        if not between[0] <= v <= between[1]:
+            raise ScenarioError(path, f"expected values in [{between[0]:g}, {between[1]:g}] (SI); got {v:g}")
+    return values
+
+
+def load_polar_spec(path: str | Path) -> PolarSpec:
+    """A polar file (see scenarios/kvlcc2_sails_polar.yaml)."""
+    path = Path(path)
+    if not path.is_file():
+        raise ScenarioError("", f"no such polar file: {path}")
+    text = read_text(path)
+    top = Node(read_yaml(text), "", path.parent)
+    name = top.string("name", path.stem)
+    top.string("description", "")
+    ship_node = top.node("ship")
+    ship_file = ship_node.path_to("file")
+    if not ship_file.is_file():
+        raise ScenarioError("ship.file", f"no such scenario file: {ship_file}")
+    edits = {k: ship_node.raw(k, {}) or {} for k in ("set", "add")}
+    for k, v in edits.items():
+        if not isinstance(v, dict):
+            raise ScenarioError(ship_node.sub(k), "expected a mapping of YAML paths to values")
+    ship_node.finish()
+    ship = load_edited(ship_file, edits["set"], edits["add"])
+    p = top.node("polar")
+    tws = _grid(p, "tws", "speed", (0.0, 60.0))
+    twa = _grid(p, "twa", "angle", (0.0, np.pi))
+    rpm = tuple(_grid(p, "rpm", "angular_speed", (1e-6, 1e4))) if p.has("rpm") else ()
+    speeds = tuple(_grid(p, "speed", "speed", (1e-6, 100.0))) if p.has("speed") else ()
+    furl = p.boolean("furl", True)
+    p.finish()
+    top.finish()
+    if not rpm and not speeds:
+        raise ScenarioError("polar", "give the propeller speeds held ('rpm') or the ship speeds held ('speed'), or both")
+    spec = PolarSpec(name, text, ship, tws, twa, rpm, speeds, furl, path)
+    check_ship(ship)
+    return spec
+
+
+def check_ship(ship: Scenario) -> None:
+    """The polar's ship needs wind, sails, a rudder with a constant command and a propeller with torque."""
+    kinds = {f.kind: f for f in ship.forces}
+    for kind in ("wind", "sails", "rudder", "propeller"):
+        if kind not in kinds:
+            raise ScenarioError("ship.file", f"the polar's ship needs a {kind} model")
+    if kinds["propeller"].kt_model != "wageningen":
+        raise ScenarioError("ship.file", "the delivered power needs the propeller's torque: the propeller must be "
+                                         "kt_model: wageningen (B-series K_T and K_Q); e.g. ship.add: "
+                                         "{forces.propeller.kt_model: wageningen}")
+    if kinds["rudder"].command.kind != "constant":
+        raise ScenarioError("ship.file", f"the polar solves the rudder angle: give the rudder a constant command "
+                                         f"(got {kinds['rudder'].command.kind})")
+    if kinds["propeller"].speed.table is not None:
+        raise ScenarioError("ship.file", "the polar holds or solves the propeller speed: give it a constant speed")
+    if ship.forcing is not None:
+        raise ScenarioError("ship.file", "the polar's ship must be free (no forcing): its rudder balances it")
+
+
+def without_sails(ship: Scenario) -> Scenario:
+    """The same ship with its sails removed (the wind alone exerts no force)."""
+    return ship.replace(forces=tuple(f for f in ship.forces if f.kind != "sails"))
+
+
+class PolarShip:
+    """The models and steady problems of a polar's ship with and without sails, built once per process."""
+
+    def __init__(self, ship: Scenario) -> None:
+        self.sailing = ShipModel(ship)
+        self.bare = ShipModel(without_sails(ship))
+        names = {f.kind: f.name for f in ship.forces}
+        self.names = names
+        self.rudder = next(f for f in ship.forces if f.kind == "rudder")
+        self.problems = {
+            (True, "rpm"): SteadyProblem(self.sailing, ("rudder",)),
+            (True, "speed"): SteadyProblem(self.sailing, ("rudder", "rpm"), speed=True),
+            (False, "rpm"): SteadyProblem(self.bare, ("rudder",)),
+            (False, "speed"): SteadyProblem(self.bare, ("rudder", "rpm"), speed=True),
+        }
+
+    def parameters(self, sails: bool, condition: tuple[str, float], tws: float = 0.0, twa: float = 0.0) -> np.ndarray:
+        model = self.sailing if sails else self.bare
+        w, prop = self.names["wind"], self.names["propeller"]
+        values = {f"{w}.speed": tws, f"{w}.direction": twa + np.pi}
+        if condition[0] == "rpm":
+            values[f"{prop}.speed"] = condition[1]
+        return model.parameter_values(values)
+
+    def solve(self, sails: bool, condition: tuple[str, float], tws: float, twa: float,
+              guess: Equilibrium | None) -> Equilibrium:
+        kind, value = condition
+        problem = self.problems[(sails, kind)]
+        return problem.solve(self.parameters(sails, condition, tws, twa), psi=0.0,
+                             speed=value if kind == "speed" else None, guess=guess, check_limits=False)
+
+
+@lru_cache(maxsize=4)
+def _polar_ship(path: str, mtime: float) -> tuple[PolarSpec, PolarShip]:
+    """The polar file's ship, built once per worker process (keyed by the file and its modification time)."""
+    spec = load_polar_spec(path)
+    return spec, PolarShip(spec.ship)
+
+
+def point_values(ship: PolarShip, eq: Equilibrium) -> dict[str, float]:
+    """The reported variables of a steady state (without the power comparison)."""
+    prop, rudder = ship.names["propeller"], ship.names["rudder"]
+    model = eq.model
+    n = eq.p[model.parameters.index(f"{prop}.speed")] / (2 * np.pi)
+    sails = ship.names["sails"]
+    out = {
+        "speed": float(np.hypot(eq["u"], eq["v"])), "drift_angle": float(np.arctan2(-eq["v"], eq["u"])),
+        "heel": eq["phi"], "trim": eq["theta"], "sinkage": eq["z"],
+        "rudder_angle": eq.p[model.parameters.index(f"{rudder}.command_angle")], "propeller_speed": float(n),
+        "thrust": eq[f"{prop}_thrust"], "torque": eq[f"{prop}_torque"],
+        "delivered_power": float(2 * np.pi * n * eq[f"{prop}_torque"]),
+        "sail_thrust": eq.outputs.get(f"{sails}_X", 0.0), "sail_side_force": eq.outputs.get(f"{sails}_Y", 0.0),
+        "residual": eq.residual,
+    }
+    return out
+
+
+def solve_row(work: tuple[str, float, tuple[str, float], float, tuple[float, ...], bool]
+              ) -> list[tuple[int, dict[str, float]]]:
+    """One TWS row of one condition (a picklable unit of work: the polar file is read in the worker)."""
+    path, mtime, condition, tws, twa, furl = work
+    _, ship = _polar_ship(path, mtime)
+    return polar_row(ship, condition, tws, np.array(twa), furl)
+
+
+def polar_row(ship: PolarShip, condition: tuple[str, float], tws: float, twas: np.ndarray,
+              furl: bool) -> list[tuple[int, dict[str, float]]]:
+    """The points of one TWS row, TWA by TWA with continuation: [(status, values)]."""
+    bare = ship.solve(False, condition, 0.0, 0.0, None)  # without sails the wind does nothing: one state
+    bare_values = point_values(ship, bare)
+    bare_power = {}  # P_D without sails at the sailing ship's speed
+    out = []
+    guess = None
+    for twa in twas:
+        try:
+            eq = ship.solve(True, condition, tws, float(twa), guess)
+        except AnalysisError:
+            out.append((NO_STEADY_STATE, {}))
+            continue
+        values = point_values(ship, eq)
+        if abs(values["rudder_angle"]) > ship.rudder.max_angle:
+            out.append((RUDDER_LIMIT, {"rudder_angle": values["rudder_angle"]}))
+            continue
+        guess = eq
+        if condition[0] == "speed":
+            reference = bare_values["delivered_power"]
+        else:
+            key = round(values["speed"], 12)
+            if key not in bare_power:
+                bare_power[key] = point_values(ship, ship.solve(False, ("speed", values["speed"]), 0.0, 0.0, bare))[
+                    "delivered_power"]
+            reference = bare_power[key]
+        values["power_without_sails"] = reference
+        values["power_saving"] = 1.0 - values["delivered_power"] / reference
+        worse = (values["speed"] < bare_values["speed"] if condition[0] == "rpm" else values["power_saving"] < 0)
+        if furl and worse:
+            furled = dict(bare_values, power_without_sails=bare_values["delivered_power"], power_saving=0.0)
+            out.append((FURLED, furled))
+        else:
+            out.append((BALANCED, values))
+    return out
+
+
+def compute_polar(spec: PolarSpec, *, dask_address: str | None = None, workers: int = 2) -> xr.Dataset:
+    """The polar of a spec as an xarray Dataset with dims (condition, tws, twa)."""
+    conditions = spec.conditions
+    rows = [(c, i) for c in range(len(conditions)) for i in range(len(spec.tws))]
+    if spec.path is not None and (workers > 1 or dask_address):
+        mtime = spec.path.stat().st_mtime
+        work = [(str(spec.path), mtime, conditions[c], float(spec.tws[i]), tuple(spec.twa), spec.furl) for c, i in rows]
+        results = parallel_map(solve_row, work, dask_address=dask_address, workers=workers)
+    else:
+        ship = PolarShip(spec.ship)
+        results = [polar_row(ship, conditions[c], float(spec.tws[i]), spec.twa, spec.furl) for c, i in rows]
+    shape = (len(conditions), len(spec.tws), len(spec.twa))
+    data = {name: np.full(shape, np.nan) for name in VARIABLES}
+    status = np.zeros(shape, dtype=np.int8)
+    for (c, i), row in zip(rows, results):
+        for j, (code, values) in enumerate(row):
+            status[c, i, j] = code
+            for name, value in values.items():
+                data[name][c, i, j] = value
+    dims = ("condition", "tws", "twa")
+    ds = xr.Dataset(
+        {name: (dims, data[name], {"units": unit, "long_name": long}) for name, (unit, long) in VARIABLES.items()},
+        coords={
+            "condition": [f"{v * 30 / np.pi:g} rpm" if k == "rpm" else f"{v * 3600 / 1852:g} kn" for k, v in conditions],
+            "tws": ("tws", spec.tws, {"units": "m/s", "long_name": "true wind speed"}),
+            "twa": ("twa", spec.twa, {"units": "rad", "long_name": "true wind angle from the bow (wind from starboard)"}),
+            "held_propeller_speed": ("condition", [v / (2 * np.pi) if k == "rpm" else np.nan for k, v in conditions],
+                                     {"units": "1/s"}),
+            "held_ship_speed": ("condition", [v if k == "speed" else np.nan for k, v in conditions], {"units": "m/s"}),
+        },
+    )
+    ds["status"] = (dims, status, {"flag_values": np.arange(4, dtype=np.int8), "flag_meanings": STATUS_MEANINGS,
+                                   "long_name": "what the point is: balanced, balanced with the sails furled, or why "
+                                                "there is no balanced state"})
+    ds.attrs.update({"title": f"shipsym sailing polar {spec.name}", "shipsym_version": __version__,
+                     "polar": spec.text, "ship_scenario": spec.ship.text, "furl": int(spec.furl)})
+    return ds
+
+
+def summary(ds: xr.Dataset) -> str:
+    """A few lines on the polar: points, statuses, the best power saving and where."""
+    lines = [f"{ds.attrs['title']}: {ds.sizes['tws']} TWS x {ds.sizes['twa']} TWA x {ds.sizes['condition']} conditions"]
+    names = STATUS_MEANINGS.split()
+    for c in ds["condition"].values:
+        st = ds["status"].sel(condition=c).values
+        counts = ", ".join(f"{(st == k).sum()} {names[k].replace('_', ' ')}" for k in range(4) if (st == k).any())
+        saving = ds["power_saving"].sel(condition=c)
+        line = f"  {c}: {counts}"
+        if np.isfinite(saving.values).any():
+            best = saving.where(np.isfinite(saving), -np.inf).argmax(...)
+            i, j = int(best["tws"]), int(best["twa"])
+            line += (f"; largest power saving {100 * float(saving.values[i, j]):.1f} % at TWS "
+                     f"{float(ds.tws[i]):g} m/s, TWA {np.degrees(float(ds.twa[j])):.0f} deg")
+        lines.append(line)
+        limited = np.argwhere(st == RUDDER_LIMIT)
+        if len(limited):
+            i, j = limited[0]
+            need = np.degrees(float(ds["rudder_angle"].sel(condition=c).values[i, j]))
+            lines.append(f"    no balance within the rudder's limits at {len(limited)} points, e.g. TWS "
+                         f"{float(ds.tws[i]):g} m/s, TWA {np.degrees(float(ds.twa[j])):.0f} deg (would need {need:.1f} deg)")
+    return "\n".join(lines)

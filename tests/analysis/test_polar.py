@@ -1,0 +1,132 @@
+"""Sailing polars: every point a balanced steady state, re-checked by time-domain runs; zero wind is the ship
+without sails; points without a balance are flagged, not dropped (issue 13)."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+import shipsym
+from shipsym.analysis.equilibrium import solve_equilibrium
+from shipsym.analysis.polar import (
+    BALANCED,
+    FURLED,
+    NO_STEADY_STATE,
+    RUDDER_LIMIT,
+    compute_polar,
+    load_polar_spec,
+    without_sails,
+)
+from shipsym.errors import ScenarioError
+from shipsym.scenario.load import load_edited, read_yaml
+
+from ..conftest import SCENARIOS
+
+RPM = np.pi / 30
+
+
+def polar_file(tmp: Path, polar: dict, ship_add: dict | None = None, name: str = "polar.yaml") -> Path:
+    """The committed polar file with its `polar:` block replaced, its ship path made absolute."""
+    data = read_yaml((SCENARIOS / "kvlcc2_sails_polar.yaml").read_text())
+    data["ship"]["file"] = str(SCENARIOS / data["ship"]["file"])
+    if ship_add is not None:
+        data["ship"]["add"] = ship_add
+    data["polar"] = polar
+    path = tmp / name
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
+@pytest.fixture(scope="module")
+def small_polar(tmp_path_factory):
+    path = polar_file(tmp_path_factory.mktemp("polar"), {"tws": ["0 m/s", "10 m/s", "20 m/s"],
+                                                         "twa": ["0 deg", "60 deg", "90 deg", "120 deg", "180 deg"],
+                                                         "rpm": ["99 rpm"], "speed": ["15.5 kn"]})
+    spec = load_polar_spec(path)
+    return spec, compute_polar(spec, workers=1)
+
+
+def test_every_point_is_balanced_or_flagged(small_polar):
+    _, ds = small_polar
+    st = ds["status"].values
+    ok = st <= FURLED
+    assert ok.sum() >= 24
+    assert np.all(ds["residual"].values[ok] <= 1e-9)
+    for name in ("speed", "rudder_angle", "delivered_power", "heel", "drift_angle"):
+        assert np.all(np.isfinite(ds[name].values[ok])), name
+        assert np.all(np.isnan(ds[name].values[st == NO_STEADY_STATE])), name
+    # the speed held is held, the propeller speed held is held
+    assert np.allclose(ds["speed"].sel(condition="15.5 kn").values[ok[1]], 15.5 * 1852 / 3600, rtol=1e-9)
+    assert np.allclose(ds["propeller_speed"].sel(condition="99 rpm").values[ok[0]], 99 / 60, rtol=1e-12)
+    # a beam wind of 20 m/s saves power at 15.5 kn and speeds the ship at 99 rpm
+    assert float(ds["power_saving"].sel(condition="15.5 kn", tws=20.0, twa=np.pi / 2)) > 0.2
+    assert float(ds["speed"].sel(condition="99 rpm", tws=20.0, twa=np.pi / 2)) > \
+        float(ds["speed"].sel(condition="99 rpm", tws=0.0, twa=np.pi / 2))
+
+
+def test_zero_wind_is_the_straight_run_without_sails(small_polar):
+    """At TWS 0 the sails only add drag: furled, and the point equals the sail-less ship's steady state."""
+    spec, ds = small_polar
+    assert np.all(ds["status"].sel(tws=0.0).values == FURLED)
+    bare = shipsym.ShipModel(without_sails(spec.ship))
+    eq = solve_equilibrium(bare, solve=("rudder",))
+    assert float(ds["speed"].sel(condition="99 rpm", tws=0.0, twa=0.0)) == pytest.approx(np.hypot(eq["u"], eq["v"]),
+                                                                                             rel=1e-9)
+    eq = solve_equilibrium(bare, solve=("rudder", "rpm"), speed=15.5 * 1852 / 3600)
+    assert float(ds["propeller_speed"].sel(condition="15.5 kn", tws=0.0, twa=0.0)) == pytest.approx(
+        eq.solved["propeller.speed"] / (2 * np.pi), rel=1e-9)
+    # with the sails left set, calm air is a head wind of the ship's own speed: they brake it
+    unfurled = compute_polar(load_polar_spec(polar_file(Path(spec.path).parent, {
+        "tws": ["0 m/s"], "twa": ["90 deg"], "rpm": ["99 rpm"], "furl": False}, name="unfurled.yaml")), workers=1)
+    point = unfurled.squeeze()
+    assert int(point["status"]) == BALANCED
+    assert float(point["sail_thrust"]) < 0 and float(point["power_saving"]) < 0
+
+
+@pytest.mark.parametrize("twa", [60, 90, 120])
+def test_polar_points_are_the_end_of_autopilot_runs(small_polar, twa):
+    """An autopilot with integral action, 3000 s in that wind, ends in the polar's speed and rudder angle."""
+    _, ds = small_polar
+    point = ds.sel(condition="99 rpm", tws=10.0, twa=np.radians(twa))
+    assert int(point["status"]) == BALANCED
+    sc = load_edited(SCENARIOS / "forced_heading_free.yaml", set={
+        "forces.wind.speed": "10 m/s", "forces.wind.direction": f"{twa + 180} deg",
+        "forces.rudder.command": {"type": "autopilot", "heading": "0 deg", "kp": 3.0, "ki": "0.01 1/s", "kd": "60 s"},
+        "simulation.t_end": "3000 s", "simulation.dt": "0.5 s", "simulation.output_step": "10 s",
+        "initial.u": f"{float(point['speed'])!r} m/s"}, add={"forces.propeller.kt_model": "wageningen"})
+    run = shipsym.simulate(shipsym.ShipModel(sc), progress=False)
+    assert np.hypot(run["u"][-1], run["v"][-1]) == pytest.approx(float(point["speed"]), rel=1e-6)
+    assert np.degrees(run["rudder_delta"][-1]) == pytest.approx(np.degrees(float(point["rudder_angle"])), abs=1e-4)
+    assert np.degrees(run["phi"][-1]) == pytest.approx(np.degrees(float(point["heel"])), abs=1e-5)
+    assert float(point["delivered_power"]) == pytest.approx(
+        2 * np.pi * run["propeller_rps"][-1] * run["propeller_torque"][-1], rel=1e-6)
+
+
+def test_points_beyond_the_rudder_limit_are_flagged_with_the_angle_needed(tmp_path):
+    path = polar_file(tmp_path, {"tws": ["20 m/s"], "twa": ["40 deg", "90 deg"], "rpm": ["99 rpm"]},
+                      ship_add={"forces.propeller.kt_model": "wageningen", "forces.rudder.max_angle": "1 deg"})
+    ds = compute_polar(load_polar_spec(path), workers=1)
+    st = ds["status"].values.ravel()
+    assert st[0] == RUDDER_LIMIT  # a 20 m/s wind at 40 deg needs about 2.7 deg of rudder
+    assert abs(np.degrees(float(ds["rudder_angle"].values.ravel()[0]))) > 1
+    assert np.isnan(ds["speed"].values.ravel()[0])
+
+
+def test_pool_and_serial_agree(small_polar):
+    spec, ds = small_polar
+    pooled = compute_polar(spec, workers=2)
+    assert np.array_equal(pooled["status"].values, ds["status"].values)
+    assert np.allclose(pooled["speed"].values, ds["speed"].values, rtol=1e-12, equal_nan=True)
+
+
+@pytest.mark.parametrize("polar, add, message", [
+    ({"tws": [], "twa": ["90 deg"], "rpm": ["99 rpm"]}, None, "polar.tws: empty grid"),
+    ({"tws": {"from": "10 m/s", "to": "5 m/s", "step": "1 m/s"}, "twa": ["90 deg"], "rpm": ["99 rpm"]}, None,
+     "polar.tws: empty grid"),
+    ({"tws": ["10 m/s"], "twa": ["200 deg"], "rpm": ["99 rpm"]}, None, "polar.twa: expected values in"),
+    ({"tws": ["10 m/s"], "twa": ["90 deg"]}, None, "give the propeller speeds held"),
+    ({"tws": ["10 m/s"], "twa": ["90 deg"], "rpm": ["99 rpm"]}, {}, "kt_model: wageningen"),
+])
+def test_bad_polar_files(tmp_path, polar, add, message):
+    with pytest.raises(ScenarioError, match=message):
+        load_polar_spec(polar_file(tmp_path, polar, ship_add=add))
