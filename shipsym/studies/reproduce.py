@@ -12,6 +12,7 @@ from .paper_ocp import ocp_section
 from .paper_setup import paper_setup_section
 from .paper_waves import waves_section
 from .sensitivity import sensitivity_section, waves_sensitivity_section
+from .steady import steady_section
 from .validation import validation_section
 
 
@@ -24,6 +25,7 @@ def _sections(out: Path) -> list[tuple[str, Callable[[], list[str]]]]:
         ("sensitivity of the wave case", waves_sensitivity_section),
         ("optimal rudder and rudder design", lambda: ocp_section(out)),
         ("validation against the MMG standard method's manoeuvres", lambda: validation_section(out)),
+        ("steady states, course stability and the sailing polar", lambda: steady_section(out)),
     ]
 
 
