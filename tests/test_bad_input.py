@@ -46,6 +46,17 @@ def ocp_file(tmp: Path, set: dict | None = None, text_extra: str = "") -> str:
     return str(path)
 
 
+def polar_file(tmp: Path, polar: dict, ship_add: dict | None = None) -> str:
+    data = read_yaml((SCENARIOS / "kvlcc2_sails_polar.yaml").read_text())
+    data["ship"]["file"] = str(SCENARIOS / data["ship"]["file"])
+    if ship_add is not None:
+        data["ship"]["add"] = ship_add
+    data["polar"] = polar
+    path = tmp / "polar.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return str(path)
+
+
 def run(tmp, name, set=None, add=None, remove=(), extra=()):
     return ["run", scenario(tmp, name, set, add, remove), "-o", str(tmp / "out.nc"), *extra]
 
@@ -217,6 +228,15 @@ CASES = {
     "equilibrium: a turn in wind": (lambda t: ["equilibrium", scenario(t, "forced_heading_free.yaml",
                                                                        {"forces.rudder.command.angle": "10 deg"})],
                                     "a turn is not a steady state"),
+    "equilibrium beyond the rudder's limit": (
+        lambda t: ["equilibrium", scenario(t, "forced_heading_free.yaml", add={"forces.rudder.area": "5 m^2",
+                                                                             "forces.rudder.max_angle": "10 deg"}),
+                   "--solve", "rudder"], "no steady state within the rudder's limits: it would need 16.5°, beyond ±10°"),
+    "polar with an empty grid": (lambda t: ["polar", polar_file(t, {"tws": [], "twa": ["90 deg"], "rpm": ["99 rpm"]}),
+                                            "-o", str(t / "p.nc")], "polar.tws: empty grid"),
+    "polar with a quadratic-K_T propeller": (
+        lambda t: ["polar", polar_file(t, {"tws": ["10 m/s"], "twa": ["90 deg"], "rpm": ["99 rpm"]}, ship_add={}),
+                   "-o", str(t / "p.nc")], "the propeller must be kt_model: wageningen"),
     "rudder-design areas not positive": (lambda t: ["rudder-design", ocp_file(t), "--areas", "5,-1", "-o", str(t / "f.png")],
                                          "--areas: areas must be positive"),
 }
