@@ -1,6 +1,6 @@
 """shipsym: a 6-DOF ship simulator with the forcing method of Babarit & Charlou (2023).
 
-Commands: run, plot, manoeuvre, trim, equilibrium, stability, polar, codegen, ocp, rudder-design, hydrodb (build, convert), reproduce, bench.
+Commands: run, plot, manoeuvre, trim, equilibrium, stability, polar, captive, identify, codegen, ocp, rudder-design, hydrodb (build, convert), reproduce, bench.
 Values with units are accepted where a quantity is asked for ('15 kn', '10 min').
 """
 from __future__ import annotations
@@ -225,6 +225,59 @@ def _polar(args: argparse.Namespace) -> int:
     return 0
 
 
+def _captive(args: argparse.Namespace) -> int:
+    from .captive.programme import load_captive_spec
+    from .captive.run import run_programme, steady_table
+    from .io.files import checked_output, write_all
+    from .io.plotting import captive_figure, figure_writer
+    from .io.results import netcdf_writer
+
+    spec = load_captive_spec(args.programme)
+    out = checked_output(args.output or f"out/{spec.name}.nc", "-o/--output", ".nc")
+    csv_path = checked_output(args.csv, "--csv", ".csv") if args.csv else None
+    print(f"{spec.name}: {len(spec.tests)} captive tests on {spec.ship.name} (free: {', '.join(spec.free) or 'none'})",
+          file=sys.stderr, flush=True)
+    ds = run_programme(spec, dask_address=args.dask,
+                       progress=lambda k, n: print(f"  test {k}/{n}", file=sys.stderr, flush=True) if k % 10 == 0 else None)
+    items = [(out, netcdf_writer(ds))]
+    if csv_path is not None:
+        items.append((csv_path, lambda tmp: steady_table(ds).to_csv(tmp, index=False)))
+    if not args.no_plot:
+        items.append((out.with_suffix(".png"), figure_writer(captive_figure(ds))))
+    for path in write_all(items):
+        print(f"wrote {path}")
+    return 0
+
+
+def _identify(args: argparse.Namespace) -> int:
+    import xarray as xr
+
+    from .captive.identify import identify
+    from .captive.measured import read_measured
+    from .io.files import atomic_write, checked_output
+
+    out = checked_output(args.output, "-o/--output", ".yaml")
+    source = Path(args.data)
+    if not source.is_file():
+        raise ScenarioError("", f"no such file: {source}")
+    if source.suffix == ".csv":
+        ds = read_measured(source)
+    else:
+        try:
+            ds = xr.load_dataset(source)
+        except (OSError, ValueError) as exc:
+            raise ScenarioError(source.name, f"not a NetCDF file of shipsym captive ({exc.__class__.__name__})") from None
+        if "type" not in ds.coords:
+            raise ScenarioError(source.name, "not a captive-test result (no test type): write it with shipsym captive")
+    chosen = args.hull or args.rudder or args.added_mass
+    ident = identify(ds, hull=args.hull or not chosen, rudder=args.rudder or not chosen,
+                     added_mass=args.added_mass or not chosen, source=source.name)
+    atomic_write(out, lambda tmp: Path(tmp).write_text(ident.to_yaml()))
+    print(ident.report())
+    print(f"wrote {out}")
+    return 0
+
+
 def _manoeuvre(args: argparse.Namespace) -> int:
     from .analysis.manoeuvres import indices
 
@@ -442,6 +495,21 @@ def build_parser() -> argparse.ArgumentParser:
     po.add_argument("--no-plot", action="store_true", help="do not write the figure")
     po.add_argument("--dask", help="address of a Dask scheduler (default: a local process pool)")
     po.set_defaults(func=_polar)
+    cap = sub.add_parser("captive", help="virtual towing tank: captive tests by the forcing method (rig forces, "
+                                         "steady values, PMM harmonics)")
+    cap.add_argument("programme", help="a captive-test file (YAML), e.g. scenarios/kvlcc2_captive.yaml")
+    cap.add_argument("-o", "--output", help="results (.nc); default out/<name>.nc (figure next to it, .png)")
+    cap.add_argument("--csv", help="also write the steady values as CSV (one row per test)")
+    cap.add_argument("--no-plot", action="store_true", help="do not write the captive diagrams")
+    cap.add_argument("--dask", help="address of a Dask scheduler (default: a local process pool)")
+    cap.set_defaults(func=_captive)
+    idf = sub.add_parser("identify", help="MMG hull, rudder and added-mass coefficients from captive tests (least squares)")
+    idf.add_argument("data", help="a shipsym captive result (.nc) or measured captive data (.csv, columns in the README)")
+    idf.add_argument("--hull", action="store_true", help="the hull coefficients (and what they need)")
+    idf.add_argument("--rudder", action="store_true", help="the rudder's t_R, a_H, x'_H, gamma_R, l'_R")
+    idf.add_argument("--added-mass", action="store_true", help="m_x, m_y, J_z from the PMM tests")
+    idf.add_argument("-o", "--output", required=True, help="the coefficients (.yaml), a models: block for a vessel file")
+    idf.set_defaults(func=_identify)
     man = sub.add_parser("manoeuvre", help="turning-circle or zig-zag indices of a results file, with IMO criteria")
     man.add_argument("results", help="a results file of a turning circle or zig-zag run (.nc)")
     man.set_defaults(func=_manoeuvre)

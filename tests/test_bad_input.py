@@ -57,6 +57,17 @@ def polar_file(tmp: Path, polar: dict, ship_add: dict | None = None) -> str:
     return str(path)
 
 
+def captive_file(tmp: Path, carriage: dict | None = None, tests: list | None = None) -> str:
+    data = read_yaml((SCENARIOS / "kvlcc2_captive.yaml").read_text())
+    data["ship"]["file"] = str(SCENARIOS / data["ship"]["file"])
+    data["carriage"].update(carriage or {})
+    if tests is not None:
+        data["tests"] = tests
+    path = tmp / "captive.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return str(path)
+
+
 def run(tmp, name, set=None, add=None, remove=(), extra=()):
     return ["run", scenario(tmp, name, set, add, remove), "-o", str(tmp / "out.nc"), *extra]
 
@@ -237,6 +248,26 @@ CASES = {
     "polar with a quadratic-K_T propeller": (
         lambda t: ["polar", polar_file(t, {"tws": ["10 m/s"], "twa": ["90 deg"], "rpm": ["99 rpm"]}, ship_add={}),
                    "-o", str(t / "p.nc")], "the propeller must be kt_model: wageningen"),
+    # captive tests and identification
+    "captive: a rig that cannot hold the heading": (
+        lambda t: ["captive", captive_file(t, {"rig": ["force_x", {"side_force_at": "1 m"}, {"side_force_at": "1 m"}]}),
+                   "-o", str(t / "c.nc")], "carriage.rig: forcing at t = 0 s"),
+    "captive: r' of zero in a circular motion": (
+        lambda t: ["captive", captive_file(t, tests=[{"type": "circular_motion", "yaw_rate": [0.2, 0.0]}]),
+                   "-o", str(t / "c.nc")], "tests[0].yaw_rate[1]: a circular motion needs r' != 0"),
+    "captive: rudder beyond its limit": (
+        lambda t: ["captive", captive_file(t, tests=[{"type": "static_rudder", "rudder_angle": ["40 deg"]}]),
+                   "-o", str(t / "c.nc")], "beyond the rudder's limit of ±35 deg"),
+    "captive: unknown test type": (lambda t: ["captive", captive_file(t, tests=[{"type": "oblique_tow"}]), "-o",
+                                              str(t / "c.nc")], "tests[0].type: expected one of static_drift"),
+    "captive: PMM without a frequency": (
+        lambda t: ["captive", captive_file(t, tests=[{"type": "pure_sway", "amplitude": 0.02}]), "-o", str(t / "c.nc")],
+        "tests[0].frequency: missing required field"),
+    "identify: CSV with missing columns": (
+        lambda t: (t.joinpath("m.csv").write_text("type,U,beta,delta,X,Y\nstatic_drift,1,5,0,1,2\n"),
+                   ["identify", str(t / "m.csv"), "-o", str(t / "c.yaml")])[1], "m.csv: missing columns: r_prime, N"),
+    "identify: not a captive result": (lambda t: ["identify", str(DATA / "towed_box_short.nc"), "-o", str(t / "c.yaml")],
+                                       "not a captive-test result"),
     "rudder-design areas not positive": (lambda t: ["rudder-design", ocp_file(t), "--areas", "5,-1", "-o", str(t / "f.png")],
                                          "--areas: areas must be positive"),
 }

@@ -219,3 +219,59 @@ def polar_figure(ds: xr.Dataset) -> Figure:
             if k == 0:
                 ax.legend(title="TWS", fontsize="x-small", loc="lower left", bbox_to_anchor=(-0.35, -0.1))
     return fig
+
+
+def captive_figure(ds: xr.Dataset) -> Figure:
+    """The standard captive diagrams: X', Y', N' against the drift angle (static drift) and the rudder angle
+    (static rudder), against r' for each drift angle (circular motion), and the PMM added masses against w'."""
+    fig = Figure(figsize=(17, 8))
+    kinds = ds["type"].values
+    deg = 180 / np.pi
+
+    def panel(k: int, title: str, xlabel: str):
+        ax = fig.add_subplot(2, 4, k)
+        ax.set_title(title, fontsize="medium")
+        ax.set_xlabel(xlabel)
+        ax.grid(True, alpha=0.3)
+        return ax
+
+    drift = kinds == "static_drift"
+    for k, c in enumerate("XYN"):
+        ax = panel(k + 1, f"static drift: {c}'", "drift angle β [deg]")
+        order = np.argsort(ds["drift_angle"].values[drift])
+        ax.plot(ds["drift_angle"].values[drift][order] * deg, ds[f"{c}'"].values[drift][order], "o-", ms=4)
+    ax = panel(4, "static rudder: X', Y', N'", "rudder angle δ [deg]")
+    rud = kinds == "static_rudder"
+    order = np.argsort(ds["rudder_angle"].values[rud])
+    for c in "XYN":
+        ax.plot(ds["rudder_angle"].values[rud][order] * deg, ds[f"{c}'"].values[rud][order], "o-", ms=4, label=f"{c}'")
+    if rud.any():
+        ax.legend(fontsize="small")
+    cmt = kinds == "circular_motion"
+    betas = np.unique(ds["drift_angle"].values[cmt])
+    from matplotlib import colormaps
+
+    colours = colormaps["viridis"](np.linspace(0, 0.9, max(len(betas), 1)))
+    for k, c in enumerate("YNX"):
+        ax = panel(5 + k, f"circular motion: {c}'", "r' = r L / U")
+        for b, colour in zip(betas, colours):
+            sel = cmt & (ds["drift_angle"].values == b)
+            order = np.argsort(ds["yaw_rate"].values[sel])
+            ax.plot(ds["yaw_rate"].values[sel][order], ds[f"{c}'"].values[sel][order], "o-", ms=4, color=colour,
+                    label=f"β {b * deg:g}°")
+        if k == 0 and len(betas):
+            ax.legend(fontsize="x-small")
+    ax = panel(8, "PMM: added mass from the quadrature", "w' = w L / U")
+    L, d, rho = ds.attrs["lpp"], ds.attrs["draught"], ds.attrs["water_density"]
+    for kind, c, name, scale in (("pure_sway", "Y", "m'_y", 0.5 * rho * L**2 * d),
+                                 ("pure_yaw", "N", "J'_z × 10", 0.05 * rho * L**4 * d),
+                                 ("pure_surge", "X", "m'_x", 0.5 * rho * L**2 * d)):
+        sel = kinds == kind
+        if sel.any() and f"{c}_quadrature" in ds:
+            w = ds["frequency"].values[sel]
+            m = -ds[f"{c}_quadrature"].values[sel] / ds["acceleration_amplitude"].values[sel] / scale
+            order = np.argsort(w)
+            ax.plot(w[order], m[order], "o-", ms=4, label=name)
+    if ax.get_lines():
+        ax.legend(fontsize="small")
+    return fig

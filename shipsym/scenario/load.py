@@ -194,7 +194,8 @@ def _check_dependencies(models: list[ForceModel], path: str) -> None:
                                     f"{' or '.join(kinds)}")
 
 
-def _extra_force_column(item, path: str) -> tuple[list[float], str]:
+def extra_force_column(item, path: str) -> tuple[list[float], str]:
+    """A column of T_tau_mu from its YAML item (a shorthand, {side_force_at: x} or {vector: […]}) and its label."""
     if isinstance(item, str):
         if item not in _FORCE_SHORTHANDS:
             raise ScenarioError(path, f"unknown shorthand {item!r}; expected one of {', '.join(_FORCE_SHORTHANDS)}, "
@@ -232,7 +233,7 @@ def _forcing(node: Node) -> ForcingSpec:
     if len(cols) != len(motions):
         raise ScenarioError(node.sub("extra_force"),
                             f"expected {len(motions)} columns of T_tau_mu (one per forced DOF); got {len(cols)}")
-    parsed = [_extra_force_column(c, f"{node.sub('extra_force')}[{j}]") for j, c in enumerate(cols)]
+    parsed = [extra_force_column(c, f"{node.sub('extra_force')}[{j}]") for j, c in enumerate(cols)]
     T = np.array([c for c, _ in parsed], dtype=float).T
     derivation = node.string("derivation", "closed_form", choices=("closed_form", "autodiff"))
     stab = node.raw("stabilisation", None)

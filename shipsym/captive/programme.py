@@ -1,0 +1,237 @@
+"""A captive-test programme file: the ship, the carriage and the tests (see scenarios/kvlcc2_captive.yaml).
+
+Test types (ITTC 7.5-02-06-02; Yasukawa & Yoshimura 2015): `static_drift` (drift angles), `static_rudder`
+(rudder angles at beta = 0), `drift_rudder` (their grid), `circular_motion` (non-dimensional yaw rates
+r' = r L / U, each with drift angles: the rotating arm), `pure_sway`, `pure_yaw` and `pure_surge` (the planar
+motion mechanism: amplitudes and frequencies w' = w L / U, or with units). Every test may give its own
+`speed` and `propeller_speed`; the carriage's are the defaults.
+"""
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import ScenarioError
+from ..scenario.load import extra_force_column, load_edited, read_text, read_yaml
+from ..scenario.schema import Node
+from ..scenario.spec import Scenario
+from ..scenario.units import parse_quantity
+
+TEST_TYPES = ("static_drift", "static_rudder", "drift_rudder", "circular_motion", "pure_sway", "pure_yaw",
+              "pure_surge")
+PMM_TYPES = ("pure_sway", "pure_yaw", "pure_surge")
+#: defaults of the carriage (non-dimensional times: in units of L/U, the time the ship takes to run its length)
+SETTLE_LENGTHS = 10.0  # ship lengths run before and while a steady test is averaged
+MEAN_FRACTION = 0.5  # the last half of a steady test is averaged
+TRANSIENT_PERIODS = 2  # PMM periods discarded before the Fourier analysis
+ANALYSED_PERIODS = 3  # whole PMM periods analysed
+SAMPLES = 400  # outputs per test (one compiled loop for every test: the step follows each test's duration)
+
+
+@dataclass(frozen=True)
+class CaptiveTest:
+    """One test: its type and the carriage's numbers (SI)."""
+
+    kind: str
+    speed: float  #: U, m/s
+    propeller_speed: float  #: rad/s
+    drift_angle: float = 0.0  #: rad
+    rudder_angle: float = 0.0  #: rad
+    yaw_rate: float = 0.0  #: r' (non-dimensional)
+    frequency: float = 0.0  #: w' (non-dimensional)
+    amplitude: float = 0.0  #: PMM amplitude: m (sway, surge) or rad (yaw, the heading amplitude)
+
+    @property
+    def pmm(self) -> bool:
+        return self.kind in PMM_TYPES
+
+    def omega(self, length: float) -> float:
+        return self.frequency * self.speed / length
+
+    def carriage(self, length: float) -> dict[str, float]:
+        """The carriage parameters (`captive.*`) of this test."""
+        w = self.omega(length)
+        values = {"speed": self.speed, "drift_angle": self.drift_angle, "yaw_rate": self.yaw_rate * self.speed / length,
+                  "surge_amplitude": 0.0, "sway_amplitude": 0.0, "frequency": w, "yaw_follows_track": 0.0}
+        if self.kind == "pure_sway":
+            values["sway_amplitude"] = self.amplitude
+        elif self.kind == "pure_surge":
+            values["surge_amplitude"] = self.amplitude
+        elif self.kind == "pure_yaw":  # the track's amplitude that gives the heading amplitude psi_0
+            values["sway_amplitude"] = self.speed * np.tan(self.amplitude) / w
+            values["yaw_follows_track"] = 1.0
+        return values
+
+    def duration(self, length: float, settle: float, transient: int, periods: int) -> float:
+        if self.pmm:
+            return (transient + periods) * 2 * np.pi / self.omega(length)
+        return settle * length / self.speed
+
+
+@dataclass(frozen=True)
+class CaptiveSpec:
+    name: str
+    text: str
+    ship: Scenario
+    tests: tuple[CaptiveTest, ...]
+    free: tuple[str, ...]  #: DOFs among heave, roll, pitch left free
+    rig: tuple[tuple[list[float], str], ...] | None  #: carriage force directions for x, y, psi (None: default)
+    settle: float = SETTLE_LENGTHS
+    transient_periods: int = TRANSIENT_PERIODS
+    periods: int = ANALYSED_PERIODS
+    samples: int = SAMPLES
+    path: Path | None = field(default=None, compare=False)
+
+    @property
+    def length(self) -> float:
+        return float(self.ship.vessel.particulars["lpp"])
+
+
+def _values(node: Node, key: str, dimension: str, *, nondimensional: bool = False,
+            default: list | None = None) -> list[float]:
+    """A list of values with units (or plain numbers where `nondimensional`), or {from, to, step}."""
+    raw = node.raw(key, default)
+    path = node.sub(key)
+    if isinstance(raw, dict):
+        g = node.node(key)
+        get = (lambda k, **kw: g.number(k, **kw)) if nondimensional else (lambda k, **kw: g.quantity(k, dimension, **kw))
+        lo, hi, step = get("from"), get("to"), get("step", positive=True)
+        g.finish()
+        if hi < lo:
+            raise ScenarioError(path, f"empty range: 'to' ({hi:g}) is below 'from' ({lo:g})")
+        return list(lo + step * np.arange(int(np.floor((hi - lo) / step + 1e-9)) + 1))
+    if not isinstance(raw, list):
+        raw = [raw]
+    if not raw:
+        raise ScenarioError(path, "expected at least one value")
+    out = []
+    for k, item in enumerate(raw):
+        where = f"{path}[{k}]"
+        if nondimensional:
+            if isinstance(item, bool) or not isinstance(item, (int, float)):
+                raise ScenarioError(where, f"expected a non-dimensional number; got {item!r}")
+            value = float(item)
+        else:
+            value = parse_quantity(item, dimension, where)
+        if not np.isfinite(value):
+            raise ScenarioError(where, "expected a finite value")
+        out.append(value)
+    return out
+
+
+def _expand(t: Node, kind: str, speed: float, rpm: float, length: float, where: str) -> list[CaptiveTest]:
+    limit = np.radians(89.0)
+
+    def angles(key: str, default=None) -> list[float]:
+        values = _values(t, key, "angle", default=default)
+        for k, v in enumerate(values):
+            if abs(v) > limit:
+                raise ScenarioError(f"{t.sub(key)}[{k}]", f"expected |angle| < 89 deg; got {np.degrees(v):g} deg")
+        return values
+
+    base = dict(speed=speed, propeller_speed=rpm)
+    if kind == "static_drift":
+        return [CaptiveTest(kind, drift_angle=b, **base) for b in angles("drift_angle")]
+    if kind == "static_rudder":
+        return [CaptiveTest(kind, rudder_angle=d, **base) for d in angles("rudder_angle")]
+    if kind == "drift_rudder":
+        return [CaptiveTest(kind, drift_angle=b, rudder_angle=d, **base)
+                for b, d in itertools.product(angles("drift_angle"), angles("rudder_angle"))]
+    if kind == "circular_motion":
+        rates = _values(t, "yaw_rate", "", nondimensional=True)
+        for k, r in enumerate(rates):
+            if r == 0:
+                raise ScenarioError(f"{t.sub('yaw_rate')}[{k}]", "a circular motion needs r' != 0 (its radius is "
+                                                                  "L / r'); a straight run is a static_drift test")
+            if abs(r) > 2.0:
+                raise ScenarioError(f"{t.sub('yaw_rate')}[{k}]", f"expected |r'| <= 2 (a radius of half a ship "
+                                                                  f"length); got {r:g}")
+        return [CaptiveTest(kind, drift_angle=b, yaw_rate=r, **base)
+                for r, b in itertools.product(rates, angles("drift_angle", ["0 deg"]))]
+    # PMM: frequencies non-dimensional or in rad/s; amplitudes of sway and surge non-dimensional (of L) or lengths
+    raw_w = t.raw("frequency")
+    dimensional = any(isinstance(v, str) for v in (raw_w if isinstance(raw_w, list) else [raw_w]))
+    freqs = _values(t, "frequency", "angular_speed", nondimensional=not dimensional)
+    if dimensional:
+        freqs = [w * length / speed for w in freqs]
+    for k, w in enumerate(freqs):
+        if not w > 0:
+            raise ScenarioError(f"{t.sub('frequency')}[{k}]", f"expected a positive frequency; got {w:g}")
+    if kind == "pure_yaw":
+        amps = angles("amplitude")
+    else:
+        raw_a = t.raw("amplitude")
+        amps = (_values(t, "amplitude", "length") if isinstance(raw_a, str) else
+                [a * length for a in _values(t, "amplitude", "", nondimensional=True)])
+    for k, a in enumerate(amps):
+        if not a > 0:
+            raise ScenarioError(f"{t.sub('amplitude')}[{k}]", f"expected a positive amplitude; got {a:g}")
+    return [CaptiveTest(kind, frequency=w, amplitude=a, **base) for a, w in itertools.product(amps, freqs)]
+
+
+def load_captive_spec(path: str | Path) -> CaptiveSpec:
+    """A captive-test programme file."""
+    path = Path(path)
+    if not path.is_file():
+        raise ScenarioError("", f"no such captive-test file: {path}")
+    text = read_text(path)
+    top = Node(read_yaml(text), "", path.parent)
+    name = top.string("name", path.stem)
+    top.string("description", "")
+    ship_node = top.node("ship")
+    ship_file = ship_node.path_to("file")
+    if not ship_file.is_file():
+        raise ScenarioError("ship.file", f"no such scenario file: {ship_file}")
+    edits = {k: ship_node.raw(k, {}) or {} for k in ("set", "add")}
+    ship_node.finish()
+    ship = load_edited(ship_file, edits["set"], edits["add"])
+    if "lpp" not in ship.vessel.particulars or "draught" not in ship.vessel.particulars:
+        raise ScenarioError("ship.file", "captive tests need the vessel's particulars lpp and draught")
+    if ship.forcing is not None:
+        raise ScenarioError("ship.file", "the captive ship must be free in its scenario: the carriage forces it")
+    length = float(ship.vessel.particulars["lpp"])
+    c = top.node("carriage")
+    speed = c.quantity("speed", "speed", positive=True)
+    propeller = next((f for f in ship.forces if f.kind == "propeller"), None)
+    ship_rpm = propeller.speed.constant if propeller is not None and propeller.speed.table is None else 0.0
+    rpm = c.quantity("propeller_speed", "angular_speed", ship_rpm, nonnegative=True)
+    free = tuple(c.list("free", ["heave", "pitch"]))
+    for k, dof in enumerate(free):
+        if dof not in ("heave", "roll", "pitch"):
+            raise ScenarioError(f"{c.sub('free')}[{k}]", f"expected heave, roll or pitch; got {dof!r}")
+    dof_names = {"heave": "z", "roll": "phi", "pitch": "theta"}
+    rig = None
+    if c.has("rig"):
+        cols = c.list("rig")
+        if len(cols) != 3:
+            raise ScenarioError(c.sub("rig"), f"expected 3 force directions (for x, y, psi); got {len(cols)}")
+        rig = tuple(extra_force_column(item, f"{c.sub('rig')}[{j}]") for j, item in enumerate(cols))
+    settle = c.number("settle_lengths", SETTLE_LENGTHS, positive=True)
+    transient = int(c.number("transient_periods", TRANSIENT_PERIODS, integer=True, nonnegative=True))
+    periods = int(c.number("periods", ANALYSED_PERIODS, integer=True, positive=True))
+    samples = int(c.number("samples", SAMPLES, integer=True, between=(50, 100000)))
+    c.finish()
+    tests: list[CaptiveTest] = []
+    items = top.list("tests")
+    if not items:
+        raise ScenarioError("tests", "expected at least one test")
+    for k, item in enumerate(items):
+        t = Node(item, f"tests[{k}]", path.parent)
+        kind = t.string("type", choices=TEST_TYPES)
+        t_speed = t.quantity("speed", "speed", speed, positive=True)
+        t_rpm = t.quantity("propeller_speed", "angular_speed", rpm, nonnegative=True)
+        tests += _expand(t, kind, t_speed, t_rpm, length, t.path)
+        t.finish()
+    top.finish()
+    rudder = next((f for f in ship.forces if f.kind == "rudder"), None)
+    for test in tests:
+        if test.rudder_angle and rudder is None:
+            raise ScenarioError("tests", "rudder angles need a rudder model in the ship scenario")
+        if rudder is not None and abs(test.rudder_angle) > rudder.max_angle:
+            raise ScenarioError("tests", f"a {test.kind} test at {np.degrees(test.rudder_angle):g} deg of rudder: beyond "
+                                         f"the rudder's limit of ±{np.degrees(rudder.max_angle):g} deg")
+    return CaptiveSpec(name, text, ship, tuple(tests), tuple(dof_names[d] for d in free), rig, settle, transient,
+                       periods, samples, path)
