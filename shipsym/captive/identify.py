@@ -74,8 +74,9 @@ class Identification:
                 continue
             lines.append(f"  {block}:")
             for name, c in coefs.items():
+                err = f"± {c.std_error:.2g}" if np.isfinite(c.std_error) else "one test: no standard error"
                 lines.append(f"    {name}: {c.value:.8g}" + " " * max(1, 18 - len(f"{c.value:.8g}") - len(name)) +
-                             f"# ± {c.std_error:.2g}")
+                             f"# {err}")
         for key, g in self.groups.items():
             lines.append(f"# {key}: {g.tests} tests; correlations")
             for i, a in enumerate(g.names):
@@ -86,7 +87,8 @@ class Identification:
         out = []
         for block, coefs in (("mmg_hull", self.hull), ("rudder", self.rudder)):
             for name, c in coefs.items():
-                out.append(f"  {block}.{name:<18} {c.value:>12.6g}  ± {c.std_error:.2g}")
+                err = f"± {c.std_error:.2g}" if np.isfinite(c.std_error) else "(one test)"
+                out.append(f"  {block}.{name:<18} {c.value:>12.6g}  {err}")
         for name, pairs in self.added_mass_by_frequency.items():
             out.append(f"  {name} by w': " + ", ".join(f"{w:g}: {m:.5g}" for w, m in pairs))
         return "\n".join(out)

@@ -287,4 +287,6 @@ def steady_table(ds: xr.Dataset):
     for name in ("drift_angle", "rudder_angle"):
         table[name] = np.degrees(table[name])
     table = table.rename(columns={"drift_angle": "drift_angle [deg]", "rudder_angle": "rudder_angle [deg]"})
-    return table
+    first = ["type", "speed", "drift_angle [deg]", "yaw_rate", "rudder_angle [deg]", "frequency", "amplitude",
+             "propeller_speed"]
+    return table[first + [c for c in table.columns if c not in first]]

@@ -23,6 +23,7 @@ REFERENCE = {
     "sweep s": 2.0,
     "ocp s": 0.5,
     "polar s": 1.0,  # 16 x 19 balanced steady states, 2 worker processes
+    "captive s": 3.5,  # the 100 tests of scenarios/kvlcc2_captive.yaml, 2 worker processes
 }
 
 
@@ -100,7 +101,29 @@ def run_benchmarks(quick: bool = False) -> dict[str, float]:
     results.update(run_ocp_benchmark())
     results.update(run_waves_benchmark())
     results.update(run_polar_benchmark())
+    results.update(run_captive_benchmark())
     return results
+
+
+def run_captive_benchmark() -> dict[str, float]:
+    """The 100 captive tests of scenarios/kvlcc2_captive.yaml after compilation (goal: < 30 s)."""
+    from ..captive.programme import load_captive_spec
+    from ..captive.run import run_programme
+
+    spec = load_captive_spec(_scenario_path("kvlcc2_captive.yaml"))
+    run_programme(spec, workers=1)  # compiles the loop (once, into the cache)
+    wait_for_background_builds()
+    tic = time.perf_counter()
+    ds = run_programme(spec, workers=2)
+    pooled = time.perf_counter() - tic
+    tic = time.perf_counter()
+    run_programme(spec, workers=1)
+    serial = time.perf_counter() - tic
+    steps = int(ds.sizes["sample"]) * ds.sizes["test"]
+    print(f"\ncaptive tests (KVLCC2 model, heave and pitch free): {ds.sizes['test']} tests, {steps} outputs")
+    print(f"  2 worker processes {pooled:.2f} s (goal < 30 s; reference machine {REFERENCE['captive s']:g} s), "
+          f"serial {serial:.2f} s")
+    return {"captive s": pooled, "captive serial s": serial}
 
 
 def run_polar_benchmark() -> dict[str, float]:
@@ -343,9 +366,14 @@ def run_cold_start_benchmark(quick: bool = False) -> dict[str, float]:
     cached: whole commands (interpreter start, model build, compilation, run, files), goal cold <= 2 warm + 3 s."""
     import tempfile
 
+    from ..scenario.load import read_yaml
+
     root = scenarios_dir()
-    runs = [["run", str(p), "--no-plot"] for p in sorted(root.glob("*.yaml")) if not p.name.startswith("ocp_")]
-    runs += [["ocp", str(p)] for p in sorted(root.glob("ocp_*.yaml"))]
+    files = sorted(root.glob("*.yaml"))
+    # polar and captive files name a ship scenario (`ship:`) instead of being one
+    ships = [p for p in files if not p.name.startswith("ocp_") and "ship" not in read_yaml(p.read_text())]
+    runs = [["run", str(p), "--no-plot"] for p in ships]
+    runs += [["ocp", str(p)] for p in files if p.name.startswith("ocp_")]
     if quick:  # the two whose compilation is long
         runs = [r for r in runs if "forced_heading_waves_free" in r[1] or r[0] == "ocp"]
     print("\ncold start: whole commands from an empty compile cache, then warm (goal: cold <= 2 x warm + 3 s)")

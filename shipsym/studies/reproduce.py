@@ -7,6 +7,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from ..io.files import atomic_write
+from .captive import captive_section
 from .paper_calm import calm_water_section
 from .paper_ocp import ocp_section
 from .paper_setup import paper_setup_section
@@ -26,6 +27,7 @@ def _sections(out: Path) -> list[tuple[str, Callable[[], list[str]]]]:
         ("optimal rudder and rudder design", lambda: ocp_section(out)),
         ("validation against the MMG standard method's manoeuvres", lambda: validation_section(out)),
         ("steady states, course stability and the sailing polar", lambda: steady_section(out)),
+        ("virtual towing tank: captive tests and identification", lambda: captive_section(out)),
     ]
 
 

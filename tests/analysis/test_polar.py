@@ -130,3 +130,12 @@ def test_pool_and_serial_agree(small_polar):
 def test_bad_polar_files(tmp_path, polar, add, message):
     with pytest.raises(ScenarioError, match=message):
         load_polar_spec(polar_file(tmp_path, polar, ship_add=add))
+
+
+def test_polar_on_a_dask_cluster_equals_the_pool(small_polar):
+    distributed = pytest.importorskip("distributed")
+    spec, ds = small_polar
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        on_dask = compute_polar(spec, dask_address=cluster.scheduler_address)
+    assert np.array_equal(on_dask["status"].values, ds["status"].values)
+    assert np.allclose(on_dask["delivered_power"].values, ds["delivered_power"].values, rtol=1e-12, equal_nan=True)

@@ -130,3 +130,15 @@ def test_missing_columns_and_too_few_tests_are_clear_errors(tmp_path):
     ds = run_programme(spec, workers=1)
     with pytest.raises(AnalysisError, match="static_rudder"):
         identify(ds)
+
+
+def test_captive_tests_on_a_dask_cluster_equal_the_local_run(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    tests = [{"type": "static_drift", "drift_angle": ["4 deg", "-8 deg"]},
+             {"type": "pure_sway", "amplitude": 0.02, "frequency": [1.0, 2.0]}]
+    spec = load_captive_spec(programme(tmp_path, {"free": []}, tests, name="dask.yaml"))
+    local = run_programme(spec, workers=1)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        on_dask = run_programme(spec, dask_address=cluster.scheduler_address)
+    for name in ("Y", "N", "Y_quadrature"):
+        assert np.allclose(on_dask[name].values, local[name].values, rtol=1e-12, equal_nan=True), name
