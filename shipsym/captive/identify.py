@@ -246,7 +246,7 @@ def identify(ds: xr.Dataset, *, hull: bool = True, rudder: bool = True, added_ma
     """The coefficients the tests in `ds` determine (a captive Dataset or read_measured)."""
     ident = Identification(source=source)
     has_rudder = "rudder_normal_force" in ds.variables
-    if added_mass:
+    if added_mass or hull:  # the hull's Coriolis correction needs the added masses
         identify_added_masses(ds, ident)
     if (rudder or hull) and has_rudder:
         identify_rudder_interaction(ds, ident)
@@ -254,8 +254,12 @@ def identify(ds: xr.Dataset, *, hull: bool = True, rudder: bool = True, added_ma
         identify_flow_straightening(ds, ident)
     if hull:
         identify_hull(ds, ident)
-    if not hull:
-        ident.hull = {k: v for k, v in ident.hull.items() if k in ("m_x", "m_y", "J_z")}
+    masses = ("m_x", "m_y", "J_z")
+    # what was asked for (the steps it needed ran, their coefficients are left out)
+    ident.hull = {k: v for k, v in ident.hull.items() if (k in masses and added_mass) or (k not in masses and hull)}
+    if not added_mass:
+        ident.added_mass_by_frequency = {}
     if not rudder:
         ident.rudder = {}
+        ident.groups = {k: g for k, g in ident.groups.items() if k.startswith("hull")}
     return ident

@@ -261,17 +261,22 @@ def captive_figure(ds: xr.Dataset) -> Figure:
                     label=f"β {b * deg:g}°")
         if k == 0 and len(betas):
             ax.legend(fontsize="x-small")
-    ax = panel(8, "PMM: added mass from the quadrature", "w' = w L / U")
+    ax = panel(8, "PMM: added mass (solid), in phase (dashed)", "w' = w L / U")
     L, d, rho = ds.attrs["lpp"], ds.attrs["draught"], ds.attrs["water_density"]
-    for kind, c, name, scale in (("pure_sway", "Y", "m'_y", 0.5 * rho * L**2 * d),
-                                 ("pure_yaw", "N", "J'_z × 10", 0.05 * rho * L**4 * d),
-                                 ("pure_surge", "X", "m'_x", 0.5 * rho * L**2 * d)):
+    for k, (kind, c, name, scale, lin, lin_scale) in enumerate((
+            ("pure_sway", "Y", "m'_y", 0.5 * rho * L**2 * d, "Y'_v", 0.5 * rho * L * d),
+            ("pure_yaw", "N", "J'_z × 10", 0.05 * rho * L**4 * d, "N'_r", 0.5 * rho * L**3 * d),
+            ("pure_surge", "X", "m'_x", 0.5 * rho * L**2 * d, None, 1.0))):
         sel = kinds == kind
         if sel.any() and f"{c}_quadrature" in ds:
             w = ds["frequency"].values[sel]
-            m = -ds[f"{c}_quadrature"].values[sel] / ds["acceleration_amplitude"].values[sel] / scale
             order = np.argsort(w)
-            ax.plot(w[order], m[order], "o-", ms=4, label=name)
+            m = -ds[f"{c}_quadrature"].values[sel] / ds["acceleration_amplitude"].values[sel] / scale
+            ax.plot(w[order], m[order], "o-", ms=4, color=f"C{k}", label=name)
+            if lin is not None:  # the in-phase part per unit velocity: the linear damping derivative
+                U = ds["speed"].values[sel]
+                D = ds[f"{c}_in_phase"].values[sel] / ds["velocity_amplitude"].values[sel] / (lin_scale * U)
+                ax.plot(w[order], D[order], "s--", ms=4, color=f"C{k}", mfc="none", label=f"{lin} (in phase)")
     if ax.get_lines():
         ax.legend(fontsize="small")
     return fig

@@ -55,6 +55,10 @@ def test_round_trip_recovers_the_vessel_file(three_dof):
     for name, pairs in ident.added_mass_by_frequency.items():
         m = np.array([v for _, v in pairs])
         assert np.ptp(m) < 1e-6 * np.abs(m).max(), name
+    # one part alone still runs the steps it needs (the added masses and the rudder for the hull), and gives only it
+    hull_only = identify(ds, rudder=False, added_mass=False)
+    assert set(hull_only.hull) == set(HULL_X + HULL_Y + HULL_N) and not hull_only.rudder
+    assert hull_only.hull["N_r"].value == ident.hull["N_r"].value
     text = ident.to_yaml()
     block = yaml.safe_load(text)["models"]
     assert block["mmg_hull"]["Y_v"] == pytest.approx(ident.hull["Y_v"].value, rel=1e-7)
