@@ -437,6 +437,14 @@ def _bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _sweep_arguments(parser: argparse.ArgumentParser, what: str, csv_rows: str) -> None:
+    """The outputs and the cluster of a command that sweeps in parallel (polar, captive)."""
+    parser.add_argument("-o", "--output", help=f"{what} (.nc); default out/<name>.nc (figure next to it, .png)")
+    parser.add_argument("--csv", help=f"also write CSV ({csv_rows})")
+    parser.add_argument("--no-plot", action="store_true", help="do not write the figure")
+    parser.add_argument("--dask", help="address of a Dask scheduler (default: a local process pool)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     from .solvers.registry import SOLVER_NAMES
 
@@ -490,18 +498,12 @@ def build_parser() -> argparse.ArgumentParser:
     st.set_defaults(func=_stability)
     po = sub.add_parser("polar", help="sailing polar: balanced steady states over true wind speed and angle")
     po.add_argument("polar", help="a polar file (YAML), e.g. scenarios/kvlcc2_sails_polar.yaml")
-    po.add_argument("-o", "--output", help="the polar (.nc); default out/<name>.nc (figure next to it, .png)")
-    po.add_argument("--csv", help="also write the polar as CSV (one row per condition, TWS, TWA)")
-    po.add_argument("--no-plot", action="store_true", help="do not write the figure")
-    po.add_argument("--dask", help="address of a Dask scheduler (default: a local process pool)")
+    _sweep_arguments(po, "the polar", "one row per condition, TWS, TWA")
     po.set_defaults(func=_polar)
     cap = sub.add_parser("captive", help="virtual towing tank: captive tests by the forcing method (rig forces, "
                                          "steady values, PMM harmonics)")
     cap.add_argument("programme", help="a captive-test file (YAML), e.g. scenarios/kvlcc2_captive.yaml")
-    cap.add_argument("-o", "--output", help="results (.nc); default out/<name>.nc (figure next to it, .png)")
-    cap.add_argument("--csv", help="also write the steady values as CSV (one row per test)")
-    cap.add_argument("--no-plot", action="store_true", help="do not write the captive diagrams")
-    cap.add_argument("--dask", help="address of a Dask scheduler (default: a local process pool)")
+    _sweep_arguments(cap, "the results", "the steady values, one row per test")
     cap.set_defaults(func=_captive)
     idf = sub.add_parser("identify", help="MMG hull, rudder and added-mass coefficients from captive tests (least squares)")
     idf.add_argument("data", help="a shipsym captive result (.nc) or measured captive data (.csv, columns in the README)")

@@ -27,7 +27,7 @@ import xarray as xr
 from ..core.model import ShipModel
 from ..errors import AnalysisError, ScenarioError
 from ..parallel import parallel_map
-from ..scenario.load import load_edited, read_text, read_yaml
+from ..scenario.load import load_ship, read_text, read_yaml
 from ..scenario.schema import Node
 from ..scenario.spec import Scenario
 from ..version import __version__
@@ -76,27 +76,12 @@ class PolarSpec:
 
 
 def _grid(node: Node, key: str, dimension: str, between: tuple[float, float]) -> np.ndarray:
-    """A list of values with units, or {from, to, step}."""
-    raw = node.raw(key)
-    path = node.sub(key)
-    if isinstance(raw, dict):
-        g = node.node(key)
-        lo, hi = g.quantity("from", dimension), g.quantity("to", dimension)
-        step = g.quantity("step", dimension, positive=True)
-        g.finish()
-        if hi < lo:
-            raise ScenarioError(path, f"empty grid: 'to' ({hi:g}) is below 'from' ({lo:g})")
-        values = lo + step * np.arange(int(np.floor((hi - lo) / step + 1e-9)) + 1)
-    elif isinstance(raw, list):
-        sub = Node({str(k): v for k, v in enumerate(raw)}, path, node.base_dir)
-        values = np.array([sub.quantity(str(k), dimension) for k in range(len(raw))])
-    else:
-        raise ScenarioError(path, "expected a list of values with units or {from, to, step}")
-    if not len(values):
-        raise ScenarioError(path, "empty grid: expected at least one value")
-    for v in values:
+    """A sweep of values with units (a list or {from, to, step}) within an admissible range (SI)."""
+    values = np.array(node.grid(key, dimension))
+    for k, v in enumerate(values):
         if not between[0] <= v <= between[1]:
-            raise ScenarioError(path, f"expected values in [{between[0]:g}, {between[1]:g}] (SI); got {v:g}")
+            raise ScenarioError(f"{node.sub(key)}[{k}]", f"expected values in [{between[0]:g}, {between[1]:g}] (SI); "
+                                                         f"got {v:g}")
     return values
 
 
@@ -109,16 +94,7 @@ def load_polar_spec(path: str | Path) -> PolarSpec:
     top = Node(read_yaml(text), "", path.parent)
     name = top.string("name", path.stem)
     top.string("description", "")
-    ship_node = top.node("ship")
-    ship_file = ship_node.path_to("file")
-    if not ship_file.is_file():
-        raise ScenarioError("ship.file", f"no such scenario file: {ship_file}")
-    edits = {k: ship_node.raw(k, {}) or {} for k in ("set", "add")}
-    for k, v in edits.items():
-        if not isinstance(v, dict):
-            raise ScenarioError(ship_node.sub(k), "expected a mapping of YAML paths to values")
-    ship_node.finish()
-    ship = load_edited(ship_file, edits["set"], edits["add"])
+    ship = load_ship(top)
     p = top.node("polar")
     tws = _grid(p, "tws", "speed", (0.0, 60.0))
     twa = _grid(p, "twa", "angle", (0.0, np.pi))

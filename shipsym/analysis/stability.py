@@ -144,8 +144,8 @@ class Linearisation:
             lines += [f"    sway-yaw derivatives at G (rudder fixed): {d}",
                       f"    course-stability criterion C' = {c.C_prime:.4g} "
                       f"({'course-stable' if c.stable else 'course-UNSTABLE'}, C' > 0 is stable)",
-                      f"    Nomoto: K = {c.K:.4g} 1/s (K' {nd[chr(75) + chr(39)]:.4g}), T = {c.T:.4g} s "
-                      f"(T' {nd[chr(84) + chr(39)]:.4g}); second order T1 {c.T1:.4g} s, T2 {c.T2:.4g} s, "
+                      f"    Nomoto: K = {c.K:.4g} 1/s (K' {K_nd:.4g}), T = {c.T:.4g} s "
+                      f"(T' {T_nd:.4g}); second order T1 {c.T1:.4g} s, T2 {c.T2:.4g} s, "
                       f"T3 {c.T3:.4g} s"]
         return "\n".join(lines)
 

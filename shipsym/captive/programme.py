@@ -15,10 +15,9 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ScenarioError
-from ..scenario.load import extra_force_column, load_edited, read_text, read_yaml
+from ..scenario.load import extra_force_column, load_ship, read_text, read_yaml
 from ..scenario.schema import Node
 from ..scenario.spec import Scenario
-from ..scenario.units import parse_quantity
 
 TEST_TYPES = ("static_drift", "static_rudder", "drift_rudder", "circular_motion", "pure_sway", "pure_yaw",
               "pure_surge")
@@ -92,34 +91,9 @@ class CaptiveSpec:
 
 def _values(node: Node, key: str, dimension: str, *, nondimensional: bool = False,
             default: list | None = None) -> list[float]:
-    """A list of values with units (or plain numbers where `nondimensional`), or {from, to, step}."""
-    raw = node.raw(key, default)
-    path = node.sub(key)
-    if isinstance(raw, dict):
-        g = node.node(key)
-        get = (lambda k, **kw: g.number(k, **kw)) if nondimensional else (lambda k, **kw: g.quantity(k, dimension, **kw))
-        lo, hi, step = get("from"), get("to"), get("step", positive=True)
-        g.finish()
-        if hi < lo:
-            raise ScenarioError(path, f"empty range: 'to' ({hi:g}) is below 'from' ({lo:g})")
-        return list(lo + step * np.arange(int(np.floor((hi - lo) / step + 1e-9)) + 1))
-    if not isinstance(raw, list):
-        raw = [raw]
-    if not raw:
-        raise ScenarioError(path, "expected at least one value")
-    out = []
-    for k, item in enumerate(raw):
-        where = f"{path}[{k}]"
-        if nondimensional:
-            if isinstance(item, bool) or not isinstance(item, (int, float)):
-                raise ScenarioError(where, f"expected a non-dimensional number; got {item!r}")
-            value = float(item)
-        else:
-            value = parse_quantity(item, dimension, where)
-        if not np.isfinite(value):
-            raise ScenarioError(where, "expected a finite value")
-        out.append(value)
-    return out
+    """A sweep: values with units (or plain numbers where `nondimensional`), a list or {from, to, step}."""
+    dim = None if nondimensional else dimension
+    return node.grid(key, dim) if default is None else node.grid(key, dim, default)
 
 
 def _expand(t: Node, kind: str, speed: float, rpm: float, length: float, where: str) -> list[CaptiveTest]:
@@ -181,13 +155,7 @@ def load_captive_spec(path: str | Path) -> CaptiveSpec:
     top = Node(read_yaml(text), "", path.parent)
     name = top.string("name", path.stem)
     top.string("description", "")
-    ship_node = top.node("ship")
-    ship_file = ship_node.path_to("file")
-    if not ship_file.is_file():
-        raise ScenarioError("ship.file", f"no such scenario file: {ship_file}")
-    edits = {k: ship_node.raw(k, {}) or {} for k in ("set", "add")}
-    ship_node.finish()
-    ship = load_edited(ship_file, edits["set"], edits["add"])
+    ship = load_ship(top)
     if "lpp" not in ship.vessel.particulars or "draught" not in ship.vessel.particulars:
         raise ScenarioError("ship.file", "captive tests need the vessel's particulars lpp and draught")
     if ship.forcing is not None:

@@ -442,6 +442,21 @@ def load_edited(path: str | Path, set: Mapping[str, Any] | None = None, add: Map
     return scenario_from_mapping(data, f"# {path.name} edited: {'; '.join(edits)}\n" + text, path)
 
 
+def load_ship(top: Node, key: str = "ship") -> Scenario:
+    """The ship scenario a study file names: `ship: {file: …, set: {…}, add: {…}}` (edits by YAML path, as
+    `load_edited`), the file relative to the study file."""
+    node = top.node(key)
+    ship_file = node.path_to("file")
+    if not ship_file.is_file():
+        raise ScenarioError(node.sub("file"), f"no such scenario file: {ship_file}")
+    edits = {k: node.raw(k, {}) or {} for k in ("set", "add")}
+    for k, v in edits.items():
+        if not isinstance(v, dict):
+            raise ScenarioError(node.sub(k), "expected a mapping of YAML paths to values")
+    node.finish()
+    return load_edited(ship_file, edits["set"], edits["add"])
+
+
 def horizontal_only(scenario: Scenario) -> Scenario:
     """The scenario with heave, roll and pitch forced to their initial values (the 3-DOF MMG by forcing).
 

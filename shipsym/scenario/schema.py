@@ -113,6 +113,39 @@ class Node:
             raise ScenarioError(self.sub(key), f"expected a list; got {value!r}")
         return value
 
+    def grid(self, key: str, dimension: str | None, default: Any = _REQUIRED) -> list[float]:
+        """Values of a sweep: a list (or one value) with units — plain numbers if `dimension` is None — or
+        {from, to, step} (both ends included); never empty."""
+        import numpy as np
+
+        raw = self.raw(key, default)
+        path = self.sub(key)
+        if isinstance(raw, dict):
+            g = self.node(key)
+            get = (lambda k, **kw: g.number(k, **kw)) if dimension is None else \
+                (lambda k, **kw: g.quantity(k, dimension, **kw))
+            lo, hi, step = get("from"), get("to"), get("step", positive=True)
+            g.finish()
+            if hi < lo:
+                raise ScenarioError(path, f"empty grid: 'to' ({hi:g}) is below 'from' ({lo:g})")
+            return list(lo + step * np.arange(int(np.floor((hi - lo) / step + 1e-9)) + 1))
+        items = raw if isinstance(raw, list) else [raw]
+        if not items:
+            raise ScenarioError(path, "empty grid: expected at least one value")
+        out = []
+        for k, item in enumerate(items):
+            where = f"{path}[{k}]"
+            if dimension is None:
+                if isinstance(item, bool) or not isinstance(item, (int, float)):
+                    raise ScenarioError(where, f"expected a non-dimensional number; got {item!r}")
+                value = float(item)
+            else:
+                value = parse_quantity(item, dimension, where)
+            if not np.isfinite(value):
+                raise ScenarioError(where, "expected a finite value")
+            out.append(value)
+        return out
+
     def path_to(self, key: str) -> Path:
         """A file named relative to the scenario file."""
         value = self.string(key)

@@ -123,7 +123,7 @@ def test_pool_and_serial_agree(small_polar):
     ({"tws": [], "twa": ["90 deg"], "rpm": ["99 rpm"]}, None, "polar.tws: empty grid"),
     ({"tws": {"from": "10 m/s", "to": "5 m/s", "step": "1 m/s"}, "twa": ["90 deg"], "rpm": ["99 rpm"]}, None,
      "polar.tws: empty grid"),
-    ({"tws": ["10 m/s"], "twa": ["200 deg"], "rpm": ["99 rpm"]}, None, "polar.twa: expected values in"),
+    ({"tws": ["10 m/s"], "twa": ["200 deg"], "rpm": ["99 rpm"]}, None, r"polar.twa\[0\]: expected values in"),
     ({"tws": ["10 m/s"], "twa": ["90 deg"]}, None, "give the propeller speeds held"),
     ({"tws": ["10 m/s"], "twa": ["90 deg"], "rpm": ["99 rpm"]}, {}, "kt_model: wageningen"),
 ])
