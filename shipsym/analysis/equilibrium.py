@@ -72,12 +72,12 @@ class SteadyProblem:
     parameters p, the heading psi and the targets (speed, course rate): one function serves a whole sweep
     (spiral, polar)."""
 
-    def __init__(self, model: ShipModel, solve: tuple[str, ...] = (), *, speed: bool = False,
+    def __init__(self, model: ShipModel, solve: tuple[str, ...] = (), *, speed: bool = False, power: bool = False,
                  t: float | None = None) -> None:
         self.model, self.solve_for, self.t = model, tuple(solve), model.simulation.t_end if t is None else t
         forced = model.layout is not None and 5 in model.layout.forced
-        if "rpm" in solve and not speed:
-            raise AnalysisError("solving for the propeller speed needs the target speed")
+        if "rpm" in solve and speed == power:
+            raise AnalysisError("solving for the propeller speed needs the target speed or the target power (one)")
         controls = []
         for what in solve:
             if what not in _CONTROLS:
@@ -94,7 +94,7 @@ class SteadyProblem:
         self.n_internal = model.n_states - 13
         n_z = 9 + self.n_internal + len(controls)
         z, p, psi = ca.SX.sym("z", n_z), ca.SX.sym("p", model.parameters.size), ca.SX.sym("psi")
-        targets = ca.SX.sym("targets", 2)  # speed, course rate
+        targets = ca.SX.sym("targets", 3)  # speed, course rate, delivered power
         q = normalised(quaternion_from_euler(z[1], z[2], psi))
         V = z[3:9]
         s = ca.vertcat(ca.SX.zeros(2), z[0], q, V, z[9:9 + self.n_internal])
@@ -108,6 +108,13 @@ class SteadyProblem:
             eqs.append(rates[5] - targets[1])
         if speed:  # the speed through the water (at G), u with the drift's v
             eqs.append(ca.sqrt(V[0] ** 2 + V[1] ** 2) - targets[0])
+        self.power_given = power
+        if power:  # the delivered power 2 pi n Q = omega Q of the propeller (its torque: B-series K_Q)
+            prop = next(f for f in model.forces if f.kind == "propeller")
+            if f"{prop.name}_torque" not in [ch.name for ch in model.channels]:
+                raise ScenarioError(prop.name, "a power target needs the propeller's torque: kt_model: wageningen")
+            torque = model.outputs(self.t, s, P)[model.channel_index(f"{prop.name}_torque")]
+            eqs.append((P[model.parameters.index(f"{prop.name}.speed")] * torque - targets[2]) / ca.fmax(targets[2], 1.0))
         F = ca.vertcat(*eqs)
         self.function = ca.Function("steady", [z, p, psi, targets], [F, ca.jacobian(F, z), ca.jacobian(F, psi)])
 
@@ -119,13 +126,15 @@ class SteadyProblem:
 
     def solve(self, p: np.ndarray | None = None, *, psi: float | None = None, speed: float | None = None,
               course_rate: float = 0.0, guess: "Equilibrium | None" = None, tol: float = 1e-9,
-              check_limits: bool = True) -> "Equilibrium":
+              check_limits: bool = True, power: float | None = None) -> "Equilibrium":
         """The steady state for parameters p (default: the scenario's), from `guess` or the initial state;
         `check_limits`: refuse a solved rudder angle beyond the rudder's limit (else the caller checks)."""
         model = self.model
         p = model.parameter_values() if p is None else np.array(p, float)
         if self.speed_given and speed is None:
             raise AnalysisError("this steady problem needs the target speed")
+        if self.power_given and power is None:
+            raise AnalysisError("this steady problem needs the target power")
         if guess is not None:
             z0 = self.guess_from(guess.s, guess.p)
             psi = guess["psi"] if psi is None else psi
@@ -142,7 +151,7 @@ class SteadyProblem:
                     z0[9 + model.state_names.index(f"{f.name}_delta") - 13] = y0[model.channel_index(f"{f.name}_delta_command")]
             if speed is not None:
                 z0[3] = speed
-        targets = [0.0 if speed is None else speed, course_rate]
+        targets = [0.0 if speed is None else speed, course_rate, 0.0 if power is None else power]
         limits = self._rudder_limits()
         p_given = p
         if limits:  # solved with the angle limit lifted, so that an angle beyond it is found and named

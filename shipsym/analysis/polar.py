@@ -1,5 +1,6 @@
 """Sailing-performance polars of a wind-assisted ship: the balanced steady state over true wind speed and
-angle (issue 13).
+angle (issue 13). Conditions: propeller speeds held (`rpm`), ship speeds held (`speed`) or delivered powers
+held (`power`: the propeller speed solved for it, the speed follows).
 
 For each true wind speed (TWS) and angle (TWA, from the bow, wind from starboard; the ship heads north, so
 the wind blows towards TWA + 180 deg) and each condition (a propeller speed held, or a ship speed held),
@@ -68,11 +69,12 @@ class PolarSpec:
     rpm: tuple[float, ...]  #: propeller speeds held, rad/s
     speeds: tuple[float, ...]  #: ship speeds held, m/s
     furl: bool = True
+    powers: tuple[float, ...] = ()  #: delivered powers held, W
     path: Path | None = field(default=None, compare=False)
 
     @property
     def conditions(self) -> list[tuple[str, float]]:
-        return [("rpm", n) for n in self.rpm] + [("speed", v) for v in self.speeds]
+        return [("rpm", n) for n in self.rpm] + [("speed", v) for v in self.speeds] + [("power", P) for P in self.powers]
 
 
 def _grid(node: Node, key: str, dimension: str, between: tuple[float, float]) -> np.ndarray:
@@ -100,12 +102,14 @@ def load_polar_spec(path: str | Path) -> PolarSpec:
     twa = _grid(p, "twa", "angle", (0.0, np.pi))
     rpm = tuple(_grid(p, "rpm", "angular_speed", (1e-6, 1e4))) if p.has("rpm") else ()
     speeds = tuple(_grid(p, "speed", "speed", (1e-6, 100.0))) if p.has("speed") else ()
+    powers = tuple(_grid(p, "power", "power", (1.0, 1e10))) if p.has("power") else ()
     furl = p.boolean("furl", True)
     p.finish()
     top.finish()
-    if not rpm and not speeds:
-        raise ScenarioError("polar", "give the propeller speeds held ('rpm') or the ship speeds held ('speed'), or both")
-    spec = PolarSpec(name, text, ship, tws, twa, rpm, speeds, furl, path)
+    if not rpm and not speeds and not powers:
+        raise ScenarioError("polar", "give the propeller speeds held ('rpm'), the ship speeds held ('speed') or the "
+                                     "delivered powers held ('power')")
+    spec = PolarSpec(name, text, ship, tws, twa, rpm, speeds, furl, powers, path)
     check_ship(ship)
     return spec
 
@@ -148,6 +152,8 @@ class PolarShip:
             (True, "speed"): SteadyProblem(self.sailing, ("rudder", "rpm"), speed=True),
             (False, "rpm"): SteadyProblem(self.bare, ("rudder",)),
             (False, "speed"): SteadyProblem(self.bare, ("rudder", "rpm"), speed=True),
+            (True, "power"): SteadyProblem(self.sailing, ("rudder", "rpm"), power=True),
+            (False, "power"): SteadyProblem(self.bare, ("rudder", "rpm"), power=True),
         }
 
     def parameters(self, sails: bool, condition: tuple[str, float], tws: float = 0.0, twa: float = 0.0) -> np.ndarray:
@@ -162,8 +168,13 @@ class PolarShip:
               guess: Equilibrium | None) -> Equilibrium:
         kind, value = condition
         problem = self.problems[(sails, kind)]
-        return problem.solve(self.parameters(sails, condition, tws, twa), psi=0.0,
-                             speed=value if kind == "speed" else None, guess=guess, check_limits=False)
+        eq = problem.solve(self.parameters(sails, condition, tws, twa), psi=0.0, speed=value if kind == "speed" else None,
+                           power=value if kind == "power" else None, guess=guess, check_limits=False)
+        if kind == "power":  # the target equation is not part of the force residual: checked here
+            delivered = point_values(self, eq)["delivered_power"]
+            if abs(delivered / value - 1) > 1e-9:
+                raise AnalysisError(f"the delivered power {delivered:.6g} W misses its target {value:.6g} W")
+        return eq
 
 
 @lru_cache(maxsize=4)
@@ -220,6 +231,12 @@ def polar_row(ship: PolarShip, condition: tuple[str, float], tws: float, twas: n
         guess = eq
         if condition[0] == "speed":
             reference = bare_values["delivered_power"]
+        elif condition[0] == "power":  # the sails' gain in speed at that power, as the power saved at that speed
+            key = round(values["speed"], 12)
+            if key not in bare_power:
+                bare_power[key] = point_values(ship, ship.solve(False, ("speed", values["speed"]), 0.0, 0.0, bare))[
+                    "delivered_power"]
+            reference = bare_power[key]
         else:
             key = round(values["speed"], 12)
             if key not in bare_power:
@@ -228,7 +245,8 @@ def polar_row(ship: PolarShip, condition: tuple[str, float], tws: float, twas: n
             reference = bare_power[key]
         values["power_without_sails"] = reference
         values["power_saving"] = 1.0 - values["delivered_power"] / reference
-        worse = (values["speed"] < bare_values["speed"] if condition[0] == "rpm" else values["power_saving"] < 0)
+        worse = (values["speed"] < bare_values["speed"] if condition[0] in ("rpm", "power") else
+                 values["power_saving"] < 0)
         if furl and worse:
             furled = dict(bare_values, power_without_sails=bare_values["delivered_power"], power_saving=0.0)
             out.append((FURLED, furled))
@@ -260,12 +278,13 @@ def compute_polar(spec: PolarSpec, *, dask_address: str | None = None, workers: 
     ds = xr.Dataset(
         {name: (dims, data[name], {"units": unit, "long_name": long}) for name, (unit, long) in VARIABLES.items()},
         coords={
-            "condition": [f"{v * 30 / np.pi:g} rpm" if k == "rpm" else f"{v * 3600 / 1852:g} kn" for k, v in conditions],
+            "condition": [_label(k, v) for k, v in conditions],
             "tws": ("tws", spec.tws, {"units": "m/s", "long_name": "true wind speed"}),
             "twa": ("twa", spec.twa, {"units": "rad", "long_name": "true wind angle from the bow (wind from starboard)"}),
             "held_propeller_speed": ("condition", [v / (2 * np.pi) if k == "rpm" else np.nan for k, v in conditions],
                                      {"units": "1/s"}),
             "held_ship_speed": ("condition", [v if k == "speed" else np.nan for k, v in conditions], {"units": "m/s"}),
+            "held_power": ("condition", [v if k == "power" else np.nan for k, v in conditions], {"units": "W"}),
         },
     )
     ds["status"] = (dims, status, {"flag_values": np.arange(4, dtype=np.int8), "flag_meanings": STATUS_MEANINGS,
@@ -274,6 +293,11 @@ def compute_polar(spec: PolarSpec, *, dask_address: str | None = None, workers: 
     ds.attrs.update({"title": f"shipsym sailing polar {spec.name}", "shipsym_version": __version__,
                      "polar": spec.text, "ship_scenario": spec.ship.text, "furl": int(spec.furl)})
     return ds
+
+
+def _label(kind: str, value: float) -> str:
+    return {"rpm": f"{value * 30 / np.pi:g} rpm", "speed": f"{value * 3600 / 1852:g} kn",
+            "power": f"{value / 1e6:g} MW"}[kind]
 
 
 def summary(ds: xr.Dataset) -> str:

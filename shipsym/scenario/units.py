@@ -35,13 +35,14 @@ DIMENSIONS: dict[str, tuple[str, str]] = {
     "quadratic_damping_moment": ("[mass]*[length]**2", "N*m*s**2"),
     "stiffness_moment": ("[mass]*[length]**2/[time]**2", "N*m/rad"),
     "kinematic_viscosity": ("[length]**2/[time]", "m**2/s"),
+    "power": ("[mass]*[length]**2/[time]**3", "W"),
 }
 
 _EXAMPLES = {
     "length": "'10 m'", "area": "'120 m^2'", "volume": "'1000 m^3'", "mass": "'1000 t'", "time": "'100 s'",
     "speed": "'15 kn'", "angle": "'15 deg'", "angular_speed": "'2.34 deg/s'", "density": "'1025 kg/m^3'",
     "acceleration": "'9.81 m/s^2'", "force": "'10 kN'", "moment": "'5 kN*m'", "inertia": "'1e6 kg*m^2'",
-    "frequency": "'0.5 Hz'",
+    "frequency": "'0.5 Hz'", "power": "'20 MW'",
 }
 
 

@@ -139,3 +139,16 @@ def test_polar_on_a_dask_cluster_equals_the_pool(small_polar):
         on_dask = compute_polar(spec, dask_address=cluster.scheduler_address)
     assert np.array_equal(on_dask["status"].values, ds["status"].values)
     assert np.allclose(on_dask["delivered_power"].values, ds["delivered_power"].values, rtol=1e-12, equal_nan=True)
+
+
+def test_power_held_is_the_speed_held_inverted(small_polar, tmp_path):
+    """Holding the power the sail-less ship needs at 15.5 kn gives 15.5 kn in calm air, and more with a wind."""
+    _, ds = small_polar
+    P0 = float(ds["power_without_sails"].sel(condition="15.5 kn", tws=0.0, twa=np.pi / 2))
+    spec = load_polar_spec(polar_file(tmp_path, {"tws": ["0 m/s", "15 m/s"], "twa": ["90 deg"],
+                                                 "power": [f"{P0!r} W"]}, name="power.yaml"))
+    held = compute_polar(spec, workers=1).squeeze()
+    assert float(held["speed"].sel(tws=0.0)) == pytest.approx(15.5 * 1852 / 3600, rel=1e-7)
+    assert np.allclose(held["delivered_power"].values, P0, rtol=1e-9)
+    assert float(held["speed"].sel(tws=15.0)) > 15.5 * 1852 / 3600 * 1.02
+    assert float(held["power_saving"].sel(tws=15.0)) > 0.1
