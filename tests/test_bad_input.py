@@ -268,6 +268,13 @@ CASES = {
                    ["identify", str(t / "m.csv"), "-o", str(t / "c.yaml")])[1], "m.csv: missing columns: r_prime, N"),
     "identify: not a captive result": (lambda t: ["identify", str(DATA / "towed_box_short.nc"), "-o", str(t / "c.yaml")],
                                        "not a captive-test result"),
+    "equilibrium in waves": (lambda t: ["equilibrium", str(SCENARIOS / WAVES), "--solve", "rudder"],
+                             "waves make the forces oscillate in time: there is no steady state"),
+    "identify: hull without the propeller force": (
+        lambda t: (t.joinpath("m.csv").write_text("type,U,beta,r_prime,delta,X,Y,N,L,d,rho,m_x,m_y\n" + "".join(
+            f"static_drift,1.0,{b},0,0,-1,{b},{b / 3},7,0.46,1000,0.022,0.223\n" for b in (-8, -4, 4, 8))),
+                   ["identify", str(t / "m.csv"), "--hull", "-o", str(t / "c.yaml")])[1],
+        "need the propeller's surge force X_P"),
     "rudder-design areas not positive": (lambda t: ["rudder-design", ocp_file(t), "--areas", "5,-1", "-o", str(t / "f.png")],
                                          "--areas: areas must be positive"),
 }

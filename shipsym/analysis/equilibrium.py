@@ -75,6 +75,9 @@ class SteadyProblem:
     def __init__(self, model: ShipModel, solve: tuple[str, ...] = (), *, speed: bool = False, power: bool = False,
                  t: float | None = None) -> None:
         self.model, self.solve_for, self.t = model, tuple(solve), model.simulation.t_end if t is None else t
+        if model.scenario.environment.waves is not None:
+            raise AnalysisError("waves make the forces oscillate in time: there is no steady state (remove "
+                                "environment.waves, or run the scenario)")
         forced = model.layout is not None and 5 in model.layout.forced
         if "rpm" in solve and speed == power:
             raise AnalysisError("solving for the propeller speed needs the target speed or the target power (one)")

@@ -57,6 +57,7 @@ class Identification:
     groups: dict[str, Group] = field(default_factory=dict)
     added_mass_by_frequency: dict[str, list[tuple[float, float]]] = field(default_factory=dict)  #: name -> [(w', m')]
     source: str = ""
+    notes: list[str] = field(default_factory=list)  #: what the identification could not separate
 
     def values(self) -> dict[str, dict[str, float]]:
         """{'mmg_hull': {...}, 'rudder': {...}} plain values."""
@@ -68,6 +69,7 @@ class Identification:
         lines = [f"# identified by shipsym identify from {self.source}",
                  "# non-dimensional as in the MMG standard method (forces by 1/2 rho L d U^2, moments by 1/2 rho L^2 d U^2,",
                  "# masses by 1/2 rho L^2 d, J_z by 1/2 rho L^4 d); standard errors in the comments",
+                 *[f"# note: {n}" for n in self.notes],
                  "models:"]
         for block, coefs in (("mmg_hull", self.hull), ("rudder", self.rudder)):
             if not coefs:
@@ -91,6 +93,7 @@ class Identification:
                 out.append(f"  {block}.{name:<18} {c.value:>12.6g}  {err}")
         for name, pairs in self.added_mass_by_frequency.items():
             out.append(f"  {name} by w': " + ", ".join(f"{w:g}: {m:.5g}" for w, m in pairs))
+        out += [f"  note: {n}" for n in self.notes]
         return "\n".join(out)
 
 
@@ -221,6 +224,9 @@ def identify_hull(ds: xr.Dataset, ident: Identification) -> None:
     m_x = ident.hull["m_x"].value * 0.5 * rho * L**2 * d
     m_y = ident.hull["m_y"].value * 0.5 * rho * L**2 * d
     X, Y, N = sub["X"].values, sub["Y"].values, sub["N"].values
+    if "propeller_surge_force" not in sub.variables:
+        raise AnalysisError("the hull's R'_0 and X coefficients need the propeller's surge force X_P in the data "
+                            "(0 for a towed model without propeller)")
     if "rudder_normal_force" in sub.variables:
         if not {"a_H", "x_H"} <= set(ident.rudder):
             raise AnalysisError("the hull forces need the rudder's a_H and x'_H: include static_rudder tests")
@@ -228,8 +234,10 @@ def identify_hull(ds: xr.Dataset, ident: Identification) -> None:
         a_H, x_H, x_R = ident.rudder["a_H"].value, ident.rudder["x_H"].value, float(ds.attrs["rudder_x_R"])
         Y = Y + (1 + a_H) * FN
         N = N + (x_R + a_H * x_H) * L * FN
-    if "propeller_surge_force" in sub.variables:
-        X = X - sub["propeller_surge_force"].values
+    else:
+        ident.notes.append("no rudder normal force in the data: the hull coefficients include the rudder's forces "
+                           "at delta = 0 (hull and rudder together)")
+    X = X - sub["propeller_surge_force"].values
     X = X - m_y * v_m * r
     Y = Y + m_x * u * r
     v, rr = v_m / U, rp

@@ -160,6 +160,9 @@ def load_captive_spec(path: str | Path) -> CaptiveSpec:
         raise ScenarioError("ship.file", "captive tests need the vessel's particulars lpp and draught")
     if ship.forcing is not None:
         raise ScenarioError("ship.file", "the captive ship must be free in its scenario: the carriage forces it")
+    if ship.environment.waves is not None:
+        raise ScenarioError("ship.file", "captive tests run in calm water (their steady values and PMM harmonics "
+                                         "assume it): remove environment.waves")
     length = float(ship.vessel.particulars["lpp"])
     c = top.node("carriage")
     speed = c.quantity("speed", "speed", positive=True)

@@ -138,6 +138,8 @@ def reduce_test(rig: CaptiveRig, test: CaptiveTest, series: dict[str, np.ndarray
     if rig.propeller is not None:
         extras.update({"propeller_thrust": f"{rig.propeller.name}_thrust",
                        "propeller_surge_force": f"{rig.propeller.name}_X_P"})
+    else:  # a towed model: no propeller force to take off the hull's
+        out["propeller_surge_force"] = 0.0
     if test.pmm:
         period = 2 * np.pi / test.omega(L)
         window = t >= t[-1] - spec.periods * period - 1e-9 * period
