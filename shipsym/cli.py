@@ -586,6 +586,11 @@ def main(argv: list[str] | None = None) -> int:
     except ShipsymError as exc:  # the user's input or run, in one line; anything else is a bug: a traceback
         print(f"shipsym: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader went away (`| head`): stop quietly, as other command-line tools do
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
     except KeyboardInterrupt:
         _stop_children()
         print("\nshipsym: interrupted" if sys.stderr.isatty() else "shipsym: interrupted", file=sys.stderr)

@@ -142,16 +142,19 @@ class SteadyProblem:
             z0 = self.guess_from(guess.s, guess.p)
             psi = guess["psi"] if psi is None else psi
         else:
-            s0 = model.initial_state(p)
-            z0 = self.guess_from(s0, p, model.simulation.t_start)
-            y0 = model.outputs(self.t, s0, p).full().ravel()
+            p0 = p.copy()
+            p0[list(self._rudder_limits().values())] = 0.0  # a solved rudder angle starts amidships
+            s0 = model.initial_state(p0)
+            z0 = self.guess_from(s0, p0, model.simulation.t_start)
+            y0 = model.outputs(self.t, s0, p0).full().ravel()
             if psi is None:
                 psi = float(y0[model.channel_index("psi")])
             # a rudder starts at its commanded angle (from its initial angle its rate limit would hold it,
             # a flat direction for Newton)
             for f in model.forces:
                 if f.kind == "rudder" and f"{f.name}_delta" in model.state_names:
-                    z0[9 + model.state_names.index(f"{f.name}_delta") - 13] = y0[model.channel_index(f"{f.name}_delta_command")]
+                    k = 9 + model.state_names.index(f"{f.name}_delta") - 13
+                    z0[k] = y0[model.channel_index(f"{f.name}_delta_command")]
             if speed is not None:
                 z0[3] = speed
         targets = [0.0 if speed is None else speed, course_rate, 0.0 if power is None else power]

@@ -184,12 +184,15 @@ class LinearModel:
         return A.full(), B.full()
 
 
-def with_fixed_rudder(scenario: Scenario, angle: float = 0.0) -> Scenario:
-    """The scenario with its rudder held at a constant command angle (rad): what a linearisation with the
-    rudder as an input, and the spiral tests, need."""
+def with_fixed_rudder(scenario: Scenario, angle: float | None = None) -> Scenario:
+    """The scenario with its rudder held at a constant command angle (rad; default: the angle its command
+    settles at, e.g. a step's, else 0): what a linearisation with the rudder as an input, and the spiral
+    tests, need."""
     rudder = next((f for f in scenario.forces if f.kind == "rudder"), None)
     if rudder is None:
         raise AnalysisError("the course-stability analysis needs a rudder model")
+    if angle is None:
+        angle = float(getattr(rudder.command, "value", 0.0))
     return scenario.with_force(rudder.with_command(ConstantCommand(angle)))
 
 
