@@ -413,6 +413,15 @@ def linear_response(lin: Linearisation, du: np.ndarray, times: np.ndarray) -> np
     return np.array([expm(M * t)[:n, n] for t in times])
 
 
+def modal_amplitude(lin: Linearisation, mode: Mode, de: np.ndarray) -> np.ndarray:
+    """The amplitude of one (real) mode in departures de from the steady state (rows: samples, columns:
+    lin.states): its left eigenvector applied to them, which isolates it from every other mode."""
+    lam, R = np.linalg.eig(lin.A)
+    k = int(np.argmin(np.abs(lam - mode.eigenvalue)))
+    left = np.linalg.inv(R)[k]
+    return (np.asarray(de) @ left).real
+
+
 def exponential_growth_rate(t: np.ndarray, y: np.ndarray) -> float:
     """lambda of the least-squares fit y ~ a + b exp(lambda t) (1/s)."""
     from scipy.optimize import least_squares

@@ -12,7 +12,9 @@ from ..analysis.stability import (
     analyse_stability,
     exponential_growth_rate,
     linear_response,
+    LinearModel,
     linearisations,
+    modal_amplitude,
     with_fixed_rudder,
 )
 from ..core.model import ShipModel
@@ -31,7 +33,8 @@ FIT_WINDOW = 300.0  # s
 
 def _drift_from_equilibrium(eq, lin, t_end: float):
     """The free §3.3 ship started in its straight-course steady state with the rudder at 0: heading change of
-    the nonlinear run and of the linearised model (all modes) at 1 s intervals."""
+    the nonlinear run and of the linearised model (all modes) at 1 s intervals, and the run's amplitude of
+    the course mode."""
     model = eq.model
     p = eq.p.copy()
     p[model.parameters.index("rudder.command_angle")] = 0.0
@@ -41,7 +44,11 @@ def _drift_from_equilibrium(eq, lin, t_end: float):
     t = grid.times
     psi = np.r_[eq["psi"], out.outputs[:, model.channel_index("psi")]] - eq["psi"]
     psi_lin = linear_response(lin, [-eq.solved["rudder.command_angle"], 0.0], t)[:, lin.states.index("psi")]
-    return t, psi, psi_lin
+    S = np.vstack([eq.s[None, :], out.states])
+    Y = np.vstack([model.outputs(0.0, eq.s, p).full().ravel()[None, :], out.outputs])
+    E = np.column_stack([S[:, 2], *(Y[:, model.channel_index(c)] for c in ("phi", "theta", "psi")), S[:, 7:]])
+    amplitude = modal_amplitude(lin, lin.modes[0], E - LinearModel(model).state_of(eq))
+    return t, psi, psi_lin, amplitude
 
 
 def _modes_table(lin, count: int) -> list[str]:
@@ -66,8 +73,11 @@ def steady_section(out: Path) -> list[str]:
     nd = c.nondimensional()
     Y_v, N_r, K_nd, T_nd = c.derivatives["Y'_v"], c.derivatives["N'_r"], nd["K'"], nd["T'"]
     unstable = lin.modes[0]
-    t, psi, psi_lin = _drift_from_equilibrium(eq, lin, FIT_WINDOW)
+    t, psi, psi_lin, amplitude = _drift_from_equilibrium(eq, lin, FIT_WINDOW)
     fit_run, fit_lin = exponential_growth_rate(t, psi), exponential_growth_rate(t, psi_lin)
+    fit_mode = exponential_growth_rate(t, amplitude)
+    half = t <= FIT_WINDOW / 2
+    fit_mode_early = exponential_growth_rate(t[half], amplitude[half])
     scenario_run = ShipModel(load_scenario(scenarios_dir() / "forced_heading_free.yaml"))
     res = simulate(scenario_run, t_end=FIT_WINDOW, progress=False)
     fit_scenario = exponential_growth_rate(res.t, res["psi"])
@@ -96,9 +106,13 @@ def steady_section(out: Path) -> list[str]:
         lines.append(f"| {k} | {np.degrees(psi[k]):.2f} | {np.degrees(psi_lin[k]):.2f} |")
     lines += ["", f"An exponential a + b e^(λt) fitted over the first {FIT_WINDOW:.0f} s gives λ = {fit_run:.5f} 1/s for the "
                   f"nonlinear run and {fit_lin:.5f} 1/s for the linearised model ({100 * (fit_lin / fit_run - 1):+.1f} %): the "
-                  f"linearisation predicts the drift. The fitted λ is not the eigenvalue ({unstable.growth_rate:.5f} 1/s) "
-                  "because over 300 s the growing mode has not yet outgrown the others (the weathervane and surge modes, "
-                  "time constants of a few hundred seconds); the eigenvalue is the asymptotic rate. The scenario itself "
+                  f"linearisation predicts the drift. The heading's fitted λ is not the eigenvalue "
+                  f"({unstable.growth_rate:.5f} 1/s) because over 300 s the growing mode has not yet outgrown the "
+                  "others (the weathervane and surge modes, time constants of a few hundred seconds). The run's "
+                  "departure projected on the course mode (its left eigenvector) isolates it: that amplitude grows at "
+                  f"{fit_mode:.5f} 1/s over the first {FIT_WINDOW:.0f} s ({100 * (fit_mode / unstable.growth_rate - 1):+.1f} % "
+                  f"from the eigenvalue; {fit_mode_early:.5f} 1/s over the first {FIT_WINDOW / 2:.0f} s, "
+                  "before the nonlinearity of a growing turn slows it). The scenario itself "
                   f"starts at 15 kn, not the settled {eq['u'] / KN:.1f} kn, and accelerates while it drifts: its first "
                   f"{FIT_WINDOW:.0f} s fit λ = {fit_scenario:.5f} 1/s.", ""]
     lines += _calm_spirals(out)

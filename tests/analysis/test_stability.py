@@ -12,6 +12,7 @@ from shipsym.analysis.stability import (
     exponential_growth_rate,
     linear_response,
     linearisations,
+    modal_amplitude,
     reverse_spiral,
     with_fixed_rudder,
 )
@@ -67,7 +68,8 @@ def test_jacobian_equals_central_differences_of_the_compiled_rhs(sailing):
 
 def test_the_linearisation_predicts_the_free_heading_drift(sailing):
     """§3.3 ship started at its settled speed with the rudder at 0: the linear response (all modes) follows the
-    nonlinear run's heading, and the growth rate fitted over the first 300 s agrees within 10 %."""
+    nonlinear run's heading, the growth rate fitted over the first 300 s agrees within 10 %, and the run's
+    course-mode amplitude grows at the eigenvalue's rate within 10 %."""
     (lin,) = linearisations(sailing)  # leeway and rudder angle: away from the kink
     assert lin.modes[0].name == "sway-yaw" and lin.modes[0].growth_rate > 0
     assert lin.course is not None and not lin.course.stable
@@ -84,6 +86,13 @@ def test_the_linearisation_predicts_the_free_heading_drift(sailing):
     assert abs(np.degrees(psi[-1])) > 10  # a drift well beyond round-off
     assert psi_lin[-1] == pytest.approx(psi[-1], rel=0.03)
     assert exponential_growth_rate(t, psi_lin) == pytest.approx(exponential_growth_rate(t, psi), rel=0.10)
+    # the eigenvalue itself: the run's departure projected on the course mode grows at its rate
+    S = np.vstack([sailing.s[None, :], out.states])
+    Y = np.vstack([model.outputs(0.0, sailing.s, p).full().ravel()[None, :], out.outputs])
+    E = np.column_stack([S[:, 2], *(Y[:, model.channel_index(c)] for c in ("phi", "theta", "psi")), S[:, 7:]])
+    course = lin.modes[0]
+    amplitude = modal_amplitude(lin, course, E - LinearModel(model).state_of(sailing))
+    assert exponential_growth_rate(t, amplitude) == pytest.approx(course.growth_rate, rel=0.10)
 
 
 def test_course_stability_criterion_agrees_with_the_spiral_loop():
