@@ -13,7 +13,8 @@ EXAMPLES = sorted((SCENARIOS / "examples").glob("*.py"))
 
 
 def test_every_example_is_listed():
-    assert {p.name for p in EXAMPLES} == {"turning_circle.py", "forced_run.py", "ocp_heading.py"}
+    assert {p.name for p in EXAMPLES} == {"turning_circle.py", "forced_run.py", "ocp_heading.py",
+                                          "steady_and_captive.py"}
 
 
 @pytest.mark.parametrize("script", EXAMPLES, ids=lambda p: p.stem)
@@ -25,6 +26,10 @@ def test_example_runs(script, tmp_path):
         # the larger rudder turns tighter: tactical diameters of both areas, in Lpp
         td = [float(v) for v in re.findall(r"tactical diameter ([\d.]+) L", out)]
         assert len(td) == 2 and 2.5 < td[1] < td[0] < 4.0
+    elif script.stem == "steady_and_captive":
+        savings = [float(v) for v in re.findall(r"power saving ([\d.]+) %", out)]
+        assert len(savings) == 2 and savings[0] > savings[1] > 0  # more from a close reach than a broad one
+        assert re.search(r"Y'_v = -0\.3150, N'_r = -0\.0490, a_H = 0\.312, m'_y = 0\.223", out), out
     elif script.stem == "forced_run":
         forces = [float(v) for v in re.findall(r"(-?\d+) kN", out)]
         assert len(forces) == 2 and abs(forces[1]) > abs(forces[0]) > 50  # more wind, more rudder force
