@@ -160,6 +160,8 @@ class LinearModel:
         self.model = model
         self.t = model.simulation.t_end if t is None else t
         self.states = RIGID_STATES + model.state_names[13:]
+        #: model state -> the force model it belongs to (modes of a model's states are named by the model)
+        self.owners = {f"{f.name}_{n}": f.name for f in model.forces for n in f.state_names}
         self.inputs = tuple(name for name in (_control(model, "rudder", "command_angle"),
                                                _control(model, "propeller", "speed")) if name)
         n_int = model.n_states - 13
@@ -238,31 +240,35 @@ def linearisations(eq: Equilibrium, linear: LinearModel | None = None) -> tuple[
 
 def _linearisation(eq: Equilibrium, linear: LinearModel, side: str, A: np.ndarray, B: np.ndarray,
                    e: np.ndarray) -> Linearisation:
-    return Linearisation(eq, side, linear.states, linear.inputs, A, B, modes(A, linear.states),
+    return Linearisation(eq, side, linear.states, linear.inputs, A, B, modes(A, linear.states, linear.owners),
                          course_stability(eq, linear, e))
 
 
-def modes(A: np.ndarray, states: tuple[str, ...]) -> tuple[Mode, ...]:
-    """Eigenvalues of A, each named by the DOF (or model state) with the largest participation factor."""
+def modes(A: np.ndarray, states: tuple[str, ...], owners: dict[str, str] | None = None) -> tuple[Mode, ...]:
+    """Eigenvalues of A, each named by the DOF (or the force model whose states) with the largest participation
+    factor; `owners` maps model states to their model's name. Real parts at round-off of the largest
+    eigenvalue are zero (a neutral mode: the heading in calm water)."""
     lam, R = np.linalg.eig(A)
     try:
         Lft = np.linalg.inv(R)
     except np.linalg.LinAlgError:
         Lft = np.linalg.pinv(R)
+    neutral = 1e-12 * max(float(np.max(np.abs(lam))), 1e-300)
+    owners = owners or {}
     out = []
     for k in np.argsort(-lam.real):
         part = np.abs(Lft[k, :] * R[:, k])
         part = part / max(part.sum(), 1e-300)
         groups: dict[str, float] = {}
         for name, value in zip(states, part):
-            key = STATE_DOF.get(name, name)
+            key = STATE_DOF.get(name, owners.get(name, name))
             groups[key] = groups.get(key, 0.0) + float(value)
         ranked = sorted(groups, key=groups.get, reverse=True)
         # a coupled mode (the course mode: sway and yaw) is named by both
         top = ranked[:2] if len(ranked) > 1 and groups[ranked[1]] >= 0.5 * groups[ranked[0]] else ranked[:1]
         name = "-".join(sorted(top, key=lambda g: DOF_ORDER.index(g) if g in DOF_ORDER else len(DOF_ORDER)))
-        out.append(Mode(complex(lam[k]) if abs(lam[k].imag) > 0 else complex(lam[k].real, 0.0), name,
-                        {s: float(v) for s, v in zip(states, part)}))
+        real = 0.0 if abs(lam[k].real) < neutral else float(lam[k].real)
+        out.append(Mode(complex(real, float(lam[k].imag)), name, {s: float(v) for s, v in zip(states, part)}))
     return tuple(out)
 
 
