@@ -213,7 +213,7 @@ def _polar(args: argparse.Namespace) -> int:
         items.append((out.with_suffix(".png"), None))
     print(f"{spec.name}: {len(spec.tws)} TWS x {len(spec.twa)} TWA x {len(spec.conditions)} conditions "
           f"({len(spec.tws) * len(spec.twa) * len(spec.conditions)} steady states)", file=sys.stderr, flush=True)
-    ds = compute_polar(spec, dask_address=args.dask)
+    ds = compute_polar(spec, dask_address=args.dask, progress=_progress_lines(f"{spec.name}: rows"))
     writers = [netcdf_writer(ds)]
     if args.csv:
         writers.append(lambda tmp: ds.to_dataframe().to_csv(tmp))
@@ -223,6 +223,19 @@ def _polar(args: argparse.Namespace) -> int:
         print(f"wrote {path}")
     print(summary(ds))
     return 0
+
+
+def _progress_lines(what: str):
+    """A progress callback printing 'what k/n' to stderr about every tenth of the way (and at the end)."""
+    shown = [-1]
+
+    def progress(done: int, total: int) -> None:
+        tenth = 10 * done // max(total, 1)
+        if tenth > shown[0]:
+            shown[0] = tenth
+            print(f"{what} {done}/{total}", file=sys.stderr, flush=True)
+
+    return progress
 
 
 def _captive(args: argparse.Namespace) -> int:
@@ -237,8 +250,7 @@ def _captive(args: argparse.Namespace) -> int:
     csv_path = checked_output(args.csv, "--csv", ".csv") if args.csv else None
     print(f"{spec.name}: {len(spec.tests)} captive tests on {spec.ship.name} (free: {', '.join(spec.free) or 'none'})",
           file=sys.stderr, flush=True)
-    ds = run_programme(spec, dask_address=args.dask,
-                       progress=lambda k, n: print(f"  test {k}/{n}", file=sys.stderr, flush=True) if k % 10 == 0 else None)
+    ds = run_programme(spec, dask_address=args.dask, progress=_progress_lines(f"{spec.name}: tests"))
     items = [(out, netcdf_writer(ds))]
     if csv_path is not None:
         items.append((csv_path, lambda tmp: steady_table(ds).to_csv(tmp, index=False)))

@@ -19,12 +19,16 @@ LOCAL_WORKERS = 2
 
 
 def parallel_map(fn: Callable[[Any], Any], work: Sequence[Any], *, dask_address: str | None = None,
-                 executor: Executor | None = None, workers: int = LOCAL_WORKERS) -> list[Any]:
-    """[fn(w) for w in work], in parallel; a Dask scheduler that cannot be reached is a one-line error."""
+                 executor: Executor | None = None, workers: int = LOCAL_WORKERS,
+                 progress: Callable[[int, int], None] | None = None) -> list[Any]:
+    """[fn(w) for w in work], in parallel; a Dask scheduler that cannot be reached is a one-line error.
+    `progress(done, total)` is called as units finish (in order)."""
     work = list(work)
+    n = len(work)
+    report = progress or (lambda done, total: None)
     if dask_address:
         try:
-            from distributed import Client
+            from distributed import Client, as_completed
         except ImportError:
             raise ScenarioError("--dask", "Dask is needed: pip install -e '.[dask]'") from None
         try:
@@ -33,10 +37,21 @@ def parallel_map(fn: Callable[[Any], Any], work: Sequence[Any], *, dask_address:
             raise ScenarioError("--dask", f"cannot reach a Dask scheduler at {dask_address!r} within "
                                 f"{DASK_CONNECT_TIMEOUT:g} s ({exc.__class__.__name__})") from None
         with client:
-            return client.gather(client.map(fn, work, pure=False))
+            futures = client.map(fn, work, pure=False)
+            for done, _ in enumerate(as_completed(futures), start=1):
+                report(done, n)
+            return client.gather(futures)
     if executor is not None:
-        return list(executor.map(fn, work))
-    if len(work) <= 1 or workers <= 1:
-        return [fn(w) for w in work]
-    with ProcessPoolExecutor(max_workers=min(len(work), workers)) as pool:
-        return list(pool.map(fn, work))
+        return _collect(executor.map(fn, work), n, report)
+    if n <= 1 or workers <= 1:
+        return _collect(map(fn, work), n, report)
+    with ProcessPoolExecutor(max_workers=min(n, workers)) as pool:
+        return _collect(pool.map(fn, work), n, report)
+
+
+def _collect(results, n: int, report: Callable[[int, int], None]) -> list[Any]:
+    out = []
+    for done, result in enumerate(results, start=1):
+        out.append(result)
+        report(done, n)
+    return out

@@ -255,17 +255,22 @@ def polar_row(ship: PolarShip, condition: tuple[str, float], tws: float, twas: n
     return out
 
 
-def compute_polar(spec: PolarSpec, *, dask_address: str | None = None, workers: int = 2) -> xr.Dataset:
-    """The polar of a spec as an xarray Dataset with dims (condition, tws, twa)."""
+def compute_polar(spec: PolarSpec, *, dask_address: str | None = None, workers: int = 2,
+                  progress=None) -> xr.Dataset:
+    """The polar of a spec as an xarray Dataset with dims (condition, tws, twa); `progress(done, total)` per row."""
     conditions = spec.conditions
     rows = [(c, i) for c in range(len(conditions)) for i in range(len(spec.tws))]
     if spec.path is not None and (workers > 1 or dask_address):
         mtime = spec.path.stat().st_mtime
         work = [(str(spec.path), mtime, conditions[c], float(spec.tws[i]), tuple(spec.twa), spec.furl) for c, i in rows]
-        results = parallel_map(solve_row, work, dask_address=dask_address, workers=workers)
+        results = parallel_map(solve_row, work, dask_address=dask_address, workers=workers, progress=progress)
     else:
         ship = PolarShip(spec.ship)
-        results = [polar_row(ship, conditions[c], float(spec.tws[i]), spec.twa, spec.furl) for c, i in rows]
+        results = []
+        for c, i in rows:
+            results.append(polar_row(ship, conditions[c], float(spec.tws[i]), spec.twa, spec.furl))
+            if progress is not None:
+                progress(len(results), len(rows))
     shape = (len(conditions), len(spec.tws), len(spec.twa))
     data = {name: np.full(shape, np.nan) for name in VARIABLES}
     status = np.zeros(shape, dtype=np.int8)

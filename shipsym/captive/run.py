@@ -201,8 +201,10 @@ def run_programme(spec: CaptiveSpec, *, workers: int = 2, dask_address: str | No
         rig.run(spec.tests[0])
         chunks = np.array_split(np.arange(n), min(n, 4 * max(workers, 1)))
         mtime = spec.path.stat().st_mtime
-        parts = parallel_map(run_chunk, [(str(spec.path), mtime, tuple(int(k) for k in c)) for c in chunks if len(c)],
-                             dask_address=dask_address, workers=workers)
+        work = [(str(spec.path), mtime, tuple(int(k) for k in c)) for c in chunks if len(c)]
+        sizes = np.cumsum([len(w[2]) for w in work])
+        parts = parallel_map(run_chunk, work, dask_address=dask_address, workers=workers,
+                             progress=None if progress is None else lambda done, total: progress(int(sizes[done - 1]), n))
         results = [r for part in parts for r in part]
     else:
         rig = CaptiveRig(spec)
