@@ -109,6 +109,35 @@ def captive_section(out: Path) -> list[str]:
     lines += ["", "The PMM values follow the database within the state-space fit's accuracy (the BEM column is "
                   "interpolated linearly between the database's frequencies, 0 and 0.1 rad/s below w' = 4); the MMG "
                   f"model's constant m'_y = {_vessel_models()['mmg_hull']['m_y']:g} lies near the low-frequency end. "
-                  "Roll is held on the carriage in both programmes (no heel); with it free the MMG forces would not "
-                  "change either (no heel terms), only the rig's roll moment would go into heel.", ""]
+                  "Roll is held on the carriage in both programmes.", ""]
+    lines += _heel(rad_spec, rad_ident)
     return lines
+
+
+def _heel(spec, ident: Identification) -> list[str]:
+    """The steady tests of a programme again with roll free too: the heel, and what it changes."""
+    import dataclasses
+
+    free = dataclasses.replace(spec, free=("z", "phi", "theta"), tests=tuple(t for t in spec.tests if not t.pmm),
+                               path=None)
+    ds = run_programme(free, workers=1)
+    ds.attrs.update(m_x=ident.hull["m_x"].value, m_y=ident.hull["m_y"].value)  # no PMM here: the programme's
+    heeled = identify(ds, added_mass=False, source="roll free")
+    kinds = ds["type"].values
+    drift = np.nonzero(kinds == "static_drift")[0]
+    k_drift = drift[int(np.argmax(ds["drift_angle"].values[drift]))]
+    cmt = np.nonzero(kinds == "circular_motion")[0]
+    k_cmt = cmt[int(np.argmax(np.abs(ds["heel"].values[cmt])))]
+    change = {n: abs(c.value / ident.hull[n].value - 1) for n, c in heeled.hull.items() if ident.hull[n].value}
+    worst = max(change, key=change.get)
+    linear = max(change[n] for n in ("Y_v", "Y_r", "N_v", "N_r"))
+    worst_name = worst.replace("_", "'_", 1)  # Y_rrr -> Y'_rrr
+    return [f"With roll free as well (the {ds.sizes['test']} steady tests again), the model heels "
+            f"{np.degrees(float(ds['heel'][k_drift])):.2f}° at {np.degrees(float(ds['drift_angle'][k_drift])):.0f}° drift "
+            f"and {np.degrees(float(ds['heel'][k_cmt])):.2f}° in the circular motion at r' = "
+            f"{float(ds['yaw_rate'][k_cmt]):g}, β = {np.degrees(float(ds['drift_angle'][k_cmt])):.0f}° (the lateral forces "
+            "act below G, `force_depth`). The identified hull coefficients move from the roll-held ones by at most "
+            f"{100 * change[worst]:.2f} % ({worst_name}, a small one), the linear ones by "
+            f"{100 * linear:.3f} % or less: the MMG hull and rudder forces have no heel terms, but in heeled body axes "
+            "the carriage's yaw rate and drift are not exactly the body's (r = ψ̇ cos φ), which the identification, "
+            "written in the carriage's β and r', absorbs.", ""]
