@@ -2,8 +2,9 @@
 angle (issue 13). Conditions: propeller speeds held (`rpm`), ship speeds held (`speed`) or delivered powers
 held (`power`: the propeller speed solved for it, the speed follows).
 
-For each true wind speed (TWS) and angle (TWA, from the bow, wind from starboard; the ship heads north, so
-the wind blows towards TWA + 180 deg) and each condition (a propeller speed held, or a ship speed held),
+For each true wind speed (TWS) and angle (TWA, from the bow clockwise: 0-180 deg wind from starboard,
+180-360 deg from port, for the MMG ship is not symmetric; the ship heads north, so the wind blows towards
+TWA + 180 deg) and each condition (a propeller speed held, or a ship speed held),
 the straight-course steady state with the yaw moment balanced by the rudder, heel, leeway, sinkage and
 trim free (`SteadyProblem` with the rudder, and for a speed also the propeller speed, solved). Reported:
 ship speed, drift angle, heel, trim, sinkage, rudder angle, propeller speed, thrust, torque and delivered
@@ -99,7 +100,7 @@ def load_polar_spec(path: str | Path) -> PolarSpec:
     ship = load_ship(top)
     p = top.node("polar")
     tws = _grid(p, "tws", "speed", (0.0, 60.0))
-    twa = _grid(p, "twa", "angle", (0.0, np.pi))
+    twa = _grid(p, "twa", "angle", (0.0, 2 * np.pi))
     rpm = tuple(_grid(p, "rpm", "angular_speed", (1e-6, 1e4))) if p.has("rpm") else ()
     speeds = tuple(_grid(p, "speed", "speed", (1e-6, 100.0))) if p.has("speed") else ()
     powers = tuple(_grid(p, "power", "power", (1.0, 1e10))) if p.has("power") else ()
@@ -285,7 +286,7 @@ def compute_polar(spec: PolarSpec, *, dask_address: str | None = None, workers: 
         coords={
             "condition": [_label(k, v) for k, v in conditions],
             "tws": ("tws", spec.tws, {"units": "m/s", "long_name": "true wind speed"}),
-            "twa": ("twa", spec.twa, {"units": "rad", "long_name": "true wind angle from the bow (wind from starboard)"}),
+            "twa": ("twa", spec.twa, {"units": "rad", "long_name": "true wind angle from the bow, clockwise (0-180 deg: wind from starboard)"}),
             "held_propeller_speed": ("condition", [v / (2 * np.pi) if k == "rpm" else np.nan for k, v in conditions],
                                      {"units": "1/s"}),
             "held_ship_speed": ("condition", [v if k == "speed" else np.nan for k, v in conditions], {"units": "m/s"}),

@@ -193,7 +193,7 @@ def polar_figure(ds: xr.Dataset) -> Figure:
                 ax.set_theta_zero_location("N")
                 ax.set_theta_direction(-1)
                 ax.set_thetamin(0)
-                ax.set_thetamax(180)
+                ax.set_thetamax(360 if twa.max() > np.pi + 1e-9 else 180)
             x = twa if polar else np.degrees(twa)
             for i, tws in enumerate(ds["tws"].values):
                 y = sub[name].values[i] * factor
@@ -213,7 +213,7 @@ def polar_figure(ds: xr.Dataset) -> Figure:
                     pad = 0.05 * np.ptp(values)
                     ax.set_ylim(values.min() - pad, values.max() + pad)
             if not polar:
-                ax.set_xlabel("true wind angle [deg] (wind from starboard)")
+                ax.set_xlabel("true wind angle [deg] (0-180: wind from starboard)")
                 ax.set_ylabel(label)
                 ax.grid(True, alpha=0.3)
             if k == 0:

@@ -123,7 +123,7 @@ def test_pool_and_serial_agree(small_polar):
     ({"tws": [], "twa": ["90 deg"], "rpm": ["99 rpm"]}, None, "polar.tws: empty grid"),
     ({"tws": {"from": "10 m/s", "to": "5 m/s", "step": "1 m/s"}, "twa": ["90 deg"], "rpm": ["99 rpm"]}, None,
      "polar.tws: empty grid"),
-    ({"tws": ["10 m/s"], "twa": ["200 deg"], "rpm": ["99 rpm"]}, None, r"polar.twa\[0\]: expected values in"),
+    ({"tws": ["10 m/s"], "twa": ["400 deg"], "rpm": ["99 rpm"]}, None, r"polar.twa\[0\]: expected values in"),
     ({"tws": ["10 m/s"], "twa": ["90 deg"]}, None, "give the propeller speeds held"),
     ({"tws": ["10 m/s"], "twa": ["90 deg"], "rpm": ["99 rpm"]}, {}, "kt_model: wageningen"),
 ])
@@ -152,3 +152,15 @@ def test_power_held_is_the_speed_held_inverted(small_polar, tmp_path):
     assert np.allclose(held["delivered_power"].values, P0, rtol=1e-9)
     assert float(held["speed"].sel(tws=15.0)) > 15.5 * 1852 / 3600 * 1.02
     assert float(held["power_saving"].sel(tws=15.0)) > 0.1
+
+
+def test_wind_from_port_mirrors_the_balance(tmp_path):
+    """TWA 270 deg (wind from port) needs rudder and leeway of the other sign than 90 deg, of similar size (the MMG
+    ship is not quite symmetric: gamma_R and the propeller wake differ by side)."""
+    spec = load_polar_spec(polar_file(tmp_path, {"tws": ["15 m/s"], "twa": ["90 deg", "270 deg"], "speed": ["15.5 kn"]},
+                                      name="port.yaml"))
+    ds = compute_polar(spec, workers=1).squeeze()
+    rudder, drift = ds["rudder_angle"].values, ds["drift_angle"].values
+    assert np.sign(rudder[0]) == -np.sign(rudder[1]) and np.sign(drift[0]) == -np.sign(drift[1])
+    assert abs(rudder[1]) == pytest.approx(abs(rudder[0]), rel=0.5)
+    assert float(ds["power_saving"][1]) == pytest.approx(float(ds["power_saving"][0]), rel=0.05)
