@@ -153,14 +153,17 @@ def _trim(args: argparse.Namespace) -> int:
 
 
 def _equilibrium(args: argparse.Namespace) -> int:
-    from .analysis.equilibrium import solve_equilibrium
+    from .analysis.equilibrium import solve_equilibrium, with_heading_forced
     from .core.model import ShipModel
     from .scenario.load import load_scenario
     from .scenario.units import parse_quantity
 
     solve = tuple(s for s in (args.solve or "").split(",") if s)
     speed = parse_quantity(args.speed, "speed", "--speed") if args.speed else None
-    eq = solve_equilibrium(ShipModel(load_scenario(args.scenario)), solve=solve, speed=speed)
+    scenario = load_scenario(args.scenario)
+    if args.heading_forced:
+        scenario = with_heading_forced(scenario)
+    eq = solve_equilibrium(ShipModel(scenario), solve=solve, speed=speed)
     print(eq.report())
     return 0
 
@@ -494,8 +497,11 @@ def build_parser() -> argparse.ArgumentParser:
     trim.set_defaults(func=_trim)
     eqp = sub.add_parser("equilibrium", help="the steady state by Newton on the exact Jacobian (straight or turning)")
     eqp.add_argument("scenario", help="a scenario file (YAML); a forced heading makes a straight course")
-    eqp.add_argument("--solve", help="controls to solve for: rudder (a straight course), rpm (needs --speed), or both")
+    eqp.add_argument("--solve", help="what to solve for: rudder (a straight course), rpm (needs --speed), speed (at "
+                                     "the scenario's rpm; the default), e.g. rudder,rpm")
     eqp.add_argument("--speed", help="target speed with a unit, e.g. '15 kn' (with --solve rpm)")
+    eqp.add_argument("--heading-forced", action="store_true",
+                     help="hold the heading by a yaw moment (mu: the steady moment the course needs)")
     eqp.set_defaults(func=_equilibrium)
     st = sub.add_parser("stability", help="exact linearisation about a steady state: modes, course stability (C', "
                         "Nomoto), spiral tests")

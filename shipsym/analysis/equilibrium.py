@@ -21,6 +21,7 @@ from scipy.optimize import least_squares
 from ..core.forcing import dof_rates
 from ..core.kinematics import normalised, quaternion_from_euler
 from ..core.model import ShipModel
+from ..scenario.spec import Scenario
 from ..errors import AnalysisError, ScenarioError
 
 
@@ -81,10 +82,14 @@ class SteadyProblem:
         forced = model.layout is not None and 5 in model.layout.forced
         if "rpm" in solve and speed == power:
             raise AnalysisError("solving for the propeller speed needs the target speed or the target power (one)")
+        if "speed" in solve and "rpm" in solve:
+            raise AnalysisError("solve for the propeller speed (at a target speed) or for the ship speed (at the "
+                                "scenario's propeller speed), not both")
+        solve = tuple(w for w in solve if w != "speed")  # the ship speed is an unknown anyway
         controls = []
         for what in solve:
             if what not in _CONTROLS:
-                raise AnalysisError(f"cannot solve for {what!r}; expected one of {', '.join(_CONTROLS)}")
+                raise AnalysisError(f"cannot solve for {what!r}; expected one of {', '.join(_CONTROLS)}, speed")
             key, kind = _CONTROLS[what]
             model_name = next((f.name for f in model.forces if f.kind == kind), None)
             if model_name is None or f"{model_name}.{key}" not in model.parameters:
@@ -222,6 +227,26 @@ def outputs_rate(model: ShipModel, s: np.ndarray, p: np.ndarray) -> float:
 def _length(model: ShipModel) -> float:
     """A length scale of the ship (Lpp, else 1 m) for non-dimensional thresholds."""
     return float(model.scenario.vessel.particulars.get("lpp", 1.0))
+
+
+def with_heading_forced(scenario: Scenario) -> Scenario:
+    """The scenario with its heading held at the initial one by a yaw moment (the forcing's mu is then the
+    moment the steady course needs); other forcing is kept."""
+    from ..scenario.motions import Constant
+    from ..scenario.spec import ForcingSpec
+
+    given = scenario.forcing
+    if given is not None and 5 in given.motions:
+        return scenario
+    motions = dict(given.motions) if given else {}
+    motions[5] = Constant(scenario.initial.dofs.get("psi", 0.0))
+    columns = {d: (given.T_tau_mu[:, j], given.column_labels[j]) for j, d in enumerate(given.forced)} if given else {}
+    columns[5] = (np.array([0, 0, 0, 0, 0, 1.0]), "moment_n")
+    dofs = sorted(motions)
+    forcing = ForcingSpec(motions, np.column_stack([columns[d][0] for d in dofs]), [columns[d][1] for d in dofs],
+                          given.derivation if given else "closed_form", given.stabilisation if given else None)
+    return scenario.replace(forcing=forcing, initial=scenario.initial.replace(
+        dofs={k: v for k, v in scenario.initial.dofs.items() if k != "psi"}))
 
 
 def solve_equilibrium(model: ShipModel, *, solve: tuple[str, ...] = (), speed: float | None = None,

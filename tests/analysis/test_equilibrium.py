@@ -64,3 +64,18 @@ def test_no_equilibrium_within_the_controls_is_a_clear_error():
         solve_equilibrium(shipsym.ShipModel(sc), solve=("rudder",))
     with pytest.raises(AnalysisError, match="cannot solve for 'flaps'"):
         solve_equilibrium(shipsym.ShipModel(sc), solve=("flaps",))
+
+
+def test_heading_forced_by_option_is_the_yaw_moment_scenario():
+    """`--heading-forced` on the free §3.3 ship gives the steady mu of forced_heading_yaw_moment.yaml."""
+    from shipsym.analysis.equilibrium import with_heading_forced
+
+    free = shipsym.load_scenario(SCENARIOS / "forced_heading_free.yaml")
+    forced = solve_equilibrium(shipsym.ShipModel(with_heading_forced(free)))
+    committed = solve_equilibrium(shipsym.ShipModel(shipsym.load_scenario(SCENARIOS / "forced_heading_yaw_moment.yaml")))
+    assert forced["mu_psi"] == pytest.approx(committed["mu_psi"], rel=1e-9)
+    assert abs(forced["mu_psi"]) > 1e6  # N m: the sails' unbalanced yaw moment
+    with pytest.raises(AnalysisError, match="not both"):
+        solve_equilibrium(shipsym.ShipModel(free), solve=("rpm", "speed"), speed=8.0)
+    assert solve_equilibrium(shipsym.ShipModel(free), solve=("rudder", "speed"))["u"] == pytest.approx(
+        solve_equilibrium(shipsym.ShipModel(free), solve=("rudder",))["u"], rel=1e-12)
