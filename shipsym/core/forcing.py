@@ -267,7 +267,9 @@ def diagnose_singular(W: np.ndarray, layout: ForcingLayout, column_labels: list[
         cols |= {j for j in range(W.shape[1]) if v[j] >= share * v.max()}
     n_free = 6 - layout.n
     unreachable = sorted((i for i in rows if i in layout.forced), key=lambda i: i) or sorted(rows)
-    parts = [f"the motion of forced DOF(s) {', '.join(DOF_NAMES[i] for i in unreachable)} cannot be achieved"]
+    names = ", ".join(DOF_NAMES[i] for i in unreachable)
+    parts = [f"the motion of forced DOF(s) {names} cannot be achieved" if len(unreachable) == 1 else
+             f"the motions of forced DOF(s) {names} cannot all be achieved (the columns tie their accelerations)"]
     wasted = []
     for j in sorted(c for c in cols if c >= n_free):
         col = np.abs(Wn[:, j])
