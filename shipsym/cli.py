@@ -287,7 +287,16 @@ def _identify(args: argparse.Namespace) -> int:
     chosen = args.hull or args.rudder or args.added_mass
     ident = identify(ds, hull=args.hull or not chosen, rudder=args.rudder or not chosen,
                      added_mass=args.added_mass or not chosen, source=source.name)
-    atomic_write(out, lambda tmp: Path(tmp).write_text(ident.to_yaml()))
+    if args.vessel:
+        vessel = Path(args.vessel)
+        if not vessel.is_file():
+            raise ScenarioError("--vessel", f"no such vessel file: {vessel}")
+        from .scenario.load import read_text
+
+        text = ident.vessel_file(read_text(vessel), vessel.name)
+    else:
+        text = ident.to_yaml()
+    atomic_write(out, lambda tmp: Path(tmp).write_text(text))
     print(ident.report())
     print(f"wrote {out}")
     return 0
@@ -528,7 +537,9 @@ def build_parser() -> argparse.ArgumentParser:
     idf.add_argument("--hull", action="store_true", help="the hull coefficients (and what they need)")
     idf.add_argument("--rudder", action="store_true", help="the rudder's t_R, a_H, x'_H, gamma_R, l'_R")
     idf.add_argument("--added-mass", action="store_true", help="m_x, m_y, J_z from the PMM tests")
-    idf.add_argument("-o", "--output", required=True, help="the coefficients (.yaml), a models: block for a vessel file")
+    idf.add_argument("-o", "--output", required=True, help="the coefficients (.yaml): a models: block, or with --vessel "
+                                                          "a whole vessel file")
+    idf.add_argument("--vessel", help="a vessel file to write again with the identified coefficients (-o: the new file)")
     idf.set_defaults(func=_identify)
     man = sub.add_parser("manoeuvre", help="turning-circle or zig-zag indices of a results file, with IMO criteria")
     man.add_argument("results", help="a results file of a turning circle or zig-zag run (.nc)")

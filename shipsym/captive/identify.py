@@ -85,6 +85,22 @@ class Identification:
                 lines.append(f"#   {a:>16} " + " ".join(f"{g.correlation[i, j]:+.3f}" for j in range(len(g.names))))
         return "\n".join(lines) + "\n"
 
+    def vessel_file(self, vessel_text: str, name: str = "") -> str:
+        """A vessel file's text with these coefficients in its `models.mmg_hull` and `models.rudder` (the parsed
+        mapping edited, every other entry kept; the original's comments are not carried over)."""
+        import yaml
+
+        from ..scenario.load import read_yaml
+
+        data = read_yaml(vessel_text)
+        models = data.setdefault("models", {})
+        for block, values in self.values().items():
+            if values:
+                models.setdefault(block, {}).update({k: float(v) for k, v in values.items()})
+        head = f"# {name}: coefficients identified by shipsym identify from {self.source}\n" + \
+            "".join(f"# note: {n}\n" for n in self.notes)
+        return head + yaml.safe_dump(data, sort_keys=False, allow_unicode=True)
+
     def report(self) -> str:
         out = []
         for block, coefs in (("mmg_hull", self.hull), ("rudder", self.rudder)):

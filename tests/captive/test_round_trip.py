@@ -146,3 +146,24 @@ def test_captive_tests_on_a_dask_cluster_equal_the_local_run(tmp_path):
         on_dask = run_programme(spec, dask_address=cluster.scheduler_address)
     for name in ("Y", "N", "Y_quadrature"):
         assert np.allclose(on_dask[name].values, local[name].values, rtol=1e-12, equal_nan=True), name
+
+
+def test_identified_vessel_file_runs_the_same_turn(three_dof, tmp_path):
+    """`identify --vessel`: the vessel file written again with the identified coefficients, taken as is by a
+    scenario, turns like the original."""
+    from shipsym.cli import main
+
+    _, ds = three_dof
+    data = tmp_path / "captive.nc"
+    ds.to_netcdf(data)
+    out = tmp_path / "kvlcc2_identified.yaml"
+    assert main(["identify", str(data), "--vessel", str(SCENARIOS / "vessels" / "kvlcc2.yaml"), "-o", str(out)]) == 0
+    written = yaml.safe_load(out.read_text())
+    assert written["models"]["mmg_hull"]["Y_v"] == pytest.approx(VESSEL["mmg_hull"]["Y_v"], rel=1e-3)
+    assert written["models"]["rudder"]["area"] == VESSEL["rudder"]["area"]  # everything else kept
+    path = SCENARIOS / "yy2015" / "kvlcc2_turning_35_stbd.yaml"
+    original = indices(shipsym.simulate(shipsym.ShipModel(shipsym.load_scenario(path)), progress=False).to_dataset())
+    again = indices(shipsym.simulate(shipsym.ShipModel(load_edited(path, set={"vessel.file": str(out)})),
+                                     progress=False).to_dataset())
+    for key in ("advance / Lpp", "tactical diameter / Lpp"):
+        assert again.values[key] == pytest.approx(original.values[key], rel=5e-3), key
