@@ -45,8 +45,18 @@ def parallel_map(fn: Callable[[Any], Any], work: Sequence[Any], *, dask_address:
         return _collect(executor.map(fn, work), n, report)
     if n <= 1 or workers <= 1:
         return _collect(map(fn, work), n, report)
-    with ProcessPoolExecutor(max_workers=min(n, workers)) as pool:
+    with ProcessPoolExecutor(max_workers=min(n, workers), initializer=_quiet_worker) as pool:
         return _collect(pool.map(fn, work), n, report)
+
+
+def _quiet_worker() -> None:
+    """A forked worker must not inherit the command's signal handling: SIGTERM (sent by the command when it
+    stops) ends it at once, and Ctrl-C, which the terminal sends to the whole group, is the command's to handle;
+    otherwise each worker would print a traceback of its own."""
+    import signal
+
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def _collect(results, n: int, report: Callable[[int, int], None]) -> list[Any]:
