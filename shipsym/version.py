@@ -6,4 +6,4 @@ from importlib.metadata import PackageNotFoundError, version
 try:
     __version__ = version("shipsym")
 except PackageNotFoundError:  # running from a source tree that is not installed
-    __version__ = "0.2.0.dev0"
+    __version__ = "0.3.0.dev0"
