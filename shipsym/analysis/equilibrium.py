@@ -68,6 +68,15 @@ RUDDER_SEARCH_LIMIT = np.radians(85.0)  # rad
 _CONTROLS = {"rudder": ("command_angle", "rudder"), "rpm": ("speed", "propeller")}
 
 
+def attitude_state(model: ShipModel, z: ca.SX, phi: ca.SX, theta: ca.SX, psi: ca.SX, V: ca.SX, internal: ca.SX,
+                   p: ca.SX) -> tuple[ca.SX, ca.SX]:
+    """The model state s of a ship at the origin (calm water does not depend on x, y) with heave z, Euler
+    angles, velocities V and model states, and the DOF rates (Eqs. 5, 12) of that state with parameters p."""
+    q = normalised(quaternion_from_euler(phi, theta, psi))
+    r_G = ca.vertcat(*[p[model.parameters.index(f"vessel.cog[{i}]")] for i in range(3)])
+    return ca.vertcat(ca.SX.zeros(2), z, q, V, internal), dof_rates(q, V, r_G)
+
+
 class SteadyProblem:
     """The steady-state equations of a model for one choice of unknowns, built once and symbolic in the
     parameters p, the heading psi and the targets (speed, course rate): one function serves a whole sweep
@@ -96,6 +105,13 @@ class SteadyProblem:
                 raise ScenarioError("forces", f"solving for the {what} needs a {kind} model with a constant {key}")
             controls.append(model.parameters.index(f"{model_name}.{key}"))
         self.controls = tuple(controls)
+        #: {index of max_angle: index of command_angle} of the solved rudders
+        self.rudder_limits: dict[int, int] = {}
+        for k in controls:
+            name = model.parameters.names[k]
+            limit = name.replace(".command_angle", ".max_angle")
+            if name.endswith(".command_angle") and limit in model.parameters:
+                self.rudder_limits[model.parameters.index(limit)] = k
         #: the course rate psi_dot is prescribed (a straight course or a given turn) unless the turn is free
         self.course_given = forced or "rudder" in solve
         self.speed_given = speed
@@ -103,14 +119,11 @@ class SteadyProblem:
         n_z = 9 + self.n_internal + len(controls)
         z, p, psi = ca.SX.sym("z", n_z), ca.SX.sym("p", model.parameters.size), ca.SX.sym("psi")
         targets = ca.SX.sym("targets", 3)  # speed, course rate, delivered power
-        q = normalised(quaternion_from_euler(z[1], z[2], psi))
         V = z[3:9]
-        s = ca.vertcat(ca.SX.zeros(2), z[0], q, V, z[9:9 + self.n_internal])
+        s, rates = attitude_state(model, z[0], z[1], z[2], psi, V, z[9:9 + self.n_internal], p)
         P = ca.vertcat(*[z[9 + self.n_internal + controls.index(k)] if k in controls else p[k]
                          for k in range(model.parameters.size)])
         s_dot = model.rhs(self.t, s, P)
-        r_G = ca.vertcat(*[p[model.parameters.index(f"vessel.cog[{i}]")] for i in range(3)])
-        rates = dof_rates(q, V, r_G)
         eqs = [s_dot[7:13], s_dot[2], rates[3], rates[4], s_dot[13:]]
         if self.course_given:
             eqs.append(rates[5] - targets[1])
@@ -148,7 +161,7 @@ class SteadyProblem:
             psi = guess["psi"] if psi is None else psi
         else:
             p0 = p.copy()
-            p0[list(self._rudder_limits().values())] = 0.0  # a solved rudder angle starts amidships
+            p0[list(self.rudder_limits.values())] = 0.0  # a solved rudder angle starts amidships
             s0 = model.initial_state(p0)
             z0 = self.guess_from(s0, p0, model.simulation.t_start)
             y0 = model.outputs(self.t, s0, p0).full().ravel()
@@ -163,7 +176,7 @@ class SteadyProblem:
             if speed is not None:
                 z0[3] = speed
         targets = [0.0 if speed is None else speed, course_rate, 0.0 if power is None else power]
-        limits = self._rudder_limits()
+        limits = self.rudder_limits
         p_given = p
         if limits:  # solved with the angle limit lifted, so that an angle beyond it is found and named
             p = p.copy()
@@ -194,7 +207,7 @@ class SteadyProblem:
             raise AnalysisError(f"no steady state found (relative residual {residual:.2g} after {sol.nfev} "
                                 "iterations); the controls may not balance it within their limits")
         _, J, J_psi = (v.full() for v in fun(zs))
-        turning = abs(outputs_rate(model, s_num, p_num)) > 1e-9 * max(abs(zs[3]), 1e-3) / _length(model)
+        turning = abs(course_rate_of(model, s_num, p_num)) > 1e-9 * max(abs(zs[3]), 1e-3) / _length_scale(model)
         if turning and np.max(np.abs(weight * J_psi.ravel())) > 1e-6 * np.max(np.abs(weight[:, None] * J * scale)):
             raise AnalysisError("the forces depend on the heading (wind or waves): a turn is not a steady state; "
                                 "solve for the rudder (a straight course) or force the heading")
@@ -206,25 +219,13 @@ class SteadyProblem:
         return Equilibrium(model, p_num, s_num, solved, residual, outputs)
 
 
-    def _rudder_limits(self) -> dict[int, int]:
-        """{index of max_angle: index of command_angle} of the solved rudders."""
-        out = {}
-        for k in self.controls:
-            name = self.model.parameters.names[k]
-            if name.endswith(".command_angle"):
-                limit = name.replace(".command_angle", ".max_angle")
-                if limit in self.model.parameters:
-                    out[self.model.parameters.index(limit)] = k
-        return out
-
-
-def outputs_rate(model: ShipModel, s: np.ndarray, p: np.ndarray) -> float:
+def course_rate_of(model: ShipModel, s: np.ndarray, p: np.ndarray) -> float:
     """The course rate psi_dot of state s."""
     r_G = p[[model.parameters.index(f"vessel.cog[{i}]") for i in range(3)]]
     return float(ca.DM(dof_rates(ca.DM(s[3:7]) / np.linalg.norm(s[3:7]), ca.DM(s[7:13]), ca.DM(r_G))[5]))
 
 
-def _length(model: ShipModel) -> float:
+def _length_scale(model: ShipModel) -> float:
     """A length scale of the ship (Lpp, else 1 m) for non-dimensional thresholds."""
     return float(model.scenario.vessel.particulars.get("lpp", 1.0))
 

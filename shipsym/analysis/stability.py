@@ -23,13 +23,11 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from ..core.forcing import dof_rates
-from ..core.kinematics import normalised, quaternion_from_euler
 from ..core.model import ShipModel
 from ..errors import AnalysisError
 from ..forces.rudder import ConstantCommand
 from ..scenario.spec import Scenario
-from .equilibrium import Equilibrium, SteadyProblem, outputs_rate
+from .equilibrium import Equilibrium, SteadyProblem, attitude_state, course_rate_of
 
 RIGID_STATES = ("z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r")
 #: which degree of freedom each rigid-body linear state belongs to (for naming modes)
@@ -166,12 +164,9 @@ class LinearModel:
                                                _control(model, "propeller", "speed")) if name)
         n_int = model.n_states - 13
         e, p = ca.SX.sym("e", 10 + n_int), ca.SX.sym("p", model.parameters.size)
-        q = normalised(quaternion_from_euler(e[1], e[2], e[3]))
-        V = e[4:10]
-        s = ca.vertcat(ca.SX.zeros(2), e[0], q, V, e[10:])
+        s, rates = attitude_state(model, e[0], e[1], e[2], e[3], e[4:10], e[10:], p)
         s_dot = model.rhs(self.t, s, p)
-        r_G = ca.vertcat(*[p[model.parameters.index(f"vessel.cog[{i}]")] for i in range(3)])
-        e_dot = ca.vertcat(s_dot[2], dof_rates(q, V, r_G)[3:6], s_dot[7:13], s_dot[13:])
+        e_dot = ca.vertcat(s_dot[2], rates[3:6], s_dot[7:13], s_dot[13:])
         u_index = [model.parameters.index(n) for n in self.inputs]
         B = ca.jacobian(e_dot, p)[:, u_index] if u_index else ca.SX(e_dot.numel(), 0)
         self.function = ca.Function("linear", [e, p], [e_dot, ca.jacobian(e_dot, e), B], ["e", "p"],
@@ -180,6 +175,11 @@ class LinearModel:
     def state_of(self, eq: Equilibrium) -> np.ndarray:
         """The linear state e of a steady state."""
         return np.concatenate([[eq.s[2], eq["phi"], eq["theta"], eq["psi"]], eq.s[7:]])
+
+    def states_of(self, S: np.ndarray, Y: np.ndarray) -> np.ndarray:
+        """The linear states e of a run's states S and outputs Y (rows: samples)."""
+        ch = self.model.channel_index
+        return np.column_stack([S[:, 2], Y[:, ch("phi")], Y[:, ch("theta")], Y[:, ch("psi")], S[:, 7:]])
 
     def jacobians(self, e: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         _, A, B = self.function(e, p)
@@ -404,7 +404,7 @@ def dieudonne_spiral(model: ShipModel, angles: np.ndarray, *, hold: float, dt: f
     for k, angle in enumerate(angles):
         p[k_angle] = angle
         s = run(s, p, lambda n: None).states[-1]
-        rates[k] = outputs_rate(model, s, p)
+        rates[k] = course_rate_of(model, s, p)
     return Spiral("dieudonne", np.asarray(angles, float), rates, L, speed)
 
 

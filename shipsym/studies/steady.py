@@ -46,8 +46,8 @@ def _drift_from_equilibrium(eq, lin, t_end: float):
     psi_lin = linear_response(lin, [-eq.solved["rudder.command_angle"], 0.0], t)[:, lin.states.index("psi")]
     S = np.vstack([eq.s[None, :], out.states])
     Y = np.vstack([model.outputs(0.0, eq.s, p).full().ravel()[None, :], out.outputs])
-    E = np.column_stack([S[:, 2], *(Y[:, model.channel_index(c)] for c in ("phi", "theta", "psi")), S[:, 7:]])
-    amplitude = modal_amplitude(lin, lin.modes[0], E - LinearModel(model).state_of(eq))
+    linear = LinearModel(model)
+    amplitude = modal_amplitude(lin, lin.modes[0], linear.states_of(S, Y) - linear.state_of(eq))
     return t, psi, psi_lin, amplitude
 
 

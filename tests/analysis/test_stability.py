@@ -89,9 +89,9 @@ def test_the_linearisation_predicts_the_free_heading_drift(sailing):
     # the eigenvalue itself: the run's departure projected on the course mode grows at its rate
     S = np.vstack([sailing.s[None, :], out.states])
     Y = np.vstack([model.outputs(0.0, sailing.s, p).full().ravel()[None, :], out.outputs])
-    E = np.column_stack([S[:, 2], *(Y[:, model.channel_index(c)] for c in ("phi", "theta", "psi")), S[:, 7:]])
     course = lin.modes[0]
-    amplitude = modal_amplitude(lin, course, E - LinearModel(model).state_of(sailing))
+    linear = LinearModel(model)
+    amplitude = modal_amplitude(lin, course, linear.states_of(S, Y) - linear.state_of(sailing))
     assert exponential_growth_rate(t, amplitude) == pytest.approx(course.growth_rate, rel=0.10)
 
 
