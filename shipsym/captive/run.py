@@ -14,9 +14,11 @@ from __future__ import annotations
 
 from functools import lru_cache
 
+import casadi as ca
 import numpy as np
 import xarray as xr
 
+from ..core.dynamics import fictitious_force
 from ..core.model import ShipModel
 from ..errors import ForcingError, ScenarioError
 from ..parallel import parallel_map
@@ -39,15 +41,14 @@ class CaptiveRig:
         self.model = ShipModel(captive_scenario(spec.ship, spec.free, spec.rig))
         m = self.model
         p = m.parameter_values()
-        self.mass = p[m.parameters.index("vessel.mass")]
-        names = m.parameters.names
-        inertia = np.zeros((3, 3))
-        for i, a in enumerate("xyz"):
-            for j, b in enumerate("xyz"):
-                key = f"vessel.I{a}{b}" if i <= j else f"vessel.I{b}{a}"
-                inertia[i, j] = p[names.index(key)] if key in names else 0.0
-        self.inertia = inertia
-        self.cog = np.array([p[names.index(f"vessel.cog[{i}]")] for i in range(3)])
+        M = m.rigid_mass(p).full()  # the tests do not change the mass
+        self.mass = float(M[0, 0])
+        V, V_dot = ca.SX.sym("V", 6), ca.SX.sym("V_dot", 6)
+        #: (V, V_dot) -> M V_dot - C(V) V (Eqs. 4, 8): the model's own rigid-body inertia, which the rig force
+        #: carries on top of the hydrodynamic force
+        self.rigid_inertia = ca.Function("rigid_inertia", [V, V_dot], [
+            ca.mtimes(ca.DM(M), V_dot) - fictitious_force(self.mass, ca.DM(M[3:, 3:]), V)])
+        self.cog = np.array([p[m.parameters.index(f"vessel.cog[{i}]")] for i in range(3)])
         self.rudder = next((f for f in spec.ship.forces if f.kind == "rudder"), None)
         self.propeller = next((f for f in spec.ship.forces if f.kind == "propeller"), None)
         tests = spec.tests
@@ -66,32 +67,42 @@ class CaptiveRig:
             values[f"{self.propeller.name}.speed"] = test.propeller_speed
         return m.parameter_values(values)
 
-    def run(self, test: CaptiveTest) -> dict[str, np.ndarray]:
-        """The time series of one test (times, states, outputs, hydrodynamic force at midship)."""
-        spec, m = self.spec, self.model
+    def start(self, test: CaptiveTest) -> tuple[np.ndarray, np.ndarray]:
+        """(p, s0) of a test; a carriage whose forces cannot achieve its motion is refused (Eq. 31)."""
+        m = self.model
         p = self.parameters(test)
-        duration = test.duration(spec.length, spec.settle, spec.transient_periods, spec.periods)
-        h = duration / spec.samples
         s0 = m.initial_state(p)
         if self.rudder is not None and f"{self.rudder.name}_delta" in m.state_names:
             s0[m.state_names.index(f"{self.rudder.name}_delta")] = test.rudder_angle
         m.check_forcing(0.0, s0, p)
+        return p, s0
+
+    def loop(self, test: CaptiveTest):
+        """The time grid of a test and its compiled RK4 loop (one build serves every test)."""
+        spec = self.spec
+        h = test.duration(spec.length, spec.settle, spec.transient_periods, spec.periods) / spec.samples
         grid = TimeGrid(0.0, h, spec.samples)
-        out = RK4(dt=h / self.every).prepare(m, grid, True, None)(s0, p, lambda n: None)
+        return grid, RK4(dt=h / self.every).prepare(self.model, grid, True, None)
+
+    def run(self, test: CaptiveTest) -> dict[str, np.ndarray]:
+        """The time series of one test: times, states, outputs, accelerations and the hydrodynamic force at
+        midship (F)."""
+        m = self.model
+        p, s0 = self.start(test)
+        grid, loop = self.loop(test)
+        out = loop(s0, p, lambda n: None)
         S = np.vstack([s0[None, :], out.states])
         Y = np.vstack([m.outputs(0.0, s0, p).full().ravel()[None, :], out.outputs])
         t = grid.times
-        s_dot = m.rhs.map(len(t))(t[None, :], S.T, p).full().T
-        return {"t": t, "S": S, "Y": Y, "V_dot": s_dot[:, 7:13], "p": p}
+        V_dot = m.rhs.map(len(t))(t[None, :], S.T, p).full().T[:, 7:13]
+        return {"t": t, "S": S, "Y": Y, "V_dot": V_dot, "p": p,
+                "F": self.at_midship(self.hydrodynamic_force(S, Y, V_dot))}
 
     def hydrodynamic_force(self, S: np.ndarray, Y: np.ndarray, V_dot: np.ndarray) -> np.ndarray:
-        """F = M_RB V_dot - C(V) V - tau_hat at G (rows: samples, columns X … N)."""
+        """F = M V_dot - C(V) V - tau_hat at G (rows: samples, columns X … N)."""
         m = self.model
-        V = S[:, 7:13]
         tau_hat = np.column_stack([Y[:, m.channel_index(f"extra_force_{c}")] for c in "XYZKMN"])
-        v, w = V[:, :3], V[:, 3:]
-        inertial = np.hstack([self.mass * (V_dot[:, :3] + np.cross(w, v)),
-                              V_dot[:, 3:] @ self.inertia.T + np.cross(w, w @ self.inertia.T)])
+        inertial = self.rigid_inertia.map(len(S))(S[:, 7:13].T, V_dot.T).full().T
         return inertial - tau_hat
 
     def at_midship(self, F: np.ndarray) -> np.ndarray:
@@ -116,8 +127,7 @@ def harmonic(t: np.ndarray, f: np.ndarray, e: np.ndarray) -> float:
 def reduce_test(rig: CaptiveRig, test: CaptiveTest, series: dict[str, np.ndarray]) -> dict[str, float]:
     """The steady values of one test (SI, and non-dimensional X', Y', N')."""
     spec, m = rig.spec, rig.model
-    t, S, Y = series["t"], series["S"], series["Y"]
-    F = rig.at_midship(rig.hydrodynamic_force(S, Y, series["V_dot"]))
+    t, S, Y, F = series["t"], series["S"], series["Y"], series["F"]
     rho = series["p"][m.parameters.index("environment.water_density")]
     L, d = spec.length, float(spec.ship.vessel.particulars["draught"])
     U = test.speed
@@ -195,10 +205,10 @@ def run_programme(spec: CaptiveSpec, *, workers: int = 2, dask_address: str | No
     """Every test of the programme: a Dataset with a `test` dimension (steady values) and the time series
     (dims test, sample)."""
     n = len(spec.tests)
-    check_programme(spec)
+    rig = CaptiveRig(spec)
+    check_programme(rig)
     if spec.path is not None and (workers > 1 or dask_address) and n > 1:
-        rig = CaptiveRig(spec)  # compiles the loop once (into the cache the workers read)
-        rig.run(spec.tests[0])
+        rig.loop(spec.tests[0])  # compiles the loop once, into the cache the workers read
         chunks = np.array_split(np.arange(n), min(n, 4 * max(workers, 1)))
         mtime = spec.path.stat().st_mtime
         work = [(str(spec.path), mtime, tuple(int(k) for k in c)) for c in chunks if len(c)]
@@ -207,7 +217,6 @@ def run_programme(spec: CaptiveSpec, *, workers: int = 2, dask_address: str | No
                              progress=None if progress is None else lambda done, total: progress(int(sizes[done - 1]), n))
         results = [r for part in parts for r in part]
     else:
-        rig = CaptiveRig(spec)
         results = []
         for k, test in enumerate(spec.tests):
             results.append(_one(rig, test))
@@ -227,9 +236,8 @@ def captive_dataset(spec: CaptiveSpec, rig: CaptiveRig,
         series[name] = (("test", "sample"), np.array([
             s["S"][:, m.state_names.index(name)] if name in m.state_names else s["Y"][:, m.channel_index(name)]
             for _, s in results]))
-    forces = [rig.at_midship(rig.hydrodynamic_force(s["S"], s["Y"], s["V_dot"])) for _, s in results]
     for j, c in enumerate(FORCES):
-        series[f"{c}_series"] = (("test", "sample"), np.array([f[:, j] for f in forces]))
+        series[f"{c}_series"] = (("test", "sample"), np.array([s["F"][:, j] for _, s in results]))
     units = {"X": "N", "Y": "N", "N": "N*m", "sinkage": "m", "trim": "rad", "heel": "rad", "rudder_normal_force": "N",
              "rudder_inflow_speed": "m/s", "propeller_thrust": "N", "propeller_surge_force": "N"}
     ds = xr.Dataset(
@@ -273,15 +281,12 @@ def captive_dataset(spec: CaptiveSpec, rig: CaptiveRig,
     return ds
 
 
-def check_programme(spec: CaptiveSpec) -> None:
+def check_programme(rig: CaptiveRig) -> None:
     """Refuse, before anything runs, a carriage whose forces cannot achieve the prescribed motion (Eq. 31)."""
-    rig = CaptiveRig(spec)
-    test = spec.tests[0]
-    p = rig.parameters(test)
     try:
-        rig.model.check_forcing(0.0, rig.model.initial_state(p), p)
+        rig.start(rig.spec.tests[0])
     except ForcingError as exc:
-        raise ScenarioError("carriage.rig" if spec.rig else "carriage", str(exc)) from None
+        raise ScenarioError("carriage.rig" if rig.spec.rig else "carriage", str(exc)) from None
 
 
 

@@ -16,7 +16,7 @@ import numpy as np
 from ..errors import ForcingError, ScenarioError
 from ..forces.base import ForceContext, ForceModel, ForceResult, Scope
 from ..scenario.spec import BODY_VELOCITIES, InitialSpec, Scenario
-from .dynamics import fictitious_force, free_acceleration, total_mass
+from .dynamics import fictitious_force, free_acceleration, generalised_mass, total_mass
 from .forcing import (
     DOF_NAMES,
     FORCE_COMPONENTS,
@@ -116,7 +116,7 @@ class ShipModel:
 
     Public attributes: `rhs` (t, s, p) -> s_dot and `outputs` (t, s, p) -> y (CasADi functions with named
     inputs and outputs), `parameters` (names, units, default values), `state_names`, `state_units`,
-    `channels` (the output variables), `forced_dofs`, `mass_matrix` (p -> M_T), and the scenario it was built from (`scenario`,
+    `channels` (the output variables), `forced_dofs`, `mass_matrix` (p -> M_T), `rigid_mass` (p -> M), and the scenario it was built from (`scenario`,
     frozen: what a run records as its source).
     """
 
@@ -151,8 +151,10 @@ class ShipModel:
         self.state_units = tuple(STATE_UNITS) + tuple(u for mo in scenario.forces for u in mo.state_units)
         self.parameters: ParameterTable = params.table()
         self._functions(params.vector, M_T_inv, M_T_inv_of_p, s_dot, y, W_expr, prescribed, forces, ctx)
-        #: p -> M_T, the 6x6 generalised mass at G (rigid body and added mass, Eq. 4)
+        #: p -> M_T, the 6x6 generalised mass at G (rigid body and added mass, Eq. 4), and its rigid-body part M
         self.mass_matrix = _function("mass_matrix", [params.vector], [M_T], ["p"], ["M_T"])
+        self.rigid_mass = _function("rigid_mass", [params.vector],
+                                    [generalised_mass(vessel_terms["mass"], vessel_terms["inertia"])], ["p"], ["M"])
         self._frozen = True
 
     def __setattr__(self, key: str, value: Any) -> None:
