@@ -27,9 +27,8 @@ from shipsym.solvers.compiled import LoopBuild
 from shipsym.errors import ScenarioError
 from shipsym.forces.rudder import AutopilotCommand, RateCommand, Rudder
 from shipsym.core.model import ShipModel
-from shipsym.scenario.load import load_scenario, read_text, read_yaml
+from shipsym.scenario.load import load_scenario, open_study_file
 from shipsym.scenario.spec import Scenario
-from shipsym.scenario.schema import Node
 from shipsym.solvers.rk4 import rk4_step
 from shipsym.solvers.simulate import simulate
 
@@ -69,13 +68,7 @@ class OCPSpec:
 def load_ocp_spec(path: str | Path) -> OCPSpec:
     """An OCP scenario file (see scenarios/ocp_heading_wind.yaml)."""
     path = Path(path)
-    if not path.is_file():
-        raise ScenarioError("", f"no such OCP scenario file: {path}")
-    text = read_text(path)
-    data = read_yaml(text)  # duplicate keys, alias bombs and deep nesting refused, as for scenarios
-    top = Node(data, "", path.parent)
-    name = top.string("name", path.stem)
-    top.string("description", "")
+    text, top, name = open_study_file(path, "OCP scenario")  # the guards of scenario files (duplicate keys, …)
     ship = top.path_to("ship")
     if not ship.is_file():
         raise ScenarioError("ship", f"no such scenario file: {ship}")

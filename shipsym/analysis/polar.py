@@ -29,7 +29,7 @@ import xarray as xr
 from ..core.model import ShipModel
 from ..errors import AnalysisError, ScenarioError
 from ..parallel import parallel_map
-from ..scenario.load import load_ship, read_text, read_yaml
+from ..scenario.load import load_ship, open_study_file
 from ..scenario.schema import Node
 from ..scenario.spec import Scenario
 from ..version import __version__
@@ -91,12 +91,7 @@ def _grid(node: Node, key: str, dimension: str, between: tuple[float, float]) ->
 def load_polar_spec(path: str | Path) -> PolarSpec:
     """A polar file (see scenarios/kvlcc2_sails_polar.yaml)."""
     path = Path(path)
-    if not path.is_file():
-        raise ScenarioError("", f"no such polar file: {path}")
-    text = read_text(path)
-    top = Node(read_yaml(text), "", path.parent)
-    name = top.string("name", path.stem)
-    top.string("description", "")
+    text, top, name = open_study_file(path, "polar")
     ship = load_ship(top)
     p = top.node("polar")
     tws = _grid(p, "tws", "speed", (0.0, 60.0))

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ScenarioError
-from ..scenario.load import extra_force_column, load_ship, read_text, read_yaml
+from ..scenario.load import extra_force_column, load_ship, open_study_file
 from ..scenario.schema import Node
 from ..scenario.spec import Scenario
 
@@ -149,12 +149,7 @@ def _expand(t: Node, kind: str, speed: float, rpm: float, length: float, where: 
 def load_captive_spec(path: str | Path) -> CaptiveSpec:
     """A captive-test programme file."""
     path = Path(path)
-    if not path.is_file():
-        raise ScenarioError("", f"no such captive-test file: {path}")
-    text = read_text(path)
-    top = Node(read_yaml(text), "", path.parent)
-    name = top.string("name", path.stem)
-    top.string("description", "")
+    text, top, name = open_study_file(path, "captive-test")
     ship = load_ship(top)
     if "lpp" not in ship.vessel.particulars or "draught" not in ship.vessel.particulars:
         raise ScenarioError("ship.file", "captive tests need the vessel's particulars lpp and draught")

@@ -442,6 +442,19 @@ def load_edited(path: str | Path, set: Mapping[str, Any] | None = None, add: Map
     return scenario_from_mapping(data, f"# {path.name} edited: {'; '.join(edits)}\n" + text, path)
 
 
+def open_study_file(path: str | Path, what: str) -> tuple[str, Node, str]:
+    """(text, top node, name) of a study file (OCP, polar, captive tests) that names a ship scenario: read with
+    the guards of scenario files, its `name` (default the file's stem) and `description` taken."""
+    path = Path(path)
+    if not path.is_file():
+        raise ScenarioError("", f"no such {what} file: {path}")
+    text = read_text(path)
+    top = Node(read_yaml(text), "", path.parent)
+    name = top.string("name", path.stem)
+    top.string("description", "")
+    return text, top, name
+
+
 def load_ship(top: Node, key: str = "ship") -> Scenario:
     """The ship scenario a study file names: `ship: {file: …, set: {…}, add: {…}}` (edits by YAML path, as
     `load_edited`), the file relative to the study file."""
