@@ -29,6 +29,26 @@ def scenario_with(name: str, set: dict | None = None, add: dict | None = None, r
     return ShipModel(edited_scenario(name, set, add, remove))
 
 
+def study_file(tmp: Path, name: str, *, replace: dict | None = None, update: dict | None = None,
+               ship_add: dict | None = None, to: str = "study.yaml") -> Path:
+    """A committed polar or captive-test file written to tmp: its ship path made absolute, top-level blocks
+    replaced (`replace`) or merged into (`update`), `ship_add` the ship's `add:` edits."""
+    import yaml
+
+    from shipsym.scenario.load import read_yaml
+
+    data = read_yaml((SCENARIOS / name).read_text())
+    data["ship"]["file"] = str(SCENARIOS / data["ship"]["file"])
+    if ship_add is not None:
+        data["ship"]["add"] = ship_add
+    for key, value in (update or {}).items():
+        data[key].update(value)
+    data.update(replace or {})
+    path = tmp / to
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
 def damped_oscillator(t, x0, m, b, k):
     """Free decay of m x'' + b x' + k x = 0 from x(0) = x0, x'(0) = 0 (underdamped)."""
     wn = np.sqrt(k / m)

@@ -12,7 +12,7 @@ from shipsym.cli import main
 from shipsym.scenario.edit import edit_mapping
 from shipsym.scenario.load import read_yaml
 
-from .conftest import DATA, SCENARIOS
+from .conftest import DATA, SCENARIOS, study_file
 
 
 def _absolute(data: dict) -> dict:
@@ -47,25 +47,12 @@ def ocp_file(tmp: Path, set: dict | None = None, text_extra: str = "") -> str:
 
 
 def polar_file(tmp: Path, polar: dict, ship_add: dict | None = None) -> str:
-    data = read_yaml((SCENARIOS / "kvlcc2_sails_polar.yaml").read_text())
-    data["ship"]["file"] = str(SCENARIOS / data["ship"]["file"])
-    if ship_add is not None:
-        data["ship"]["add"] = ship_add
-    data["polar"] = polar
-    path = tmp / "polar.yaml"
-    path.write_text(yaml.safe_dump(data, sort_keys=False))
-    return str(path)
+    return str(study_file(tmp, "kvlcc2_sails_polar.yaml", replace={"polar": polar}, ship_add=ship_add, to="polar.yaml"))
 
 
 def captive_file(tmp: Path, carriage: dict | None = None, tests: list | None = None) -> str:
-    data = read_yaml((SCENARIOS / "kvlcc2_captive.yaml").read_text())
-    data["ship"]["file"] = str(SCENARIOS / data["ship"]["file"])
-    data["carriage"].update(carriage or {})
-    if tests is not None:
-        data["tests"] = tests
-    path = tmp / "captive.yaml"
-    path.write_text(yaml.safe_dump(data, sort_keys=False))
-    return str(path)
+    return str(study_file(tmp, "kvlcc2_captive.yaml", update={"carriage": carriage or {}},
+                          replace=None if tests is None else {"tests": tests}, to="captive.yaml"))
 
 
 def run(tmp, name, set=None, add=None, remove=(), extra=()):

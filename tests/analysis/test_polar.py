@@ -4,7 +4,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 
 import shipsym
 from shipsym.analysis.equilibrium import solve_equilibrium
@@ -18,23 +17,16 @@ from shipsym.analysis.polar import (
     without_sails,
 )
 from shipsym.errors import ScenarioError
-from shipsym.scenario.load import load_edited, read_yaml
+from shipsym.scenario.load import load_edited
 
-from ..conftest import SCENARIOS
+from ..conftest import SCENARIOS, study_file
 
 RPM = np.pi / 30
 
 
 def polar_file(tmp: Path, polar: dict, ship_add: dict | None = None, name: str = "polar.yaml") -> Path:
-    """The committed polar file with its `polar:` block replaced, its ship path made absolute."""
-    data = read_yaml((SCENARIOS / "kvlcc2_sails_polar.yaml").read_text())
-    data["ship"]["file"] = str(SCENARIOS / data["ship"]["file"])
-    if ship_add is not None:
-        data["ship"]["add"] = ship_add
-    data["polar"] = polar
-    path = tmp / name
-    path.write_text(yaml.safe_dump(data, sort_keys=False))
-    return path
+    """The committed polar file with its `polar:` block replaced."""
+    return study_file(tmp, "kvlcc2_sails_polar.yaml", replace={"polar": polar}, ship_add=ship_add, to=name)
 
 
 @pytest.fixture(scope="module")

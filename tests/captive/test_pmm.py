@@ -8,21 +8,17 @@ import yaml
 from shipsym.captive.identify import identify
 from shipsym.captive.programme import load_captive_spec
 from shipsym.captive.run import run_programme
-from shipsym.scenario.load import read_yaml
 
-from ..conftest import SCENARIOS
+from ..conftest import SCENARIOS, study_file
 
 FREQUENCIES = [1, 4, 8, 12, 16]
 
 
 @pytest.fixture(scope="module")
 def radiation_pmm(tmp_path_factory):
-    data = read_yaml((SCENARIOS / "kvlcc2_captive_radiation.yaml").read_text())
-    data["ship"]["file"] = str(SCENARIOS / data["ship"]["file"])
-    data["tests"] = [{"type": "pure_sway", "amplitude": 0.005, "frequency": FREQUENCIES},
-                     {"type": "pure_yaw", "amplitude": "2 deg", "frequency": FREQUENCIES}]
-    path = tmp_path_factory.mktemp("pmm") / "pmm.yaml"
-    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    path = study_file(tmp_path_factory.mktemp("pmm"), "kvlcc2_captive_radiation.yaml", replace={"tests": [
+        {"type": "pure_sway", "amplitude": 0.005, "frequency": FREQUENCIES},
+        {"type": "pure_yaw", "amplitude": "2 deg", "frequency": FREQUENCIES}]})
     return run_programme(load_captive_spec(path))
 
 
@@ -43,12 +39,9 @@ def test_added_masses_follow_the_bem_database_with_radiation_memory(radiation_pm
 
 
 def test_added_masses_are_constant_without_radiation_memory(tmp_path):
-    data = read_yaml((SCENARIOS / "kvlcc2_captive.yaml").read_text())
-    data["ship"]["file"] = str(SCENARIOS / data["ship"]["file"])
-    data["tests"] = [{"type": "pure_sway", "amplitude": 0.02, "frequency": [0.5, 2.0, 4.0]},
-                     {"type": "pure_yaw", "amplitude": "4 deg", "frequency": [0.5, 2.0, 4.0]}]
-    path = tmp_path / "pmm.yaml"
-    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    path = study_file(tmp_path, "kvlcc2_captive.yaml", replace={"tests": [
+        {"type": "pure_sway", "amplitude": 0.02, "frequency": [0.5, 2.0, 4.0]},
+        {"type": "pure_yaw", "amplitude": "4 deg", "frequency": [0.5, 2.0, 4.0]}]})
     ident = identify(run_programme(load_captive_spec(path)), hull=False, rudder=False)
     vessel = yaml.safe_load((SCENARIOS / "vessels" / "kvlcc2.yaml").read_text())["models"]["mmg_hull"]
     for name in ("m_y", "J_z"):

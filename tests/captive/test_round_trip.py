@@ -14,9 +14,9 @@ from shipsym.captive.measured import read_measured
 from shipsym.captive.programme import load_captive_spec
 from shipsym.captive.run import CaptiveRig, run_programme
 from shipsym.errors import AnalysisError, ScenarioError
-from shipsym.scenario.load import load_edited, read_yaml
+from shipsym.scenario.load import load_edited
 
-from ..conftest import SCENARIOS
+from ..conftest import SCENARIOS, study_file
 
 VESSEL = yaml.safe_load((SCENARIOS / "vessels" / "kvlcc2.yaml").read_text())["models"]
 LINEAR = ("Y_v", "Y_r", "N_v", "N_r")
@@ -24,15 +24,9 @@ RUDDER = ("t_R", "a_H", "x_H", "gamma_R_negative", "gamma_R_positive", "l_R")
 
 
 def programme(tmp: Path, carriage: dict | None = None, tests: list | None = None, name: str = "captive.yaml") -> Path:
-    """The committed captive programme, its carriage and tests edited, its ship path made absolute."""
-    data = read_yaml((SCENARIOS / "kvlcc2_captive.yaml").read_text())
-    data["ship"]["file"] = str(SCENARIOS / data["ship"]["file"])
-    data["carriage"].update(carriage or {})
-    if tests is not None:
-        data["tests"] = tests
-    path = tmp / name
-    path.write_text(yaml.safe_dump(data, sort_keys=False))
-    return path
+    """The committed captive programme, its carriage and tests edited."""
+    return study_file(tmp, "kvlcc2_captive.yaml", update={"carriage": carriage or {}},
+                      replace=None if tests is None else {"tests": tests}, to=name)
 
 
 @pytest.fixture(scope="module")
