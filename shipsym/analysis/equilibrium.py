@@ -21,6 +21,7 @@ from scipy.optimize import least_squares
 from ..core.forcing import dof_rates
 from ..core.kinematics import normalised, quaternion_from_euler
 from ..core.model import ShipModel
+from ..scenario.load import hold_at_initial
 from ..scenario.spec import Scenario
 from ..errors import AnalysisError, ScenarioError
 
@@ -233,21 +234,7 @@ def _length_scale(model: ShipModel) -> float:
 def with_heading_forced(scenario: Scenario) -> Scenario:
     """The scenario with its heading held at the initial one by a yaw moment (the forcing's mu is then the
     moment the steady course needs); other forcing is kept."""
-    from ..scenario.motions import Constant
-    from ..scenario.spec import ForcingSpec
-
-    given = scenario.forcing
-    if given is not None and 5 in given.motions:
-        return scenario
-    motions = dict(given.motions) if given else {}
-    motions[5] = Constant(scenario.initial.dofs.get("psi", 0.0))
-    columns = {d: (given.T_tau_mu[:, j], given.column_labels[j]) for j, d in enumerate(given.forced)} if given else {}
-    columns[5] = (np.array([0, 0, 0, 0, 0, 1.0]), "moment_n")
-    dofs = sorted(motions)
-    forcing = ForcingSpec(motions, np.column_stack([columns[d][0] for d in dofs]), [columns[d][1] for d in dofs],
-                          given.derivation if given else "closed_form", given.stabilisation if given else None)
-    return scenario.replace(forcing=forcing, initial=scenario.initial.replace(
-        dofs={k: v for k, v in scenario.initial.dofs.items() if k != "psi"}))
+    return hold_at_initial(scenario, {5: "moment_n"})
 
 
 def solve_equilibrium(model: ShipModel, *, solve: tuple[str, ...] = (), speed: float | None = None,

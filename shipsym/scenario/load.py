@@ -470,30 +470,30 @@ def load_ship(top: Node, key: str = "ship") -> Scenario:
     return load_edited(ship_file, edits["set"], edits["add"])
 
 
+def hold_at_initial(scenario: Scenario, columns: Mapping[int, str]) -> Scenario:
+    """The scenario with the DOFs of `columns` forced to their initial values, each by the T_tau_mu column of
+    its shorthand (force_z, moment_n, …); DOFs the scenario already forces keep their motion and column."""
+    from .motions import Constant
+
+    given = scenario.forcing
+    motions = dict(given.motions) if given else {}
+    by_dof = {d: (given.T_tau_mu[:, j], given.column_labels[j]) for j, d in enumerate(given.forced)} if given else {}
+    for dof, shorthand in columns.items():
+        if dof not in motions:
+            motions[dof] = Constant(scenario.initial.dofs.get(DOF_NAMES[dof], 0.0))
+            by_dof[dof] = (np.array(_FORCE_SHORTHANDS[shorthand], dtype=float), shorthand)
+    dofs = sorted(motions)  # columns pair with forced DOFs in DOF order
+    forcing = ForcingSpec(motions, np.column_stack([by_dof[d][0] for d in dofs]), [by_dof[d][1] for d in dofs],
+                          given.derivation if given else "closed_form", given.stabilisation if given else None)
+    held = {DOF_NAMES[d] for d in columns}
+    initial = scenario.initial.replace(dofs={k: v for k, v in scenario.initial.dofs.items() if k not in held})
+    return scenario.replace(forcing=forcing, initial=initial)
+
+
 def horizontal_only(scenario: Scenario) -> Scenario:
     """The scenario with heave, roll and pitch forced to their initial values (the 3-DOF MMG by forcing).
 
     T_tau_mu gets a vertical force, a roll and a pitch moment for them; other forced DOFs are kept.
     """
-    from .motions import Constant
-
-    given = scenario.forcing
-    motions = dict(given.motions) if given else {}
-    cols = [given.T_tau_mu[:, j] for j in range(given.T_tau_mu.shape[1])] if given else []
-    labels = list(given.column_labels) if given else []
-    new = {2: "force_z", 3: "moment_k", 4: "moment_m"}
-    for dof, shorthand in new.items():
-        if dof in motions:
-            continue
-        motions[dof] = Constant(scenario.initial.dofs.get(DOF_NAMES[dof], 0.0))
-        cols.append(np.array(_FORCE_SHORTHANDS[shorthand], dtype=float))
-        labels.append(shorthand)
-    # columns pair with forced DOFs in DOF order
-    forced_before = given.forced if given else ()
-    dof_of_col = list(forced_before) + [d for d in new if d not in forced_before]
-    perm = [dof_of_col.index(d) for d in sorted(motions)]
-    forcing = ForcingSpec(motions, np.column_stack([cols[j] for j in perm]), [labels[j] for j in perm],
-                          given.derivation if given else "closed_form", given.stabilisation if given else None)
-    initial = scenario.initial.replace(dofs={k: v for k, v in scenario.initial.dofs.items()
-                                             if k not in ("z", "phi", "theta")})
-    return scenario.replace(forcing=forcing, initial=initial, name=scenario.name + "_3dof")
+    held = hold_at_initial(scenario, {2: "force_z", 3: "moment_k", 4: "moment_m"})
+    return held.replace(name=scenario.name + "_3dof")
