@@ -174,10 +174,9 @@ class PolarShip:
 
 
 @lru_cache(maxsize=4)
-def _polar_ship(path: str, mtime: float) -> tuple[PolarSpec, PolarShip]:
+def _polar_ship(path: str, mtime: float) -> PolarShip:
     """The polar file's ship, built once per worker process (keyed by the file and its modification time)."""
-    spec = load_polar_spec(path)
-    return spec, PolarShip(spec.ship)
+    return PolarShip(load_polar_spec(path).ship)
 
 
 def point_values(ship: PolarShip, eq: Equilibrium) -> dict[str, float]:
@@ -202,7 +201,7 @@ def solve_row(work: tuple[str, float, tuple[str, float], float, tuple[float, ...
               ) -> list[tuple[int, dict[str, float]]]:
     """One TWS row of one condition (a picklable unit of work: the polar file is read in the worker)."""
     path, mtime, condition, tws, twa, furl = work
-    _, ship = _polar_ship(path, mtime)
+    ship = _polar_ship(path, mtime)
     return polar_row(ship, condition, tws, np.array(twa), furl)
 
 

@@ -117,13 +117,6 @@ class Linearisation:
         """No growing mode (a neutral heading mode, Re = 0, counts as stable)."""
         return all(m.growth_rate <= 1e-12 * max(1.0, np.max(np.abs(self.A))) for m in self.modes)
 
-    def mode(self, name: str) -> Mode:
-        """The least stable mode of that name."""
-        found = [m for m in self.modes if m.name == name]
-        if not found:
-            raise KeyError(name)
-        return max(found, key=lambda m: m.growth_rate)
-
     def report(self) -> str:
         lines = [f"  linearisation ({self.side}): {len(self.states)} states, "
                  f"{'stable' if self.stable else 'UNSTABLE'}",
