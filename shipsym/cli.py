@@ -137,11 +137,10 @@ def _trim(args: argparse.Namespace) -> int:
     from .core.model import ShipModel
     from .scenario.load import load_scenario
     from .analysis.trim import self_propulsion_speed
-    from .scenario.units import parse_quantity
 
     model = ShipModel(load_scenario(args.scenario))
     if args.speed:
-        speed = parse_quantity(args.speed, "speed", "--speed")
+        speed = _target_speed(args.speed)
     else:
         speed = model.initial.approach_speed
         if not speed:
@@ -152,14 +151,20 @@ def _trim(args: argparse.Namespace) -> int:
     return 0
 
 
+def _target_speed(text: str) -> float:
+    """A --speed: a positive speed with a unit (m/s)."""
+    from .scenario.units import check_range, parse_quantity
+
+    return check_range(parse_quantity(text, "speed", "--speed"), "--speed", positive=True, unit="m/s")
+
+
 def _equilibrium(args: argparse.Namespace) -> int:
     from .analysis.equilibrium import solve_equilibrium, with_heading_forced
     from .core.model import ShipModel
     from .scenario.load import load_scenario
-    from .scenario.units import parse_quantity
 
     solve = tuple(s for s in (args.solve or "").split(",") if s)
-    speed = parse_quantity(args.speed, "speed", "--speed") if args.speed else None
+    speed = _target_speed(args.speed) if args.speed else None
     scenario = load_scenario(args.scenario)
     if args.heading_forced:
         scenario = with_heading_forced(scenario)
@@ -178,7 +183,7 @@ def _stability(args: argparse.Namespace) -> int:
     from .scenario.units import parse_quantity
 
     solve = tuple(s for s in (args.solve or "rudder").split(",") if s and s != "none")
-    speed = parse_quantity(args.speed, "speed", "--speed") if args.speed else None
+    speed = _target_speed(args.speed) if args.speed else None
     scenario = load_scenario(args.scenario)
     figure = None
     if args.spiral:

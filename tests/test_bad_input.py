@@ -255,6 +255,12 @@ CASES = {
                    ["identify", str(t / "m.csv"), "-o", str(t / "c.yaml")])[1], "m.csv: missing columns: r_prime, N"),
     "identify: not a captive result": (lambda t: ["identify", str(DATA / "towed_box_short.nc"), "-o", str(t / "c.yaml")],
                                        "not a captive-test result"),
+    "equilibrium at a negative speed": (lambda t: ["equilibrium", str(SCENARIOS / TURN), "--solve", "rpm", "--speed", "-5 kn"],
+                                        "--speed: expected a positive value; got -2.57222 m/s"),
+    "trim at zero speed": (lambda t: ["trim", str(SCENARIOS / TURN), "--speed", "0 kn"], "--speed: expected a positive value"),
+    "captive: negative yaw amplitude": (
+        lambda t: ["captive", captive_file(t, tests=[{"type": "pure_yaw", "amplitude": "-4 deg", "frequency": [1.0]}]),
+                   "-o", str(t / "c.nc")], "tests[0].amplitude[0]: expected a positive amplitude; got -4 deg"),
     "equilibrium in waves": (lambda t: ["equilibrium", str(SCENARIOS / WAVES), "--solve", "rudder"],
                              "waves make the forces oscillate in time: there is no steady state"),
     "identify: hull without the propeller force": (

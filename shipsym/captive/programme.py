@@ -142,7 +142,8 @@ def _expand(t: Node, kind: str, speed: float, rpm: float, length: float, where: 
                 [a * length for a in _values(t, "amplitude", "", nondimensional=True)])
     for k, a in enumerate(amps):
         if not a > 0:
-            raise ScenarioError(f"{t.sub('amplitude')}[{k}]", f"expected a positive amplitude; got {a:g}")
+            shown = f"{np.degrees(a):g} deg" if kind == "pure_yaw" else f"{a:g} m"
+            raise ScenarioError(f"{t.sub('amplitude')}[{k}]", f"expected a positive amplitude; got {shown}")
     return [CaptiveTest(kind, frequency=w, amplitude=a, **base) for a, w in itertools.product(amps, freqs)]
 
 
