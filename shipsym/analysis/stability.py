@@ -34,6 +34,9 @@ RIGID_STATES = ("z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r")
 STATE_DOF = {"z": "heave", "w": "heave", "phi": "roll", "p": "roll", "theta": "pitch", "q": "pitch",
              "psi": "yaw", "r": "yaw", "u": "surge", "v": "sway"}
 DOF_ORDER = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+#: Dieudonné spirals of `analyse_stability`: rudder steps of 1 deg, DIEUDONNE_FINE_STEP within ±DIEUDONNE_FINE_RANGE
+#: (deg), each angle held DIEUDONNE_HOLD_LENGTHS ship lengths (L/U)
+DIEUDONNE_FINE_STEP, DIEUDONNE_FINE_RANGE, DIEUDONNE_HOLD_LENGTHS = 0.25, 2.0, 90.0
 #: relative size of the one-sided step into a side of a kink (of U for v, of U/L for r)
 SIDE_STEP = 1e-7
 #: one-sided Jacobians that differ by more than this (relative) mean the point sits on a kink
@@ -472,10 +475,10 @@ def analyse_stability(scenario: Scenario, *, solve: tuple[str, ...] = ("rudder",
         return StabilityAnalysis(eq, lins)
     L = _length(model)
     U = float(np.hypot(eq["u"], eq["v"]))
-    hold = 90 * L / U if hold is None else hold
+    hold = DIEUDONNE_HOLD_LENGTHS * L / U if hold is None else hold
     dt = model.simulation.dt
     hold = dt * np.ceil(hold / dt)
-    angles = np.radians(dieudonne_angles(np.degrees(spiral_range), 2.0, 0.25))
+    angles = np.radians(dieudonne_angles(np.degrees(spiral_range), DIEUDONNE_FINE_RANGE, DIEUDONNE_FINE_STEP))
     dieu = dieudonne_spiral(model, angles, hold=hold, dt=dt, speed=U, p=model_p)
     r_max = float(np.max(np.abs(dieu.rates_nondimensional)))
     rev = reverse_spiral(model, np.linspace(-r_max, r_max, 81), p=model_p)

@@ -36,7 +36,11 @@ N_TERMS = ("N_v", "N_r", "N_vvv", "N_vvr", "N_vrr", "N_rrr")
 MASS_TERMS = ("m_x", "m_y", "J_z")
 
 
-def midship_kinematics(ctx: ForceContext, L: ca.SX, eps: float = 1e-3) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX, ca.SX]:
+#: U_eps / sqrt(g L): the speed below which U is regularised (see the module docstring)
+U_REGULARISATION = 1e-3
+
+
+def midship_kinematics(ctx: ForceContext, L: ca.SX, eps: float = U_REGULARISATION) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX, ca.SX]:
     """(u, v_m, r, U, beta) with U regularised at rest; shared by the hull, propeller and rudder models."""
     u = ctx.V[0]
     r = ctx.V[5]

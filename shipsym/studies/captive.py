@@ -13,6 +13,7 @@ from ..captive.identify import HULL_N, HULL_X, HULL_Y, Identification, identify
 from ..captive.programme import load_captive_spec
 from ..captive.run import run_programme
 from ..core.model import ShipModel
+from ..forces.mmg_hull import U_REGULARISATION
 from ..io.plotting import captive_figure, save_figure
 from ..io.results import write_netcdf
 from ..scenario.load import load_edited, load_scenario
@@ -73,7 +74,7 @@ def captive_section(out: Path) -> list[str]:
     worst = max(abs(c.value / _vessel_models()[b][n] - 1) for b, coefs in (("mmg_hull", ident.hull), ("rudder", ident.rudder))
                 for n, c in coefs.items())
     lines += ["", f"At model scale every coefficient comes back within {100 * worst:.3f} % (the MMG model regularises U "
-                  "by 1e-3 sqrt(gL), which is what is left); the free heave and pitch change nothing because the MMG "
+                  f"by {U_REGULARISATION:g} sqrt(gL), which is what is left); the free heave and pitch change nothing because the MMG "
                   "hull force does not depend on sinkage or trim. With the committed ship's turning circle:", ""]
     path = scenarios_dir() / "yy2015" / "kvlcc2_turning_35_stbd.yaml"
     original = indices(simulate(ShipModel(load_scenario(path)), progress=False).to_dataset()).values
@@ -106,8 +107,10 @@ def captive_section(out: Path) -> list[str]:
         b22 = np.interp(om, omega, bem["Sway"]) / (0.5 * rho * L**2 * d)
         b66 = np.interp(om, omega, bem["Yaw"]) / (0.5 * rho * L**4 * d)
         lines.append(f"| {w:g} | {om:.3f} | {my:.4f} | {b22:.4f} | {jz[w]:.5f} | {b66:.5f} |")
+    first = float(omega[omega > 0].min())  # the database's lowest frequency above 0
     lines += ["", "The PMM values follow the database within the state-space fit's accuracy (the BEM column is "
-                  "interpolated linearly between the database's frequencies, 0 and 0.1 rad/s below w' = 4); the MMG "
+                  f"interpolated linearly between the database's frequencies, 0 and {first:g} rad/s below "
+                  f"w' = {first * L / U:.3g}); the MMG "
                   f"model's constant m'_y = {_vessel_models()['mmg_hull']['m_y']:g} lies near the low-frequency end. "
                   "Roll is held on the carriage in both programmes.", ""]
     lines += _heel(rad_spec, rad_ident)

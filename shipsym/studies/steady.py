@@ -9,6 +9,7 @@ import numpy as np
 from ..analysis.equilibrium import solve_equilibrium
 from ..analysis.polar import FURLED, NO_STEADY_STATE, RUDDER_LIMIT, compute_polar, load_polar_spec
 from ..analysis.stability import (
+    DIEUDONNE_FINE_STEP,
     analyse_stability,
     exponential_growth_rate,
     linear_response,
@@ -130,9 +131,9 @@ def _calm_spirals(out: Path) -> list[str]:
         a = analyses[factor] = analyse_stability(edited, spiral=True)
         sides = {lin.side: lin for lin in a.linearisations}
         rows.append((factor, sides, a))
-    save_figure(spiral_figure(analyses[1.0].reverse, analyses[1.0].dieudonne,
-                              "KVLCC2 in calm water, 15.5 kn approach: spiral tests"), out / "kvlcc2_spiral.png")
     U = analyses[1.0].equilibrium["u"]
+    save_figure(spiral_figure(analyses[1.0].reverse, analyses[1.0].dieudonne,
+                              f"KVLCC2 in calm water, {U / KN:.1f} kn approach: spiral tests"), out / "kvlcc2_spiral.png")
     lines = ["### Course stability of the KVLCC2 in calm water", "",
              f"`kvlcc2_turning_35_stbd.yaml`'s ship on a straight course at {U / KN:.1f} kn (MMG R'_0). The straight "
              "course sits on a kink of the MMG model (γ_R and the propeller wake switch at β = 0), so each side has "
@@ -149,12 +150,18 @@ def _calm_spirals(out: Path) -> list[str]:
                          f"{course.growth_rate:+.5f} | {K_nd:.2f} | {T_nd:.2f} | "
                          f"{np.degrees(a.reverse.loop_width):.3f} | {np.degrees(a.dieudonne.loop_width):.3f} |")
     a1 = rows[0][2]
-    lines += ["", f"The KVLCC2 is course-unstable to port only (C' < 0 on that side; γ_R is 0.395 for β_R < 0 against "
-                  f"0.640): a hysteresis loop of {np.degrees(a1.reverse.loop_width):.2f}° in the reverse spiral (exact, "
-                  f"from steady states) and {np.degrees(a1.dieudonne.loop_width):.2f}° in the simulated Dieudonné spiral "
-                  "(0.25° steps, so its jumps overshoot the loop's edges). With twice the rudder area both sides are "
-                  f"stable and both loops close ({np.degrees(rows[1][2].reverse.loop_width):.3f}° and "
-                  f"{np.degrees(rows[1][2].dieudonne.loop_width):.3f}°).", ""]
+    unstable = [side for side, lin in rows[0][1].items() if not lin.course.stable]
+    doubled_stable = all(lin.course.stable for lin in rows[1][1].values())
+    verdict = ("course-stable" if not unstable else "course-unstable to " + " and to ".join(unstable) +
+               (" only" if len(unstable) == 1 else ""))
+    lines += ["", f"The KVLCC2 is {verdict} (C' < 0 on the unstable side; γ_R is {rudder.coef['gamma_R_negative']:g} "
+                  f"for β_R < 0 against {rudder.coef['gamma_R_positive']:g}): a hysteresis loop of "
+                  f"{np.degrees(a1.reverse.loop_width):.2f}° in the reverse spiral (exact, from steady states) and "
+                  f"{np.degrees(a1.dieudonne.loop_width):.2f}° in the simulated Dieudonné spiral ({DIEUDONNE_FINE_STEP:g}° "
+                  "steps, so its jumps overshoot the loop's edges). With twice the rudder area "
+                  f"{'both sides are stable' if doubled_stable else 'a side is still unstable'} and the loops are "
+                  f"{np.degrees(rows[1][2].reverse.loop_width):.3f}° and {np.degrees(rows[1][2].dieudonne.loop_width):.3f}°.",
+              ""]
     return lines
 
 
