@@ -18,7 +18,7 @@ import casadi as ca
 import numpy as np
 from scipy.optimize import least_squares
 
-from ..core.forcing import dof_rates
+from ..core.forcing import FORCE_COMPONENTS, dof_rates
 from ..core.kinematics import normalised, quaternion_from_euler
 from ..core.model import ShipModel
 from ..scenario.load import hold_at_initial
@@ -36,6 +36,8 @@ class Equilibrium:
     solved: dict[str, float]
     residual: float  #: largest |equation| relative to its scale (force imbalance / largest force on that DOF)
     outputs: dict[str, float]
+    #: the force models' quantities outside their stated validity (one line each; see ShipModel.validity_warnings)
+    warnings: tuple[str, ...] = ()
 
     def __getitem__(self, name: str) -> float:
         if name in self.model.state_names:
@@ -54,9 +56,10 @@ class Equilibrium:
             lines.append(f"  solved {name} = {shown}")
         for key in (k for k in self.outputs if k.startswith("mu_")):
             lines.append(f"  forcing {key} = {self.outputs[key]:.6g}")
-        lines.append(f"  {'force at G [kN, kN m]':<24}" + "".join(f"{c:>12}" for c in "XYZKMN"))
+        lines.append(f"  {'force at G [kN, kN m]':<24}" + "".join(f"{c:>12}" for c in FORCE_COMPONENTS))
         for name, tau in self.force_table().items():
             lines.append(f"  {name:<24}" + "".join(f"{v / 1e3:>12.4g}" for v in tau))
+        lines += [f"  warning: {w}" for w in self.warnings]
         return "\n".join(lines)
 
     def force_table(self) -> dict[str, np.ndarray]:
@@ -125,7 +128,13 @@ class SteadyProblem:
         P = ca.vertcat(*[z[9 + self.n_internal + controls.index(k)] if k in controls else p[k]
                          for k in range(model.parameters.size)])
         s_dot = model.rhs(self.t, s, P)
-        eqs = [s_dot[7:13], s_dot[2], rates[3], rates[4], s_dot[13:]]
+        # the internal states' steady equations, not their rates: a saturated actuator's rate is flat in its
+        # state, and Newton would stop where the rudder still moves at its rate limit
+        eqs = [s_dot[7:13], s_dot[2], rates[3], rates[4], model.steady_rates(self.t, s, P)]
+        if model.layout is not None:  # forced heave, heel, trim sit at their prescription (else mu takes any)
+            Xi_hat = model.prescribed(self.t, P)[0]
+            eqs += [unknown - Xi_hat[dof] for dof, unknown in zip((2, 3, 4), (z[0], z[1], z[2]))
+                    if dof in model.layout.forced]
         if self.course_given:
             eqs.append(rates[5] - targets[1])
         if speed:  # the speed through the water (at G), u with the drift's v
@@ -150,74 +159,202 @@ class SteadyProblem:
               course_rate: float = 0.0, guess: "Equilibrium | None" = None, tol: float = 1e-9,
               check_limits: bool = True, power: float | None = None) -> "Equilibrium":
         """The steady state for parameters p (default: the scenario's), from `guess` or the initial state;
-        `check_limits`: refuse a solved rudder angle beyond the rudder's limit (else the caller checks)."""
+        `check_limits`: refuse a solved rudder angle beyond the rudder's limit (else the caller checks).
+
+        Without a guess, a turn that Newton does not reach from the straight course is followed by
+        continuation: the rudder command from a small angle to the scenario's, in steps that halve on failure.
+        """
         model = self.model
         p = model.parameter_values() if p is None else np.array(p, float)
-        if self.speed_given and speed is None:
-            raise AnalysisError("this steady problem needs the target speed")
-        if self.power_given and power is None:
-            raise AnalysisError("this steady problem needs the target power")
+        if self.speed_given and (speed is None or not np.isfinite(speed) or speed <= 0):
+            raise AnalysisError(f"this steady problem needs a positive, finite target speed (got {speed})")
+        if self.power_given and (power is None or not np.isfinite(power) or power <= 0):
+            raise AnalysisError(f"this steady problem needs a positive, finite target power (got {power})")
+        if psi is not None and not np.isfinite(psi):
+            raise AnalysisError(f"the heading must be finite (got {psi})")
         if guess is not None:
             z0 = self.guess_from(guess.s, guess.p)
             psi = guess["psi"] if psi is None else psi
         else:
-            p0 = p.copy()
-            p0[list(self.rudder_limits.values())] = 0.0  # a solved rudder angle starts amidships
-            s0 = model.initial_state(p0)
-            z0 = self.guess_from(s0, p0, model.simulation.t_start)
-            y0 = model.outputs(self.t, s0, p0).full().ravel()
-            if psi is None:
-                psi = float(y0[model.channel_index("psi")])
-            # a rudder starts at its commanded angle (from its initial angle its rate limit would hold it,
-            # a flat direction for Newton)
-            for f in model.forces:
-                if f.kind == "rudder" and f"{f.name}_delta" in model.state_names:
-                    k = 9 + model.state_names.index(f"{f.name}_delta") - 13
-                    z0[k] = y0[model.channel_index(f"{f.name}_delta_command")]
-            if speed is not None:
-                z0[3] = speed
+            z0, psi_0 = self._initial_guess(p, speed)
+            psi = psi_0 if psi is None else psi
         targets = [0.0 if speed is None else speed, course_rate, 0.0 if power is None else power]
-        limits = self.rudder_limits
-        p_given = p
-        if limits:  # solved with the angle limit lifted, so that an angle beyond it is found and named
-            p = p.copy()
-            p[list(limits)] = RUDDER_SEARCH_LIMIT
-        fun = lambda x: self.function(x, p, psi, targets)  # noqa: E731
+        attempt = self._attempt(p, psi, targets, z0)
+        if attempt[1] > tol and guess is None:
+            attempt = self._continued(p, psi, targets, z0, tol) or attempt
+        zs, residual, nfev, p_search = attempt
+        return self._equilibrium(zs, residual, nfev, p, p_search, psi, course_rate, tol, check_limits)
+
+    def _initial_guess(self, p: np.ndarray, speed: float | None) -> tuple[np.ndarray, float]:
+        """The unknowns at the scenario's initial state (a solved rudder amidships, every rudder at its
+        commanded angle) and the heading there."""
+        model = self.model
+        p0 = p.copy()
+        p0[list(self.rudder_limits.values())] = 0.0  # a solved rudder angle starts amidships
+        s0 = model.initial_state(p0)
+        z0 = self.guess_from(s0, p0, model.simulation.t_start)
+        y0 = model.outputs(self.t, s0, p0).full().ravel()
+        if speed is not None:
+            z0[3] = speed
+        return self._rudders_at_command(z0, p0), float(y0[model.channel_index("psi")])
+
+    def _rudders_at_command(self, z: np.ndarray, p: np.ndarray) -> np.ndarray:
+        """The unknowns z with every rudder angle at its command under parameters p (the steady angle)."""
+        model = self.model
+        z = z.copy()
+        y = model.outputs(self.t, model.initial_state(p), p).full().ravel()
+        for f in model.forces:
+            if f.kind == "rudder" and f"{f.name}_delta" in model.state_names:
+                k = 9 + model.state_names.index(f"{f.name}_delta") - 13
+                z[k] = y[model.channel_index(f"{f.name}_delta_command")]
+        return z
+
+    def _search_parameters(self, p: np.ndarray) -> np.ndarray:
+        """p with the solved rudders' angle limits lifted, so that an angle beyond them is found and named."""
+        if not self.rudder_limits:
+            return p
+        p = p.copy()
+        p[list(self.rudder_limits)] = RUDDER_SEARCH_LIMIT
+        return p
+
+    def _attempt(self, p: np.ndarray, psi: float, targets: list[float], z0: np.ndarray):
+        """(unknowns, relative residual, iterations, search parameters) of one Levenberg–Marquardt solve."""
+        p_search = self._search_parameters(p)
+        fun = lambda x: self.function(x, p_search, psi, targets)  # noqa: E731
         scale = np.maximum(np.abs(z0), 1e-3)
         # equations scaled by their Jacobian rows at the guess: accelerations, rates and speeds weigh alike
         rows = np.linalg.norm(fun(z0)[1].full() * scale, axis=1)
+        rows = np.where(np.isfinite(rows), rows, 1.0)
         weight = 1.0 / np.maximum(rows, 1e-12 * max(rows.max(), 1e-300))
-        sol = least_squares(lambda x: weight * fun(x * scale)[0].full().ravel(), z0 / scale,
-                            jac=lambda x: weight[:, None] * fun(x * scale)[1].full() * scale, method="lm",
-                            xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=2000)
+        try:
+            sol = least_squares(lambda x: weight * fun(x * scale)[0].full().ravel(), z0 / scale,
+                                jac=lambda x: weight[:, None] * fun(x * scale)[1].full() * scale, method="lm",
+                                xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=2000)
+        except ValueError:  # a non-finite residual at the guess
+            return z0, np.inf, 0, p_search
         zs = sol.x * scale
+        s_num, p_num = self._state(zs, p, p_search, psi)
+        return zs, self._residual(s_num, p_num), sol.nfev, p_search
+
+    def _continued(self, p: np.ndarray, psi: float, targets: list[float], z0: np.ndarray, tol: float):
+        """The attempt reached by continuation on the rudder commands, or None: from a turn that Newton
+        reaches from the straight course (the same rudder direction, at CONTINUATION_STARTS), stepped to p's
+        commands in steps that grow on success and halve on failure."""
+        commands = [k for k, name in enumerate(self.model.parameters.names)
+                    if name.endswith(".command_angle") and k not in self.controls]
+        final = p[commands]
+        largest = float(np.max(np.abs(final))) if commands else 0.0
+        if largest == 0.0:
+            return None
+        for start in CONTINUATION_STARTS:
+            p_start = p.copy()
+            p_start[commands] = final * (start / largest)
+            attempt = self._attempt(p_start, psi, targets, self._rudders_at_command(z0, p_start))
+            if attempt[1] > tol:
+                continue
+            done, step, z = 0.0, CONTINUATION_FIRST_STEP / max(abs(largest - start), 1e-12), attempt[0]
+            while done < 1.0:
+                trial = min(1.0, done + step)
+                p_trial = p.copy()
+                p_trial[commands] = p_start[commands] + trial * (final - p_start[commands])
+                attempt = self._attempt(p_trial, psi, targets, self._rudders_at_command(z, p_trial))
+                if attempt[1] <= tol:
+                    done, z, step = trial, attempt[0], step * 1.5
+                else:
+                    step /= 2
+                    if step * abs(largest - start) < CONTINUATION_SMALLEST_STEP:
+                        break
+            if done >= 1.0:
+                return attempt
+        return None
+
+    def _state(self, zs: np.ndarray, p: np.ndarray, p_search: np.ndarray, psi: float) -> tuple[np.ndarray, np.ndarray]:
+        """The model state and parameters of the unknowns zs."""
         n_int = self.n_internal
         s_num = np.concatenate([[0.0, 0.0, zs[0]], ca.DM(quaternion_from_euler(zs[1], zs[2], psi)).full().ravel(),
                                 zs[3:9], zs[9:9 + n_int]])
-        p_num = p.copy()
+        p_num = p_search.copy()
         for j, k in enumerate(self.controls):
             p_num[k] = zs[9 + n_int + j]
         # the limit restored: within it, the clip is inactive and the state the same
-        within = all(abs(p_num[k]) <= p_given[lim] for lim, k in limits.items())
-        if within:
-            p_num[list(limits)] = p_given[list(limits)]
+        if all(abs(p_num[k]) <= p[lim] for lim, k in self.rudder_limits.items()):
+            p_num[list(self.rudder_limits)] = p[list(self.rudder_limits)]
+        return s_num, p_num
+
+    def _residual(self, s_num: np.ndarray, p_num: np.ndarray) -> float:
+        """The largest relative imbalance of the forces and of the internal states' rates."""
+        model = self.model
         y = model.outputs(self.t, s_num, p_num).full().ravel()
         outputs = {ch.name: float(y[i]) for i, ch in enumerate(model.channels)}
-        residual = _relative_residual(model, s_num, p_num, self.t, outputs)
+        return max(_relative_residual(model, s_num, p_num, self.t, outputs),
+                   _internal_residual(model, s_num, p_num, self.t))
+
+    def _equilibrium(self, zs, residual, nfev, p, p_search, psi, course_rate, tol, check_limits) -> "Equilibrium":
+        """The checked Equilibrium of a converged attempt (or the error saying why there is none)."""
+        model = self.model
+        s_num, p_num = self._state(zs, p, p_search, psi)
+        y = model.outputs(self.t, s_num, p_num).full().ravel()
+        outputs = {ch.name: float(y[i]) for i, ch in enumerate(model.channels)}
         if not np.isfinite(residual) or residual > tol:
-            raise AnalysisError(f"no steady state found (relative residual {residual:.2g} after {sol.nfev} "
-                                "iterations); the controls may not balance it within their limits")
-        _, J, J_psi = (v.full() for v in fun(zs))
+            raise AnalysisError(f"no steady state found (relative residual {residual:.2g} after {nfev} "
+                                f"iterations, largest on {_worst_equation(model, s_num, p_num, self.t)}); the "
+                                "controls may not balance it within their limits")
+        _, J, J_psi = (v.full() for v in self.function(zs, p_search, psi, [0.0, course_rate, 0.0]))
+        weight = 1.0 / np.maximum(np.linalg.norm(J, axis=1), 1e-300)
         turning = abs(course_rate_of(model, s_num, p_num)) > 1e-9 * max(abs(zs[3]), 1e-3) / _length_scale(model)
+        scale = np.maximum(np.abs(zs), 1e-3)
         if turning and np.max(np.abs(weight * J_psi.ravel())) > 1e-6 * np.max(np.abs(weight[:, None] * J * scale)):
             raise AnalysisError("the forces depend on the heading (wind or waves): a turn is not a steady state; "
                                 "solve for the rudder (a straight course) or force the heading")
         solved = {model.parameters.names[k]: float(p_num[k]) for k in self.controls}
-        for lim, k in limits.items() if check_limits else ():
-            if abs(p_num[k]) > p_given[lim]:
+        for lim, k in self.rudder_limits.items() if check_limits else ():
+            if abs(p_num[k]) > p[lim]:
                 raise AnalysisError(f"no steady state within the rudder's limits: it would need "
-                                    f"{np.degrees(p_num[k]):.3g}°, beyond ±{np.degrees(p_given[lim]):.3g}°")
-        return Equilibrium(model, p_num, s_num, solved, residual, outputs)
+                                    f"{np.degrees(p_num[k]):.3g}°, beyond ±{np.degrees(p[lim]):.3g}°")
+        warnings = tuple(model.validity_warnings(self.t, s_num, p_num))
+        return Equilibrium(model, p_num, s_num, solved, residual, outputs, warnings)
+
+
+#: the rudder-command magnitudes a continuation may start from (the first that Newton reaches from the
+#: straight course), its first step and the smallest step before it gives up
+CONTINUATION_STARTS = tuple(np.radians([5.0, 10.0, 20.0, 35.0]))  # rad
+CONTINUATION_FIRST_STEP = np.radians(5.0)  # rad
+CONTINUATION_SMALLEST_STEP = np.radians(0.01)  # rad
+
+
+def _internal_residual(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float) -> float:
+    """The internal states' rates, each times the ship's time scale L/U and relative to its size (>= 1 in its
+    unit): a rudder still moving at its rate limit is not steady."""
+    if model.n_states == 13:
+        return 0.0
+    rates = model.rhs(t, s, p).full().ravel()[13:]
+    steady = model.steady_rates(t, s, p).full().ravel()
+    speed = max(float(np.hypot(s[7], s[8])), 1e-3 * np.sqrt(9.81 * _length_scale(model)))
+    time_scale = _length_scale(model) / speed
+    size = np.maximum(np.abs(s[13:]), 1.0)
+    return float(np.max(np.maximum(np.abs(rates), np.abs(steady)) * time_scale / size))
+
+
+def _worst_equation(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float) -> str:
+    """The name of the equation farthest from balance at (s, p): a DOF's acceleration or an internal state."""
+    s_dot = model.rhs(t, s, p).full().ravel()
+    if not np.all(np.isfinite(s_dot)):
+        return "a non-finite right-hand side"
+    y = model.outputs(t, s, p).full().ravel()
+    outputs = {ch.name: float(y[i]) for i, ch in enumerate(model.channels)}
+    tau = np.array([[outputs[f"{f.name}_{c}"] for c in FORCE_COMPONENTS] for f in model.forces])
+    scale = np.maximum(np.max(np.abs(tau), axis=0), 1e-300)
+    mass = p[model.parameters.index("vessel.mass")]
+    inertia = np.array([mass] * 3 + [p[model.parameters.index(f"vessel.I{a}{a}")] for a in "xyz"])
+    relative = np.abs(s_dot[7:13]) * inertia / scale
+    k = int(np.argmax(relative))
+    names = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+    if model.n_states > 13:
+        internal = np.abs(s_dot[13:]) * _length_scale(model) / max(float(np.hypot(s[7], s[8])), 1e-3)
+        j = int(np.argmax(internal))
+        if internal[j] > relative[k]:
+            return f"the rate of {model.state_names[13 + j]}"
+    return f"the {names[k]} balance"
 
 
 def course_rate_of(model: ShipModel, s: np.ndarray, p: np.ndarray) -> float:

@@ -14,7 +14,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ForcingError, ScenarioError
-from ..forces.base import ForceContext, ForceModel, ForceResult, Scope
+from ..forces.base import ForceContext, ForceModel, ForceResult, Scope, Validity
 from ..scenario.spec import BODY_VELOCITIES, InitialSpec, Scenario
 from .dynamics import fictitious_force, free_acceleration, generalised_mass, total_mass
 from .forcing import (
@@ -48,6 +48,18 @@ def quaternion_gain(given: float | None, fixed_step: bool) -> float:
     if given is not None:
         return given
     return FIXED_STEP_QUATERNION_GAIN if fixed_step else 0.0
+
+
+@dataclass(frozen=True)
+class ValidityRange:
+    """A force model's stated range of validity (see `ShipModel.validity_warnings`)."""
+
+    model: str
+    quantity: str
+    low: float
+    high: float
+    unit: str
+    source: str
 
 
 @dataclass(frozen=True)
@@ -105,6 +117,8 @@ class _ForceTerms:
     tau: ca.SX
     added_mass: ca.SX
     state_rates: list[ca.SX] = field(default_factory=list)
+    steady_rates: list[ca.SX] = field(default_factory=list)
+    validity: list[tuple[str, Validity]] = field(default_factory=list)
     discrete: list[ca.SX] = field(default_factory=list)
     breakpoints: list[ca.SX] = field(default_factory=list)
     channels: list[Channel] = field(default_factory=list)
@@ -215,6 +229,8 @@ class ShipModel:
                 terms.outputs.append(expr)
             if model.state_names:
                 terms.state_rates.append(res.state_rates)
+                terms.steady_rates.append(res.state_rates if res.steady_rates is None else res.steady_rates)
+            terms.validity.extend((model.name, v) for v in res.validity)
         return terms
 
     def _forcing_terms(self, p: Parameters, ctx: ForceContext, scenario: Scenario, M_T_inv: ca.SX, V_dot: ca.SX,
@@ -280,6 +296,15 @@ class ShipModel:
         d_of_p = self.derived(P)
         self.rhs = _function("rhs", [t, s, P], [ca.substitute(s_dot, d, d_of_p)], ["t", "s", "p"], ["s_dot"])
         self.outputs = _function("outputs", [t, s, P], [ca.substitute(y, d, d_of_p)], ["t", "s", "p"], ["y"])
+        #: (t, s, p) -> the internal states' steady equations (zero in a steady state; smooth where the state
+        #: rates saturate) and the models' validity quantities (`validity_ranges`)
+        steady = ca.vertcat(*forces.steady_rates) if forces.steady_rates else ca.SX(0, 1)
+        self.steady_rates = _function("steady_rates", [t, s, P], [ca.substitute(steady, d, d_of_p)], ["t", "s", "p"],
+                                      ["g"])
+        self.validity_ranges = tuple(ValidityRange(name, v.quantity, v.low, v.high, v.unit, v.source)
+                                     for name, v in forces.validity)
+        values = ca.vertcat(*[v.value for _, v in forces.validity]) if forces.validity else ca.SX(0, 1)
+        self.validity = _function("validity", [t, s, P], [ca.substitute(values, d, d_of_p)], ["t", "s", "p"], ["v"])
         self.W = self.W_core = self.prescribed = None
         if W_expr is not None:
             self.prescribed = _function("prescribed", [t, P], list(prescribed), ["t", "p"], ["Xi", "Xi_dot"])
@@ -348,6 +373,16 @@ class ShipModel:
             xi_dot[list(forced)] = xi_dot_presc[list(forced)]
             s0[7:13] = np.linalg.solve(G, xi_dot)
         return s0
+
+    def validity_warnings(self, t: float, s: np.ndarray, p_values: np.ndarray) -> list[str]:
+        """One line per force-model quantity outside its stated range of validity at (t, s, p)."""
+        values = self.validity(t, s, p_values).full().ravel()
+        lines = []
+        for rng, value in zip(self.validity_ranges, values):
+            if not (rng.low <= value <= rng.high):
+                lines.append(f"{rng.model}: {rng.quantity} = {value:.4g} {rng.unit}".rstrip() +
+                             f" is outside its range of validity [{rng.low:g}, {rng.high:g}] ({rng.source})")
+        return lines
 
     def check_forcing(self, t: float, s: np.ndarray, p_values: np.ndarray) -> None:
         """Refuse a forcing whose Eq. 31 matrix is singular or ill-conditioned at (t, s)."""

@@ -67,6 +67,18 @@ class ForceContext:
         return ca.vertcat(force, m if moment is None else m + moment)
 
 
+@dataclass(frozen=True)
+class Validity:
+    """A stated range of validity of a force model: a symbolic quantity and its admissible interval."""
+
+    quantity: str  #: its name, as a warning names it (e.g. "advance ratio J")
+    value: ca.SX
+    low: float
+    high: float
+    unit: str
+    source: str  #: why this range (the regression's data, a formula's branch)
+
+
 @dataclass
 class ForceResult:
     tau: ca.SX  #: 6-vector at G, body axes
@@ -79,6 +91,11 @@ class ForceResult:
     #: times (expressions of the parameters) where the force has a kink or jump in time, e.g. a step
     #: command; adaptive integrators stop and restart there
     breakpoints: tuple = ()
+    #: equations whose zero is the steady state of the internal states, without the saturations (rate
+    #: limits) that make the rates flat far from it; None: the state rates themselves
+    steady_rates: ca.SX | None = None
+    #: the ranges in which the model is valid (checked by the steady-state, polar and trim solvers)
+    validity: tuple[Validity, ...] = ()
 
 
 class Scope:

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .base import ForceContext, ForceModel, ForceResult, Scope
+from .base import ForceContext, ForceModel, ForceResult, Scope, Validity
 
 
 @dataclass(frozen=True)
@@ -120,6 +120,10 @@ def _correlation_allowance(node, vessel) -> float | None:
     return node.number("correlation_allowance", between=(-0.001, 0.002))
 
 
+#: the largest Froude number of the wave-resistance branch implemented (Holtrop & Mennen 1982)
+HOLTROP_FROUDE_LIMIT = 0.4  # 1
+
+
 class HoltropMennen(ForceModel):
     kind = "holtrop_mennen"
     Inputs = HoltropMennenInputs
@@ -154,4 +158,7 @@ class HoltropMennen(ForceModel):
         comp = holtrop_mennen_components(self.hull, V, ctx.rho, nu, ctx.g)
         X = -comp["R_T"] * u / V
         outputs = {k: (comp[k], "N") for k in ("R_F", "R_APP", "R_W", "R_B", "R_TR", "R_A", "R_T")}
-        return ForceResult(ca.vertcat(X, 0, 0, 0, 0, 0), outputs)
+        # the wave-resistance formula implemented is the method's Fn < 0.4 branch
+        validity = (Validity("Froude number Fn", comp["Fn"], 0.0, HOLTROP_FROUDE_LIMIT, "",
+                             "Holtrop & Mennen 1982, wave resistance for Fn < 0.4"),)
+        return ForceResult(ca.vertcat(X, 0, 0, 0, 0, 0), outputs, validity=validity)

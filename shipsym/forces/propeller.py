@@ -22,7 +22,7 @@ import numpy as np
 
 from ..errors import ScenarioError
 from ..scenario.signals import Signal, read_signal
-from .base import ForceContext, ForceModel, ForceResult, Scope
+from .base import ForceContext, ForceModel, ForceResult, Scope, Validity
 from .mmg_hull import midship_kinematics
 
 
@@ -112,6 +112,8 @@ class Propeller(ForceModel):
             thrust = ctx.rho * D**2 * poly
             kt_over_j2 = poly / (u_P**2 + u_eps2)
             J = u_P * n * D / ((n * D) ** 2 + u_eps2)
+            KT = k0 + k1 * J + k2 * J**2
+            source = "the open-water K_T quadratic: 0 <= J <= J(K_T = 0)"
         else:
             Z = scope.scalar("blades", self.blades)
             PD, AEA0 = scope.scalar("pitch_ratio", self.pitch_ratio), scope.scalar("area_ratio", self.area_ratio)
@@ -122,6 +124,7 @@ class Propeller(ForceModel):
             kt_over_j2 = KT / (J**2 + u_eps2 / (n_reg * D) ** 2)
             outputs["torque"] = (ctx.rho * n**2 * D**5 * KQ, "N*m")
             outputs["KQ"] = (KQ, "1")
+            source = "Wageningen B-series open-water data (Oosterveld & van Oossanen 1975): 0 <= J <= J(K_T = 0)"
         X_P = (1 - t_P) * thrust
         z = ctx.r_G[2] if self.shaft_depth is None else scope.scalar("shaft_depth", self.shaft_depth, "m")
         tau = ctx.at_G(ca.vertcat(X_P, 0, 0), ca.vertcat(x_P * L, 0, z))
@@ -130,4 +133,11 @@ class Propeller(ForceModel):
             "wake_factor": (one_minus_w, "1"), "inflow_speed": (u_P, "m/s"), "kt_over_j2": (kt_over_j2, "1"),
             "diameter": (D, "m"),
         })
-        return ForceResult(tau, outputs, breakpoints=self.speed.breakpoints)
+        # the open-water data run from the bollard pull (J = 0) to zero thrust: beyond, the propeller brakes
+        # (K_T < 0) or turns astern in ahead flow (J < 0), where neither polynomial was fitted
+        validity = [Validity("advance ratio J", J, 0.0, np.inf, "", source),
+                    Validity("thrust coefficient K_T", KT, 0.0, np.inf, "", source)]
+        if "KQ" in outputs:
+            validity.append(Validity("torque coefficient K_Q", outputs["KQ"][0], 0.0, np.inf, "", source))
+        outputs["KT"] = (KT, "1")
+        return ForceResult(tau, outputs, breakpoints=self.speed.breakpoints, validity=tuple(validity))

@@ -280,14 +280,16 @@ class Rudder(ForceModel):
         rate = scope.scalar("rate_limit", self.rate, "rad/s")
         if self.ideal:
             delta_c, delta, delta_dot, times = self._ideal_angle(ctx, scope, max_angle, rate)
-            return self._forces(ctx, scope, delta, delta_dot, delta_c, [], None, times)
+            return self._forces(ctx, scope, delta, delta_dot, delta_c, [], None, times, steady=delta_c - states[0])
         delta_c_raw, extra_rates, extra_update = self.command.angle(ctx, scope, states)
         T_servo = scope.scalar("servo_time_constant", self.T_servo, "s")
         delta = states[0]
         delta_c = ca.fmin(ca.fmax(delta_c_raw, -max_angle), max_angle)
         delta_dot = ca.fmin(ca.fmax((delta_c - delta) / T_servo, -rate), rate)
         update = ca.vertcat(delta, *extra_update) if extra_update is not None else None
-        return self._forces(ctx, scope, delta, delta_dot, delta_c, extra_rates, update, self.command.breakpoints(scope))
+        # steady: the angle at its (clipped) command; the rate limit's clip would make this row flat
+        return self._forces(ctx, scope, delta, delta_dot, delta_c, extra_rates, update, self.command.breakpoints(scope),
+                            steady=ca.vertcat((delta_c - delta) / T_servo, *extra_rates))
 
     def _ideal_angle(self, ctx: ForceContext, scope: Scope, max_angle, rate):
         """(delta_c, delta, delta_dot) of the ideal actuator: from the angle before the step (a constant
@@ -307,7 +309,7 @@ class Rudder(ForceModel):
         delta_c = ca.if_else(ctx.t >= t0, target, before)
         return delta_c, delta, ca.if_else(moving, ca.sign(change) * rate, 0), (t0, t0 + ca.fabs(change) / rate)
 
-    def _forces(self, ctx, scope, delta, delta_dot, delta_c, extra_rates, update, times=()) -> ForceResult:
+    def _forces(self, ctx, scope, delta, delta_dot, delta_c, extra_rates, update, times=(), steady=None) -> ForceResult:
         L = scope.scalar("lpp", self.L, "m")
         A_R = scope.scalar("area", self.geom["area"], "m^2")
         H_R = scope.scalar("span", self.geom["span"], "m")
@@ -336,4 +338,4 @@ class Rudder(ForceModel):
             "X_R": (X_R, "N"), "Y_R": (Y_R, "N"), "N_R_midship": (N_R, "N*m"),
         }
         return ForceResult(tau, outputs, state_rates=ca.vertcat(delta_dot, *extra_rates), discrete_update=update,
-                           breakpoints=times)
+                           breakpoints=times, steady_rates=steady)

@@ -79,3 +79,54 @@ def test_heading_forced_by_option_is_the_yaw_moment_scenario():
         solve_equilibrium(shipsym.ShipModel(free), solve=("rpm", "speed"), speed=8.0)
     assert solve_equilibrium(shipsym.ShipModel(free), solve=("rudder", "speed"))["u"] == pytest.approx(
         solve_equilibrium(shipsym.ShipModel(free), solve=("rudder",))["u"], rel=1e-12)
+
+
+def _servo_turn_3dof(angle: str):
+    """The full-scale KVLCC2 with the default 0.5 s servo, heave, roll and pitch forced (3 DOF), a constant
+    rudder command and the 15.5 kn self-propulsion speed."""
+    from shipsym.scenario.load import horizontal_only
+
+    sc = shipsym.load_scenario(SCENARIOS / "kvlcc2_turning_35_stbd.yaml", overrides={
+        "forces.rudder.servo_time_constant": "0.5 s", "forces.rudder.command": {"type": "constant", "angle": angle}})
+    return shipsym.ShipModel(horizontal_only(sc))
+
+
+def test_a_saturated_servo_is_not_a_steady_state():
+    """The 20 deg steady turn with the rate-limited servo equals the end of a 3000 s run to 1e-6: the rudder at
+    its command, not moving at its rate limit (it was reported at 2.37 deg, r 0.188 deg/s)."""
+    model = _servo_turn_3dof("20 deg")
+    eq = solve_equilibrium(model)
+    assert np.degrees(eq["rudder_delta"]) == pytest.approx(20.0, abs=1e-9)
+    run = shipsym.simulate(model, t_end=3000.0, progress=False)
+    for name in ("u", "v", "r"):
+        assert run[name][-1] == pytest.approx(eq[name], rel=1e-6), name
+    assert np.degrees(eq["r"]) == pytest.approx(0.4057, abs=1e-4)
+    assert eq["z"] == pytest.approx(0.0, abs=1e-12)  # forced heave at its prescription (mu_z is then unique)
+
+
+def test_every_turn_from_straight_to_hard_over_is_found():
+    """Every constant rudder command from -35 to 35 deg in 1 deg steps has its steady turn (continuation where
+    Newton does not reach it from the straight course): every rate zero, the rudder at its command, the turn
+    tighter as the rudder goes over and slower."""
+    from shipsym.analysis.equilibrium import SteadyProblem
+
+    model = _servo_turn_3dof("0 deg")
+    problem = SteadyProblem(model)
+    k = model.parameters.index("rudder.command_angle")
+    turns = {}
+    for angle in range(-35, 36):
+        p = model.parameter_values()
+        p[k] = np.radians(angle)
+        eq = problem.solve(p)
+        s_dot = model.rhs(model.simulation.t_end, eq.s, eq.p).full().ravel()
+        assert np.max(np.abs(s_dot[13:])) < 1e-12, angle  # the rudder does not move
+        assert np.degrees(eq["rudder_delta"]) == pytest.approx(angle, abs=1e-9)
+        turns[angle] = (np.degrees(eq["r"]), eq["u"])
+    for side in (1, -1):
+        rates = [side * turns[side * a][0] for a in range(1, 36)]
+        speeds = [turns[side * a][1] for a in range(1, 36)]
+        assert np.all(np.diff(rates) > 0) and rates[0] > 0, side
+        assert np.all(np.diff(speeds) < 0), side
+    # a port hard-over turn against its run
+    run = shipsym.simulate(_servo_turn_3dof("-35 deg"), t_end=3000.0, progress=False)
+    assert np.degrees(run["r"][-1]) == pytest.approx(turns[-35][0], rel=1e-6)
