@@ -9,7 +9,7 @@ from shipsym.core.model import ShipModel
 from shipsym.scenario.load import load_scenario
 from shipsym.solvers.simulate import simulate
 
-from .heading import HeadingOCP, OCPResult, OCPSpec, node_outputs
+from .heading import HeadingOCP, OCPResult, OCPSpec, heading_error, node_outputs
 
 DEG = np.pi / 180
 
@@ -70,6 +70,6 @@ def compare_with_forcing(spec: OCPSpec, horizon: float | None = None, announce=N
             d = (out[var] if var in out else res.states[:, res.model.state_names.index(var)]) - run[var]
             rows.append((f"{var} [{unit}]: optimal rudder − {name} (max |difference|)", float("nan"), float("nan"),
                          float(np.max(np.abs(d)) * sc)))
-    rows.insert(0, ("heading [deg]: max |ψ| with the optimal rudder", float(np.degrees(np.max(np.abs(res.psi())))),
-                    0.0, float("nan")))
+    rows.insert(0, ("heading [deg]: max |ψ − ψ_ref| with the optimal rudder",
+                    float(np.degrees(np.max(np.abs(heading_error(res.psi(), ocp.spec.heading))))), 0.0, float("nan")))
     return Comparison(res, out, forced, rows, ocp.code)

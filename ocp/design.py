@@ -23,7 +23,7 @@ from shipsym.parallel import parallel_map
 from shipsym.scenario.load import load_scenario
 from shipsym.solvers.simulate import simulate
 
-from .heading import load_ocp_spec, solve_heading_ocp
+from .heading import heading_error, load_ocp_spec, solve_heading_ocp
 
 DEG = np.pi / 180
 HEADING_TOLERANCE = 1.0 * DEG
@@ -79,7 +79,7 @@ def study_area(args: tuple[str, float]) -> AreaResult:
     res = solve_heading_ocp(spec, {"rudder.area": area})
     i_delta = res.model.state_names.index("rudder_delta")
     return AreaResult(area, float(np.max(np.abs(d_forcing))), float(np.max(np.abs(res.states[:, i_delta]))),
-                      float(np.max(np.abs(res.psi() - spec.heading))), res.success)
+                      float(np.max(np.abs(heading_error(res.psi(), spec.heading)))), res.success)
 
 
 def rudder_design(spec_path: str | Path, areas: list[float], executor: Executor | None = None,

@@ -107,6 +107,13 @@ def _state_scale(model: ShipModel) -> np.ndarray:
     return np.array([scale.get(n, 1.0) for n in model.state_names], dtype=float)
 
 
+def heading_error(psi, reference: float):
+    """psi - reference wrapped into (-pi, pi]: headings are angles (360 deg is north)."""
+    if isinstance(psi, (ca.SX, ca.MX, ca.DM)):
+        return ca.atan2(ca.sin(psi - reference), ca.cos(psi - reference))
+    return np.arctan2(np.sin(psi - reference), np.cos(psi - reference))
+
+
 @dataclass
 class OCPResult:
     t: np.ndarray  #: node times
@@ -179,8 +186,9 @@ class HeadingOCP:
         q = self.X[3:7, 1:]
         psi = ca.atan2(2 * (q[1, :] * q[2, :] + q[0, :] * q[3, :]), 1 - 2 * (q[2, :] ** 2 + q[3, :] ** 2))
         if spec.heading_tolerance is not None:
-            opti.subject_to(opti.bounded(-spec.heading_tolerance, psi - spec.heading, spec.heading_tolerance))
-        err = (psi - spec.heading) / DEG
+            opti.subject_to(opti.bounded(-spec.heading_tolerance, heading_error(psi, spec.heading),
+                                         spec.heading_tolerance))
+        err = heading_error(psi, spec.heading) / DEG
         residual = ca.vertcat(ca.vec(np.sqrt(h * spec.w_heading) * err), ca.vec(np.sqrt(h * spec.w_rate) * self.U / self.rate_max))
         J = ca.sumsqr(residual)
         opti.minimize(J)
@@ -263,7 +271,7 @@ class HeadingOCP:
         defect = np.max(np.abs((nxt - res.states[1:]) / self.scale))
         if defect > 1e-6:
             parts.append(f"the dynamics are not satisfied (largest scaled defect {defect:.2g})")
-        parts.append(f"max |ψ − ψ_ref| = {np.max(np.abs(res.psi() - self.spec.heading)) / DEG:.2f}°"
+        parts.append(f"max |ψ − ψ_ref| = {np.max(np.abs(heading_error(res.psi(), self.spec.heading))) / DEG:.2f}°"
                      + (f" (bound {self.spec.heading_tolerance / DEG:g}°)" if self.spec.heading_tolerance else ""))
         return "; ".join(parts)
 

@@ -136,7 +136,7 @@ def _trim(args: argparse.Namespace) -> int:
 
     from .core.model import ShipModel
     from .scenario.load import load_scenario
-    from .analysis.trim import self_propulsion_speed
+    from .analysis.trim import self_propulsion_speed, self_propulsion_warnings
 
     model = ShipModel(load_scenario(args.scenario))
     if args.speed:
@@ -148,6 +148,8 @@ def _trim(args: argparse.Namespace) -> int:
     omega = self_propulsion_speed(model, speed, args.propeller)
     print(f"{model.name}: self-propulsion at {speed:.4f} m/s ({speed * 3600 / 1852:.2f} kn): "
           f"{omega * 30 / np.pi:.3f} rpm ({omega / (2 * np.pi):.4f} rps)")
+    for line in self_propulsion_warnings(model, speed, omega, args.propeller):
+        _announce(f"warning: {line}")
     return 0
 
 
@@ -170,6 +172,8 @@ def _equilibrium(args: argparse.Namespace) -> int:
         scenario = with_heading_forced(scenario)
     eq = solve_equilibrium(ShipModel(scenario), solve=solve, speed=speed)
     print(eq.report())
+    for line in eq.warnings:
+        _announce(f"warning: {line}")
     return 0
 
 

@@ -56,6 +56,9 @@ models:
     N_vrr: 0.055
     N_rrr: -0.013
     force_depth: 10.4 m             # lateral force at half draught (assumed): heel in turns for 6-DOF runs
+    # captive tests at Fn 0.142 (Yasukawa & Yoshimura 2015); the speed-independent coefficients of the MMG's
+    # low-speed regime assumed to hold up to Fn 0.25 (wave-making small for this full hull)
+    froude_range: [0.0, 0.25]
   propeller:
     diameter: 9.86 m
     thrust_deduction: 0.220

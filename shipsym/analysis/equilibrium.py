@@ -59,7 +59,6 @@ class Equilibrium:
         lines.append(f"  {'force at G [kN, kN m]':<24}" + "".join(f"{c:>12}" for c in FORCE_COMPONENTS))
         for name, tau in self.force_table().items():
             lines.append(f"  {name:<24}" + "".join(f"{v / 1e3:>12.4g}" for v in tau))
-        lines += [f"  warning: {w}" for w in self.warnings]
         return "\n".join(lines)
 
     def force_table(self) -> dict[str, np.ndarray]:

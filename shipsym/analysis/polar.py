@@ -36,8 +36,8 @@ from ..version import __version__
 from .equilibrium import Equilibrium, SteadyProblem
 
 #: status codes of a polar point (the dataset's `status` variable, CF flag_values / flag_meanings)
-BALANCED, FURLED, RUDDER_LIMIT, NO_STEADY_STATE = 0, 1, 2, 3
-STATUS_MEANINGS = "balanced sails_furled rudder_beyond_its_limit no_steady_state"
+BALANCED, FURLED, RUDDER_LIMIT, NO_STEADY_STATE, OUTSIDE_VALIDITY = 0, 1, 2, 3, 4
+STATUS_MEANINGS = "balanced sails_furled rudder_beyond_its_limit no_steady_state outside_model_validity"
 #: the variables of a point, with their units and descriptions
 VARIABLES = {
     "speed": ("m/s", "ship speed through the water"),
@@ -198,7 +198,7 @@ def point_values(ship: PolarShip, eq: Equilibrium) -> dict[str, float]:
 
 
 def solve_row(work: tuple[str, float, tuple[str, float], float, tuple[float, ...], bool]
-              ) -> list[tuple[int, dict[str, float]]]:
+              ) -> list[tuple[int, dict[str, float], tuple[str, ...]]]:
     """One TWS row of one condition (a picklable unit of work: the polar file is read in the worker)."""
     path, mtime, condition, tws, twa, furl = work
     ship = _polar_ship(path, mtime)
@@ -206,9 +206,12 @@ def solve_row(work: tuple[str, float, tuple[str, float], float, tuple[float, ...
 
 
 def polar_row(ship: PolarShip, condition: tuple[str, float], tws: float, twas: np.ndarray,
-              furl: bool) -> list[tuple[int, dict[str, float]]]:
-    """The points of one TWS row, TWA by TWA with continuation: [(status, values)]."""
-    bare = ship.solve(False, condition, 0.0, 0.0, None)  # without sails the wind does nothing: one state
+              furl: bool) -> list[tuple[int, dict[str, float], tuple[str, ...]]]:
+    """The points of one TWS row, TWA by TWA with continuation: [(status, values, warnings)]."""
+    try:
+        bare = ship.solve(False, condition, 0.0, 0.0, None)  # without sails the wind does nothing: one state
+    except AnalysisError as exc:  # the condition itself has no steady state (e.g. a power of 1 W)
+        return [(NO_STEADY_STATE, {}, (f"{_label(*condition)}: without sails, {exc}",))] * len(twas)
     bare_values = point_values(ship, bare)
     bare_power = {}  # P_D without sails at the sailing ship's speed
     out = []
@@ -216,12 +219,20 @@ def polar_row(ship: PolarShip, condition: tuple[str, float], tws: float, twas: n
     for twa in twas:
         try:
             eq = ship.solve(True, condition, tws, float(twa), guess)
-        except AnalysisError:
-            out.append((NO_STEADY_STATE, {}))
+        except AnalysisError as exc:
+            out.append((NO_STEADY_STATE, {}, (str(exc),)))
             continue
         values = point_values(ship, eq)
         if abs(values["rudder_angle"]) > ship.rudder.max_angle:
-            out.append((RUDDER_LIMIT, {"rudder_angle": values["rudder_angle"]}))
+            out.append((RUDDER_LIMIT, {"rudder_angle": values["rudder_angle"]}, ()))
+            continue
+        warnings = eq.warnings + bare.warnings
+        if values["delivered_power"] < 0:
+            warnings += (f"the delivered power is negative ({values['delivered_power']:.3g} W, the propeller "
+                         "brakes the ship)",)
+        if warnings:  # a root outside the models' validity is kept but flagged, never reported as balanced
+            values.update(power_without_sails=np.nan, power_saving=np.nan)
+            out.append((OUTSIDE_VALIDITY, values, warnings))
             continue
         guess = eq
         if condition[0] == "speed":
@@ -244,9 +255,9 @@ def polar_row(ship: PolarShip, condition: tuple[str, float], tws: float, twas: n
                  values["power_saving"] < 0)
         if furl and worse:
             furled = dict(bare_values, power_without_sails=bare_values["delivered_power"], power_saving=0.0)
-            out.append((FURLED, furled))
+            out.append((FURLED, furled, ()))
         else:
-            out.append((BALANCED, values))
+            out.append((BALANCED, values, ()))
     return out
 
 
@@ -269,11 +280,16 @@ def compute_polar(spec: PolarSpec, *, dask_address: str | None = None, workers: 
     shape = (len(conditions), len(spec.tws), len(spec.twa))
     data = {name: np.full(shape, np.nan) for name in VARIABLES}
     status = np.zeros(shape, dtype=np.int8)
+    # per condition, each distinct warning (the quantity it names) with how many points it flags
+    warnings: list[dict[str, int]] = [{} for _ in conditions]
     for (c, i), row in zip(rows, results):
-        for j, (code, values) in enumerate(row):
+        for j, (code, values, notes) in enumerate(row):
             status[c, i, j] = code
             for name, value in values.items():
                 data[name][c, i, j] = value
+            if code == OUTSIDE_VALIDITY:
+                for key in dict.fromkeys(note.split(" = ")[0].split(" (")[0] for note in notes):
+                    warnings[c][key] = warnings[c].get(key, 0) + 1
     dims = ("condition", "tws", "twa")
     ds = xr.Dataset(
         {name: (dims, data[name], {"units": unit, "long_name": long}) for name, (unit, long) in VARIABLES.items()},
@@ -287,11 +303,14 @@ def compute_polar(spec: PolarSpec, *, dask_address: str | None = None, workers: 
             "held_power": ("condition", [v if k == "power" else np.nan for k, v in conditions], {"units": "W"}),
         },
     )
-    ds["status"] = (dims, status, {"flag_values": np.arange(4, dtype=np.int8), "flag_meanings": STATUS_MEANINGS,
+    ds["status"] = (dims, status, {"flag_values": np.arange(5, dtype=np.int8), "flag_meanings": STATUS_MEANINGS,
                                    "long_name": "what the point is: balanced, balanced with the sails furled, or why "
                                                 "there is no balanced state"})
     ds.attrs.update({"title": f"shipsym sailing polar {spec.name}", "shipsym_version": __version__,
-                     "polar": spec.text, "ship_scenario": spec.ship.text, "furl": int(spec.furl)})
+                     "polar": spec.text, "ship_scenario": spec.ship.text, "furl": int(spec.furl),
+                     "validity_warnings": "\n".join(
+                         f"{_label(*conditions[c])}: " + ", ".join(f"{k} ({n} points)" for k, n in w.items())
+                         for c, w in enumerate(warnings) if w)})
     return ds
 
 
@@ -306,7 +325,8 @@ def summary(ds: xr.Dataset) -> str:
     names = STATUS_MEANINGS.split()
     for c in ds["condition"].values:
         st = ds["status"].sel(condition=c).values
-        counts = ", ".join(f"{(st == k).sum()} {names[k].replace('_', ' ')}" for k in range(4) if (st == k).any())
+        counts = ", ".join(f"{(st == k).sum()} {names[k].replace('_', ' ')}" for k in range(len(names))
+                           if (st == k).any())
         saving = ds["power_saving"].sel(condition=c)
         line = f"  {c}: {counts}"
         if np.isfinite(saving.values).any():
@@ -315,6 +335,12 @@ def summary(ds: xr.Dataset) -> str:
             line += (f"; largest power saving {100 * float(saving.values[i, j]):.1f} % at TWS "
                      f"{float(ds.tws[i]):g} m/s, TWA {np.degrees(float(ds.twa[j])):.0f} deg")
         lines.append(line)
+        outside = np.argwhere(st == OUTSIDE_VALIDITY)
+        if len(outside):
+            named = [w.split(": ", 1)[1] for w in ds.attrs.get("validity_warnings", "").splitlines()
+                     if w.startswith(f"{c}: ")]
+            lines.append(f"    warning: {len(outside)} points outside the models' validity (status "
+                         f"{OUTSIDE_VALIDITY}): {'; '.join(named)}")
         limited = np.argwhere(st == RUDDER_LIMIT)
         if len(limited):
             i, j = limited[0]

@@ -32,3 +32,13 @@ def self_propulsion_speed(model: ShipModel, speed: float, propeller: str = "prop
     if not np.isfinite(n_sol) or abs(residual) > 1e-3 * max(1.0, abs(float(ca.Function("g", [n], [X])(0.0)))):
         raise AnalysisError(f"no self-propulsion point found near {guess * 30 / np.pi:.1f} rpm (residual {residual:.3g} N)")
     return n_sol
+
+
+def self_propulsion_warnings(model: ShipModel, speed: float, omega: float, propeller: str = "propeller",
+                             p: np.ndarray | None = None) -> list[str]:
+    """The force models' quantities outside their validity at the self-propulsion point (one line each)."""
+    p = model.parameter_values() if p is None else np.array(p, float)
+    p[model.parameters.index(f"{propeller}.speed")] = omega
+    s = model.initial_state(p)
+    s[7:13] = [speed, 0, 0, 0, 0, 0]
+    return model.validity_warnings(model.simulation.t_start, s, p)

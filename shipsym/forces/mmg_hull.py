@@ -26,9 +26,12 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
 
+import dataclasses
+
 import casadi as ca
 
-from .base import ForceContext, ForceModel, ForceResult, Scope
+from ..errors import ScenarioError
+from .base import ForceContext, ForceModel, ForceResult, Scope, Validity
 
 X_TERMS = ("X_vv", "X_vr", "X_rr", "X_vvvv")
 Y_TERMS = ("Y_v", "Y_r", "Y_vvv", "Y_vvr", "Y_vrr", "Y_rrr")
@@ -71,6 +74,19 @@ class MMGHullInputs:
     #: the MMG standard's added-mass Coriolis terms +m_y v_m r in X and -m_x u r in Y (false: left out, as
     #: xdyn's MMG hull model of 2022–2024 did)
     added_mass_coriolis: bool = True
+    #: the Froude numbers U / sqrt(g Lpp) the coefficients hold for (their captive tests), if stated
+    froude_range: tuple[float, float] | None = None
+
+
+def _froude_range(node) -> tuple[float, float] | None:
+    """The optional `froude_range: [low, high]` of the coefficients."""
+    raw = node.list("froude_range", None)
+    if raw is None:
+        return None
+    if len(raw) != 2 or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in raw) \
+            or not 0 <= raw[0] < raw[1] <= 2:
+        raise ScenarioError(node.sub("froude_range"), f"expected [low, high] with 0 <= low < high <= 2; got {raw}")
+    return float(raw[0]), float(raw[1])
 
 
 class MMGHull(ForceModel):
@@ -82,11 +98,13 @@ class MMGHull(ForceModel):
         inputs = MMGHullInputs(
             vessel.particular("lpp", node.sub("model")), vessel.particular("draught", node.sub("model")),
             MappingProxyType({k: node.number(k) for k in (*MASS_TERMS, *X_TERMS, *Y_TERMS, *N_TERMS)}),
-            node.number("R_0", 0.0, nonnegative=True), node.string("resistance", "mmg", choices=("mmg", "none")),
+            0.0, node.string("resistance", "mmg", choices=("mmg", "none")),
             node.quantity("force_depth", "length", None),
-            node.boolean("added_mass_coriolis", True))
+            node.boolean("added_mass_coriolis", True), _froude_range(node))
+        # R'_0 changes the speed of every run: no silent default (resistance: none leaves it unused)
+        R0 = node.number("R_0", nonnegative=True) if inputs.resistance == "mmg" else node.number("R_0", 0.0)
         node.finish()
-        return inputs
+        return dataclasses.replace(inputs, R0=R0)
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
         L = scope.scalar("lpp", self.L, "m")
@@ -119,4 +137,8 @@ class MMGHull(ForceModel):
             "X_H": (X_H, "N"), "Y_H": (Y_H, "N"), "N_H_midship": (N_H, "N*m"),
             "drift_angle": (beta, "rad"), "speed": (U, "m/s"), "v_midship": (v_m, "m/s"),
         }
-        return ForceResult(tau, outputs, added_mass=A)
+        validity = ()
+        if self.froude_range is not None:
+            validity = (Validity("Froude number U/sqrt(g Lpp)", U / ca.sqrt(ctx.g * L), *self.froude_range, "",
+                                 "the Froude numbers its coefficients hold for (the vessel file's froude_range)"),)
+        return ForceResult(tau, outputs, added_mass=A, validity=validity)

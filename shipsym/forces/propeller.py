@@ -135,7 +135,8 @@ class Propeller(ForceModel):
         })
         # the open-water data run from the bollard pull (J = 0) to zero thrust: beyond, the propeller brakes
         # (K_T < 0) or turns astern in ahead flow (J < 0), where neither polynomial was fitted
-        validity = [Validity("advance ratio J", J, 0.0, np.inf, "", source),
+        validity = [Validity("propeller speed n", n, 0.0, np.inf, "1/s", "ahead only: no astern open-water data"),
+                    Validity("advance ratio J", J, 0.0, np.inf, "", source),
                     Validity("thrust coefficient K_T", KT, 0.0, np.inf, "", source)]
         if "KQ" in outputs:
             validity.append(Validity("torque coefficient K_Q", outputs["KQ"][0], 0.0, np.inf, "", source))

@@ -130,3 +130,18 @@ def test_every_turn_from_straight_to_hard_over_is_found():
     # a port hard-over turn against its run
     run = shipsym.simulate(_servo_turn_3dof("-35 deg"), t_end=3000.0, progress=False)
     assert np.degrees(run["r"][-1]) == pytest.approx(turns[-35][0], rel=1e-6)
+
+
+def test_trim_and_equilibrium_beyond_the_models_validity_warn(capsys):
+    """`trim` and `equilibrium` at 100 kn: the root is printed with a one-line warning naming the hull's Froude
+    number range; at 15.5 kn nothing is said."""
+    from shipsym.cli import main
+
+    stbd = str(SCENARIOS / "kvlcc2_turning_35_stbd.yaml")
+    assert main(["trim", stbd, "--speed", "100 kn"]) == 0
+    err = capsys.readouterr().err
+    assert "warning: mmg_hull: Froude number U/sqrt(g Lpp) = 0.9182 is outside its range of validity [0, 0.25]" in err
+    assert main(["equilibrium", stbd, "--solve", "rudder,rpm", "--speed", "100 kn"]) == 0
+    assert "Froude number" in capsys.readouterr().err
+    assert main(["trim", stbd]) == 0
+    assert "warning" not in capsys.readouterr().err

@@ -156,3 +156,23 @@ def test_wind_from_port_mirrors_the_balance(tmp_path):
     assert np.sign(rudder[0]) == -np.sign(rudder[1]) and np.sign(drift[0]) == -np.sign(drift[1])
     assert abs(rudder[1]) == pytest.approx(abs(rudder[0]), rel=0.5)
     assert float(ds["power_saving"][1]) == pytest.approx(float(ds["power_saving"][0]), rel=0.05)
+
+
+def test_a_root_outside_the_models_validity_is_flagged_not_balanced(tmp_path):
+    """At 100 kn the speed-held root needs the propeller to run astern and brake (negative K_T, K_Q, power),
+    at 1 W the propeller windmills: flagged `outside_model_validity` with the quantities named, never balanced;
+    the 99 rpm points beside them stay balanced."""
+    from shipsym.analysis.polar import OUTSIDE_VALIDITY, summary
+
+    path = polar_file(tmp_path, {"tws": ["10 m/s"], "twa": ["90 deg"], "rpm": ["99 rpm"], "speed": ["100 kn"],
+                                 "power": ["1 W"]})
+    ds = compute_polar(load_polar_spec(path), workers=1)
+    st = ds["status"].values[:, 0, 0]
+    assert list(st) == [BALANCED, OUTSIDE_VALIDITY, OUTSIDE_VALIDITY]
+    assert float(ds["delivered_power"].values[1, 0, 0]) < 0  # the root is kept for the user to see
+    assert np.isnan(ds["power_saving"].values[1, 0, 0])
+    lines = ds.attrs["validity_warnings"].splitlines()
+    assert lines[0].startswith("100 kn: ") and "propeller speed n" in lines[0] and "torque coefficient K_Q" in lines[0]
+    assert "Froude number" in lines[0] and "the delivered power is negative" in lines[0]
+    assert lines[1].startswith("1e-06 MW: ") and "thrust coefficient K_T" in lines[1]
+    assert "2 points outside" not in summary(ds) and "1 points outside the models' validity" in summary(ds)

@@ -98,3 +98,17 @@ def test_gauss_newton_and_exact_hessian_reach_the_same_optimum():
     assert a.success and b.success
     np.testing.assert_allclose(a.rate, b.rate, atol=1e-7)  # rad/s
     assert a.objective == pytest.approx(b.objective, rel=1e-5)
+
+
+def test_a_heading_of_360_deg_is_north(solved):
+    """Headings are angles: `heading: 360 deg` holds north like 0 deg (it turned the ship 17.5 deg away and
+    reported 'max |psi - psi_ref| = 360 deg'), and the errors reported are wrapped."""
+    from ocp.heading import heading_error
+
+    problem, res = solved
+    spec = replace(problem.spec, heading=2 * np.pi)
+    turned = HeadingOCP(load_scenario(spec.ship), spec).solve()
+    assert turned.success
+    np.testing.assert_allclose(turned.psi(), res.psi(), atol=1e-6 * DEG)
+    assert np.max(np.abs(heading_error(turned.psi(), spec.heading))) < 0.05 * DEG
+    assert heading_error(np.radians(359.0), 0.0) == pytest.approx(np.radians(-1.0))
