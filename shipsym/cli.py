@@ -280,8 +280,8 @@ def _identify(args: argparse.Namespace) -> int:
     from .captive.measured import read_measured
     from .io.files import atomic_write, checked_output
 
-    out = checked_output(args.output, "-o/--output", ".yaml")
     source = Path(args.data)
+    out = checked_output(args.output or Path("out") / f"{source.stem}_coefficients.yaml", "-o/--output", ".yaml")
     if not source.is_file():
         raise ScenarioError("", f"no such file: {source}")
     if source.suffix == ".csv":
@@ -291,11 +291,9 @@ def _identify(args: argparse.Namespace) -> int:
             ds = xr.load_dataset(source)
         except (OSError, ValueError) as exc:
             raise ScenarioError(source.name, f"not a NetCDF file of shipsym captive ({exc.__class__.__name__})") from None
-        if "type" not in ds.coords:
-            raise ScenarioError(source.name, "not a captive-test result (no test type): write it with shipsym captive")
     chosen = args.hull or args.rudder or args.added_mass
     ident = identify(ds, hull=args.hull or not chosen, rudder=args.rudder or not chosen,
-                     added_mass=args.added_mass or not chosen, source=source.name)
+                     added_mass=args.added_mass or not chosen, source=source.name, explicit=bool(chosen))
     if args.vessel:
         vessel = Path(args.vessel)
         if not vessel.is_file():
@@ -546,7 +544,7 @@ def build_parser() -> argparse.ArgumentParser:
     idf.add_argument("--hull", action="store_true", help="the hull coefficients (and what they need)")
     idf.add_argument("--rudder", action="store_true", help="the rudder's t_R, a_H, x'_H, gamma_R, l'_R")
     idf.add_argument("--added-mass", action="store_true", help="m_x, m_y, J_z from the PMM tests")
-    idf.add_argument("-o", "--output", required=True, help="the coefficients (.yaml): a models: block, or with --vessel "
+    idf.add_argument("-o", "--output", help="the coefficients (.yaml; default out/<data>_coefficients.yaml): a models: block, or with --vessel "
                                                           "a whole vessel file")
     idf.add_argument("--vessel", help="a vessel file to write again with the identified coefficients (-o: the new file)")
     idf.set_defaults(func=_identify)

@@ -88,11 +88,21 @@ def _grid(node: Node, key: str, dimension: str, between: tuple[float, float]) ->
     return values
 
 
+#: what the polar sets in the ship scenario: an edit there changes nothing
+POLAR_SETS = {
+    "initial*": "the polar solves the steady state (the ship heads north; speed, drift, heel, trim are unknowns)",
+    "forces.*.command*": "the polar solves the rudder angle that balances the yaw moment",
+    "forces.*.speed": "the polar sets the propeller speed (polar.rpm, speed or power) and the wind speed (polar.tws)",
+    "forces.*.direction": "polar.twa sets the wind angle",
+    "simulation*": "a steady state has no time grid",
+}
+
+
 def load_polar_spec(path: str | Path) -> PolarSpec:
     """A polar file (see scenarios/kvlcc2_sails_polar.yaml)."""
     path = Path(path)
     text, top, name = open_study_file(path, "polar")
-    ship = load_ship(top)
+    ship = load_ship(top, overridden=POLAR_SETS)
     p = top.node("polar")
     tws = _grid(p, "tws", "speed", (0.0, 60.0))
     twa = _grid(p, "twa", "angle", (0.0, 2 * np.pi))

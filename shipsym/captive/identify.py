@@ -30,7 +30,6 @@ from ..errors import AnalysisError
 HULL_X = ("R_0", "X_vv", "X_vr", "X_rr", "X_vvvv")
 HULL_Y = ("Y_v", "Y_r", "Y_vvv", "Y_vvr", "Y_vrr", "Y_rrr")
 HULL_N = ("N_v", "N_r", "N_vvv", "N_vvr", "N_vrr", "N_rrr")
-STEADY = ("static_drift", "circular_motion", "drift_rudder", "static_rudder")
 
 
 @dataclass(frozen=True)
@@ -265,11 +264,30 @@ def identify_hull(ds: xr.Dataset, ident: Identification) -> None:
     ident.groups.update({"hull X": gx, "hull Y": gy, "hull N": gn})
 
 
+#: the signs of a conventional hull's coefficients (MMG sign conventions: Yasukawa & Yoshimura 2015, Table 1):
+#: added masses >= 0, the sway damping Y'_v < 0, the yaw damping N'_r < 0, the resistance R'_0 > 0
+EXPECTED_SIGNS = {"m_x": 1, "m_y": 1, "J_z": 1, "R_0": 1, "Y_v": -1, "N_r": -1}
+
+
 def identify(ds: xr.Dataset, *, hull: bool = True, rudder: bool = True, added_mass: bool = True,
-             source: str = "") -> Identification:
-    """The coefficients the tests in `ds` determine (a captive Dataset or read_measured)."""
+             source: str = "", explicit: bool = False) -> Identification:
+    """The coefficients the tests in `ds` determine (a captive Dataset or read_measured).
+
+    The data are checked first (`check_captive_data`). `explicit`: the groups asked for were chosen (the
+    command line's --hull, --rudder, --added-mass): one that the data cannot give is an error, not left out.
+    Every coefficient is finite; one whose sign contradicts the MMG conventions is named in the notes."""
+    from .measured import check_captive_data
+
+    check_captive_data(ds, source or "captive data")
     ident = Identification(source=source)
     has_rudder = "rudder_normal_force" in ds.variables
+    has_pmm = bool(np.isin(ds["type"].values, ("pure_sway", "pure_yaw", "pure_surge")).any())
+    if explicit and rudder and not has_rudder:
+        raise AnalysisError("--rudder: the data have no rudder normal force (F_N): the rudder's t_R, a_H, x'_H, "
+                            "gamma_R and l'_R cannot be identified")
+    if explicit and added_mass and not has_pmm:
+        raise AnalysisError("--added-mass: the data have no PMM tests (pure_sway, pure_yaw, pure_surge): the added "
+                            "masses cannot be identified")
     if added_mass or hull:  # the hull's Coriolis correction needs the added masses
         identify_added_masses(ds, ident)
     if (rudder or hull) and has_rudder:
@@ -286,4 +304,21 @@ def identify(ds: xr.Dataset, *, hull: bool = True, rudder: bool = True, added_ma
     if not rudder:
         ident.rudder = {}
         ident.groups = {k: g for k, g in ident.groups.items() if k.startswith("hull")}
+    if rudder and not has_rudder:
+        ident.notes.append("no rudder normal force (F_N) in the data: no rudder coefficients identified")
+    if added_mass and not has_pmm and hull:
+        ident.notes.append("no PMM tests: the added masses are the data's m_x, m_y (not identified)")
+    if not ident.hull and not ident.rudder:
+        raise AnalysisError("the data give none of the coefficients asked for (see shipsym/captive/measured.py for "
+                            "what each needs)")
+    for block, coefs in (("mmg_hull", ident.hull), ("rudder", ident.rudder)):
+        bad = [k for k, c in coefs.items() if not np.isfinite(c.value)]
+        if bad:
+            raise AnalysisError(f"{block}: {', '.join(bad)} came out non-finite: the tests that give them are "
+                                "degenerate (a zero amplitude or speed?)")
+    for name, sign in EXPECTED_SIGNS.items():
+        value = ident.hull.get(name)
+        if value is not None and value.value * sign < 0:
+            ident.notes.append(f"warning: {name} = {value.value:+.4g} has the sign opposite to a conventional hull's "
+                               f"({'positive' if sign > 0 else 'negative'}): check the data's sign conventions")
     return ident

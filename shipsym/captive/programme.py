@@ -147,11 +147,23 @@ def _expand(t: Node, kind: str, speed: float, rpm: float, length: float, where: 
     return [CaptiveTest(kind, frequency=w, amplitude=a, **base) for a, w in itertools.product(amps, freqs)]
 
 
+#: what the carriage sets in the ship scenario: an edit there changes nothing
+CARRIAGE_SETS = {
+    "initial*": "the carriage sets the initial state and the motion (carriage.speed, the tests' angles and rates)",
+    "forcing*": "the carriage forces x, y, psi and roll (carriage.rig, carriage.free)",
+    "forces.*.command*": "each test sets the rudder angle (rudder_angle)",
+    "simulation.t_end": "each test's duration follows from carriage.settle_lengths or its periods",
+    "simulation.output_step": "carriage.samples sets the outputs per test",
+    "simulation.solver": "captive tests run one compiled fixed-step RK4 loop (simulation.dt)",
+    "simulation.t_start": "every test starts at t = 0",
+}
+
+
 def load_captive_spec(path: str | Path) -> CaptiveSpec:
     """A captive-test programme file."""
     path = Path(path)
     text, top, name = open_study_file(path, "captive-test")
-    ship = load_ship(top)
+    ship = load_ship(top, overridden=CARRIAGE_SETS)
     if "lpp" not in ship.vessel.particulars or "draught" not in ship.vessel.particulars:
         raise ScenarioError("ship.file", "captive tests need the vessel's particulars lpp and draught")
     if ship.forcing is not None:

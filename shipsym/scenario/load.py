@@ -455,9 +455,15 @@ def open_study_file(path: str | Path, what: str) -> tuple[str, Node, str]:
     return text, top, name
 
 
-def load_ship(top: Node, key: str = "ship") -> Scenario:
+def load_ship(top: Node, key: str = "ship", overridden: Mapping[str, str] | None = None) -> Scenario:
     """The ship scenario a study file names: `ship: {file: …, set: {…}, add: {…}}` (edits by YAML path, as
-    `load_edited`), the file relative to the study file."""
+    `load_edited`), the file relative to the study file.
+
+    `overridden`: {pattern of YAML paths (fnmatch, e.g. 'forces.*.command*'): what the study sets there
+    instead}: an edit there would change nothing and is refused with that reason; so is a key both set and
+    added."""
+    import fnmatch
+
     node = top.node(key)
     ship_file = node.path_to("file")
     if not ship_file.is_file():
@@ -466,6 +472,15 @@ def load_ship(top: Node, key: str = "ship") -> Scenario:
     for k, v in edits.items():
         if not isinstance(v, dict):
             raise ScenarioError(node.sub(k), "expected a mapping of YAML paths to values")
+        for path in v:
+            if not isinstance(path, str):
+                raise ScenarioError(node.sub(k), f"expected YAML paths (text) as keys; got {path!r}")
+            for pattern, reason in (overridden or {}).items():
+                if fnmatch.fnmatchcase(path, pattern):
+                    raise ScenarioError(f"{node.sub(k)}.{path}", f"this edit would change nothing: {reason}")
+    both = sorted(set(edits["set"]) & set(edits["add"]))
+    if both:
+        raise ScenarioError(node.sub("add"), f"{', '.join(both)}: both set and added; give each key once")
     node.finish()
     return load_edited(ship_file, edits["set"], edits["add"])
 
