@@ -78,7 +78,8 @@ def _symmetric_inertia(params: Parameters, I: np.ndarray) -> ca.SX:
     for i in range(3):
         for j in range(i, 3):
             if i == j or I[i, j] != 0.0:
-                out[i, j] = params.add(f"vessel.I{labels[i]}{labels[j]}", I[i, j], "kg*m^2")
+                out[i, j] = params.add(f"vessel.I{labels[i]}{labels[j]}", I[i, j], "kg*m^2",
+                                       {"positive": True} if i == j else None)
                 out[j, i] = out[i, j]
     return out
 
@@ -183,17 +184,18 @@ class ShipModel:
         """Stage 1: vessel and environment parameters, and the kinematic context the force models see."""
         vessel, env = scenario.vessel, scenario.environment
         X, V = self.s[0:7], self.s[7:13]
-        m = p.add("vessel.mass", vessel.mass, "kg")
+        m = p.add("vessel.mass", vessel.mass, "kg", {"positive": True})
         r_G = p.add_vector("vessel.cog", vessel.cog, "m")
         I_G = _symmetric_inertia(p, vessel.inertia)
         replaced = sorted({d for f in scenario.forces for d in f.replaced_added_mass_dofs()})
         A_vessel = np.array(vessel.added_mass)
         A_vessel[np.ix_(replaced, replaced)] = 0.0  # e.g. a radiation database's A(inf) replaces them
         A = Scope(p, "vessel").matrix("added_mass", A_vessel)
-        rho = p.add("environment.water_density", env.rho, "kg/m^3")
-        g = p.add("environment.gravity", env.g, "m/s^2")
+        rho = p.add("environment.water_density", env.rho, "kg/m^3", {"positive": True})
+        g = p.add("environment.gravity", env.g, "m/s^2", {"positive": True})
         sim = scenario.simulation
-        k_q = p.add("numerics.quaternion_gain", quaternion_gain(sim.quaternion_gain, sim.solver == "rk4"), "1/s")
+        k_q = p.add("numerics.quaternion_gain", quaternion_gain(sim.quaternion_gain, sim.solver == "rk4"), "1/s",
+                    {"nonnegative": True})
         q = normalised(X[3:7])
         ctx = ForceContext(t=self.t, X=X, V=V, q=q, R=rotation_body_to_ned(q), euler=euler_angles(q),
                            trig=euler_trig(q), r_G=r_G, mass=m, rho=rho, g=g)
@@ -207,7 +209,7 @@ class ShipModel:
         for k in build_order(models):
             model = models[k]
             states = self.s[int(offsets[k]):int(offsets[k + 1])]
-            results[k] = ctx.results[model.name] = model.build(ctx, Scope(p, model.name), states)
+            results[k] = ctx.results[model.name] = model.build(ctx, Scope(p, model.name, model.admissible), states)
         euler = ctx.euler
         terms = _ForceTerms(ca.SX.zeros(6), A)
         terms.channels += [Channel("phi", "rad", "roll angle"), Channel("theta", "rad", "pitch angle"),

@@ -8,11 +8,12 @@ from __future__ import annotations
 import difflib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import casadi as ca
 import numpy as np
 
-from ..errors import ParameterError
+from ..errors import ParameterError, ScenarioError
 
 
 @dataclass
@@ -23,9 +24,11 @@ class Parameters:
     values: list[float] = field(default_factory=list)
     units: list[str] = field(default_factory=list)
     symbols: list[ca.SX] = field(default_factory=list)
+    ranges: list[Mapping[str, Any] | None] = field(default_factory=list)
 
-    def add(self, name: str, value: float, unit: str = "") -> ca.SX:
-        """A new scalar parameter; returns its symbol."""
+    def add(self, name: str, value: float, unit: str = "", admissible: Mapping[str, Any] | None = None) -> ca.SX:
+        """A new scalar parameter; returns its symbol. `admissible`: its range, as the YAML key states it
+        ({"positive": True}, {"nonnegative": True}, {"between": (lo, hi)}), checked on overrides."""
         if name in self.names:
             raise ValueError(f"parameter {name!r} defined twice")
         sym = ca.SX.sym(name)
@@ -33,6 +36,7 @@ class Parameters:
         self.values.append(float(value))
         self.units.append(unit)
         self.symbols.append(sym)
+        self.ranges.append(dict(admissible) if admissible else None)
         return sym
 
     def add_vector(self, name: str, values: np.ndarray | list[float], unit: str = "") -> ca.SX:
@@ -48,7 +52,7 @@ class Parameters:
         return ca.vertcat(*self.symbols) if self.symbols else ca.SX(0, 1)
 
     def table(self) -> "ParameterTable":
-        return ParameterTable(tuple(self.names), tuple(self.units), tuple(self.values), self.vector)
+        return ParameterTable(tuple(self.names), tuple(self.units), tuple(self.values), self.vector, tuple(self.ranges))
 
 
 @dataclass(frozen=True)
@@ -59,6 +63,8 @@ class ParameterTable:
     units: tuple[str, ...]
     defaults: tuple[float, ...]
     symbols: ca.SX = field(repr=False, compare=False)
+    #: each parameter's admissible range (None: any finite value), as its YAML key states it
+    ranges: tuple[Mapping[str, Any] | None, ...] = field(default=(), repr=False, compare=False)
 
     @property
     def size(self) -> int:
@@ -72,12 +78,42 @@ class ParameterTable:
             hint = f"; did you mean {', '.join(near)}?" if near else ""
             raise ParameterError(f"the model has no parameter {name!r}{hint}") from None
 
-    def values(self, overrides: Mapping[str, float] | None = None) -> np.ndarray:
-        """The numeric parameter vector (SI), with some values replaced by name."""
+    def values(self, overrides: Mapping[str, float | str] | None = None) -> np.ndarray:
+        """The numeric parameter vector (SI), with some values replaced by name: a number (SI) or a value with
+        a unit ('120 m^2', '15 deg'), checked finite and within the parameter's admissible range."""
         p = np.array(self.defaults, dtype=float)
-        for name, value in (overrides or {}).items():
-            p[self.index(name)] = float(value)
+        if overrides is None:
+            return p
+        if not isinstance(overrides, Mapping):
+            raise ScenarioError("parameters", f"expected a mapping of parameter names to values; got "
+                                              f"{type(overrides).__name__}")
+        for name, value in overrides.items():
+            if not isinstance(name, str):
+                raise ScenarioError("parameters", f"expected parameter names (text) as keys; got {name!r}")
+            k = self.index(name)
+            p[k] = self.checked(k, value)
         return p
+
+    def checked(self, k: int, value: Any) -> float:
+        """An override of parameter k in SI: finite, of the parameter's unit, within its admissible range."""
+        from ..scenario.units import LARGEST_SI, check_range, registry
+
+        name, unit = self.names[k], self.units[k]
+        where = f"parameters[{name!r}]"
+        if isinstance(value, str):
+            try:
+                q = registry().Quantity(value.strip())
+                value = float(q.to(unit or "dimensionless").magnitude) if hasattr(q, "to") else float(q)
+            except Exception:
+                raise ScenarioError(where, f"cannot read {value!r} as a value in {unit or 'no unit'}") from None
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+            raise ScenarioError(where, f"expected a number (SI: {unit or 'no unit'}) or a value with a unit; got "
+                                       f"{value!r}")
+        value = float(value)
+        if not np.isfinite(value) or abs(value) > LARGEST_SI:
+            raise ScenarioError(where, f"expected a finite value within ±{LARGEST_SI:g}; got {value!r}")
+        limits = self.ranges[k] if k < len(self.ranges) else None
+        return check_range(value, where, unit=unit, **(limits or {}))
 
     def __contains__(self, name: str) -> bool:
         return name in self.names

@@ -11,6 +11,9 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, ClassVar
 
+from collections.abc import Mapping
+from types import MappingProxyType
+
 import casadi as ca
 
 from ..core.kinematics import EulerTrig, skew
@@ -101,12 +104,13 @@ class ForceResult:
 class Scope:
     """Parameters of one force-model instance, named '<instance>.<name>'."""
 
-    def __init__(self, params: Parameters, prefix: str) -> None:
+    def __init__(self, params: Parameters, prefix: str, admissible: Mapping[str, Mapping[str, Any]] | None = None) -> None:
         self.params = params
         self.prefix = prefix
+        self.admissible = admissible or {}
 
     def scalar(self, name: str, value: float, unit: str = "") -> ca.SX:
-        return self.params.add(f"{self.prefix}.{name}", value, unit)
+        return self.params.add(f"{self.prefix}.{name}", value, unit, self.admissible.get(name))
 
     def symbol(self, name: str) -> ca.SX:
         """The symbol of a parameter this scope already defined."""
@@ -145,11 +149,13 @@ class ForceModel(ABC):
     #: as a diagonal replaces the file's critical fractions)
     exclusive_keys: ClassVar[tuple[frozenset[str], ...]] = ()
 
-    def __init__(self, name: str, inputs: Any) -> None:
+    def __init__(self, name: str, inputs: Any, admissible: Mapping[str, Mapping[str, Any]] | None = None) -> None:
         if not isinstance(inputs, self.Inputs):
             raise TypeError(f"{type(self).__name__} takes a {self.Inputs.__name__} record")
         object.__setattr__(self, "name", name)
         object.__setattr__(self, "inputs", inputs)
+        #: the admissible ranges its YAML keys state (the parameters of the same names are checked against them)
+        object.__setattr__(self, "admissible", MappingProxyType(dict(admissible or {})))
 
     @classmethod
     @abstractmethod
@@ -158,10 +164,11 @@ class ForceModel(ABC):
 
     @classmethod
     def from_node(cls, name: str, node: Node, vessel: "VesselSpec") -> "ForceModel":
-        return cls(name, cls.parse(node, vessel))
+        inputs = cls.parse(node, vessel)
+        return cls(name, inputs, node.ranges)
 
     def __getattr__(self, key: str) -> Any:
-        if key == "inputs" or key.startswith("__"):
+        if key in ("inputs", "admissible") or key.startswith("__"):
             raise AttributeError(key)
         try:
             return getattr(self.inputs, key)
@@ -201,7 +208,7 @@ class ForceModel(ABC):
 
     def replace(self, **changes: Any) -> "ForceModel":
         """A copy with some inputs changed (fields of `inputs`); the original is left as it is."""
-        return type(self)(self.name, dataclasses.replace(self.inputs, **changes))
+        return type(self)(self.name, dataclasses.replace(self.inputs, **changes), self.admissible)
 
     @abstractmethod
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:

@@ -56,6 +56,9 @@ def critical_damping(node: Node, vessel) -> np.ndarray:
     M = np.diag([vessel.mass] * 3 + list(np.diag(vessel.inertia))) + vessel.added_mass
     B = np.zeros((6, 6))
     for i, key in ((2, "heave"), (3, "roll"), (4, "pitch")):
+        if zeta[key] > 0 and not K[i, i] > 0:
+            raise ScenarioError(frac.sub(key), f"a fraction of critical damping needs a positive restoring stiffness; "
+                                f"the {key} stiffness is {K[i, i]:.4g} (a negative GM?)")
         B[i, i] = 2 * zeta[key] * np.sqrt(K[i, i] * M[i, i])
     return B
 

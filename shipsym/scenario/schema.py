@@ -27,6 +27,14 @@ class Node:
         self.scaling = scaling
         self.scaled_keys = scaled_keys
         self._read: set[str] = set()
+        #: the admissible ranges (SI) stated for the keys read: {key: {"positive": True, …}}; a parameter
+        #: override of the built model is checked against the same range
+        self.ranges: dict[str, dict[str, Any]] = {}
+
+    def _remember_range(self, key: str, **limits: Any) -> None:
+        limits = {k: v for k, v in limits.items() if v}
+        if limits:
+            self.ranges[key] = limits
 
     def _scale(self, key: str, dimension: str) -> float:
         if self.scaling is None or (self.scaled_keys is not None and key not in self.scaled_keys):
@@ -72,6 +80,7 @@ class Node:
     def quantity(self, key: str, dimension: str, default: Any = _REQUIRED, *, positive: bool = False,
                  nonnegative: bool = False, between: tuple[float, float] | None = None) -> float:
         """A value with a unit, in SI; `positive`, `nonnegative` and `between` (SI) state its admissible range."""
+        self._remember_range(key, positive=positive, nonnegative=nonnegative, between=between)
         if key not in self.data and default is not _REQUIRED:
             self._read.add(key)
             return default if default is None else float(default)
@@ -82,6 +91,7 @@ class Node:
     def number(self, key: str, default: Any = _REQUIRED, *, positive: bool = False, integer: bool = False,
                nonnegative: bool = False, between: tuple[float, float] | None = None) -> float:
         """A plain number; `positive`, `nonnegative`, `between` and `integer` state its admissible range."""
+        self._remember_range(key, positive=positive, nonnegative=nonnegative, between=between)
         value = self.raw(key, default)
         if key not in self.data:
             return value

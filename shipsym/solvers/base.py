@@ -16,7 +16,7 @@ import numpy as np
 
 from ..core.forcing import SINGULAR_RATIO, hadamard_ratio
 from ..core.model import ShipModel
-from ..errors import DivergenceError, ForcingError, SolverError
+from ..errors import DivergenceError, ForcingError, ShipsymError, SolverError
 from ..scenario.spec import nearest_grid_ends
 from .compiled import LoopBuild
 
@@ -125,6 +125,8 @@ class SimulationResult:
 
     def at(self, name: str, time: float) -> float:
         """The value of a variable at an output time (the nearest output, which must be within 1e-9 s)."""
+        if isinstance(time, bool) or not isinstance(time, (int, float, np.integer, np.floating)) or not np.isfinite(time):
+            raise SolverError(f"at(): expected a finite time in s; got {time!r}")
         k = int(np.argmin(np.abs(self.t - time)))
         if abs(self.t[k] - time) > 1e-9 * max(1.0, abs(time)):
             raise KeyError(f"t = {time:g} s is not an output time (outputs every {self.t[1] - self.t[0]:g} s)")
@@ -134,6 +136,30 @@ class SimulationResult:
         from ..io.results import simulation_dataset
 
         return simulation_dataset(self)
+
+
+def first_non_finite(model: ShipModel, t: float, s: np.ndarray, p: np.ndarray) -> str | None:
+    """What makes the right-hand side non-finite at (t, s, p), named (a force model's component or output, else
+    a state's rate), or None if it is finite."""
+    s_dot = model.rhs(t, s, p).full().ravel()
+    if np.all(np.isfinite(s_dot)):
+        return None
+    if not np.all(np.isfinite(s)):
+        bad = [n for n, v in zip(model.state_names, s) if not np.isfinite(v)]
+        return f"the state {', '.join(bad[:3])} is not finite"
+    y = model.outputs(t, s, p).full().ravel()
+    for ch, value in zip(model.channels, y):
+        if not np.isfinite(value):
+            return f"{ch.name} ({ch.long_name}) is {value}"
+    bad = [n for n, v in zip(model.state_names, s_dot) if not np.isfinite(v)]
+    return f"the rate of {', '.join(bad[:3])} is not finite"
+
+
+def check_finite_start(model: ShipModel, t: float, s: np.ndarray, p: np.ndarray) -> None:
+    """Refuse, before the run, a right-hand side that is not finite at the initial state."""
+    cause = first_non_finite(model, t, s, p)
+    if cause is not None:
+        raise DivergenceError(f"the right-hand side is not finite at the initial state (t = {t:g} s): {cause}")
 
 
 #: a forcing whose Eq. 31 matrix was this close to singular just before the state diverged made it diverge
@@ -262,13 +288,49 @@ class Solver(ABC):
         return cls.loops.count(model)
 
 
+def solver_option(value: Any, name: str, dimension: str | None = None) -> float | None:
+    """A solver option given in Python: None (the scenario's), a number, or with a unit ('0.01 s') where it has
+    a dimension; finite. The range is the caller's."""
+    from ..scenario.units import parse_quantity
+
+    if value is None:
+        return None
+    if isinstance(value, str) and dimension is not None:
+        try:
+            return parse_quantity(value, dimension, name)
+        except ShipsymError as exc:
+            raise SolverError(str(exc)) from None
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise SolverError(f"{name}: expected a number{' or a value with a unit' if dimension else ''}; got {value!r}")
+    value = float(value)
+    if not np.isfinite(value):
+        raise SolverError(f"{name}: expected a finite number; got {value!r}")
+    return value
+
+
+#: the tightest relative tolerance double precision can honour
+SMALLEST_RTOL = 1e-14
+
+
 @dataclass(frozen=True)
 class AdaptiveSolver(Solver):
     """A solver with error control: relative and absolute tolerances (default: the scenario's), outputs
-    every output step from its own dense output or restarts."""
+    every output step from its own dense output or restarts. Tolerances are finite and >= 0, not both 0."""
 
     rtol: float | None = None
     atol: float | None = None
+
+    def __post_init__(self) -> None:
+        for name in ("rtol", "atol"):
+            value = solver_option(getattr(self, name), f"{type(self).__name__}({name}=)")
+            if value is not None and value < 0:
+                raise SolverError(f"{type(self).__name__}({name}=): expected a tolerance >= 0; got {value!r}")
+            object.__setattr__(self, name, value)
+        if self.rtol is not None and 0 < self.rtol < SMALLEST_RTOL:
+            raise SolverError(f"{type(self).__name__}(rtol=): {self.rtol!r} is below what double precision can "
+                              f"honour ({SMALLEST_RTOL:g})")
+        if self.rtol == 0 and self.atol == 0:
+            raise SolverError(f"{type(self).__name__}: rtol and atol are both 0: no step would ever be accepted")
 
     def with_defaults(self, sim) -> "AdaptiveSolver":
         return replace(self, rtol=sim.rtol if self.rtol is None else self.rtol,

@@ -24,7 +24,7 @@ import numpy as np
 from ..core.model import ShipModel
 from ..errors import DivergenceError, SolverError
 from .base import (MAX_CHUNK, AdaptiveSolver, BufferedCall, LoopCache, Run, TimeGrid, checked_outputs,
-                   loop_build, outputs_function, step_symbols)
+                   first_non_finite, loop_build, outputs_function, step_symbols)
 
 # Butcher tableau of DOPRI5
 C = (0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0)
@@ -44,6 +44,9 @@ D = (-12715105075 / 11282082432, 0.0, 87487479700 / 32700410799, -10690763975 / 
      701980252875 / 199316789632, -1453857185 / 822651844, 69997945 / 29380423)
 
 SAFETY, FAC_MIN, FAC_MAX = 0.9, 0.2, 5.0
+#: a run stops with a named cause past this many step attempts, or below this step (relative to t)
+MAX_STEPS = 5_000_000
+MIN_STEP_RATIO = 1e-12
 #: step attempts per call of the compiled loop (those past the segment end are skipped branches)
 ATTEMPTS = 32
 
@@ -153,13 +156,14 @@ def dense_output(records: np.ndarray, ns: int, t_out: np.ndarray) -> np.ndarray:
 
 def integrate(model: ShipModel, x0: np.ndarray, p: np.ndarray, t0: float, t_out: np.ndarray, rtol: float,
               atol: float, breakpoints: list[float] = (), attempts: int = ATTEMPTS, compiled: bool = True,
-              progress=None) -> tuple[np.ndarray, AdaptiveStats]:
+              progress=None, max_steps: int | None = None) -> tuple[np.ndarray, AdaptiveStats]:
     """x(t_out) by DOPRI5 from x(t0) = x0; t_out increasing, t_out[-1] the end.
 
     `breakpoints`: times where the right-hand side has a kink; the integration stops and restarts there.
     """
     fn = BufferedCall(compiled_loop(model, attempts, compiled).get("dopri5_chunk"))
     ns = model.n_states
+    max_steps = MAX_STEPS if max_steps is None else max_steps
     t_end = float(t_out[-1])
     stops = sorted({float(b) for b in breakpoints if t0 < b < t_end} | {t_end})
     stats = AdaptiveStats()
@@ -178,8 +182,19 @@ def integrate(model: ShipModel, x0: np.ndarray, p: np.ndarray, t0: float, t_out:
                 raise DivergenceError(f"the adaptive integration failed at t = {c[0]:g} s (step size {c[1]:g} s)")
             if acc.any():
                 chunks.append(rec[acc])  # a copy: the buffer is overwritten by the next call
-            if c[0] <= t and c[1] < 1e-12 * max(1.0, abs(t)):
-                raise DivergenceError(f"the adaptive integration stalled at t = {t:g} s")
+            else:  # every attempt rejected: a non-finite right-hand side never passes the error test
+                cause = first_non_finite(model, t, x, p)
+                if cause is not None:
+                    raise DivergenceError(f"the right-hand side is not finite at t = {t:g} s: {cause}")
+            if stats.steps + stats.rejected > max_steps:
+                raise DivergenceError(f"the adaptive integration took more than {max_steps:,} steps by t = "
+                                      f"{float(c[0]):g} s (of {t_end:g} s): the problem is stiff or the "
+                                      "tolerances too tight; try solver cvodes or looser rtol/atol")
+            if c[1] < MIN_STEP_RATIO * max(1.0, abs(t)):
+                cause = first_non_finite(model, t, x, p)
+                raise DivergenceError(f"the adaptive integration stalled at t = {t:g} s (step {c[1]:.3g} s)"
+                                      + (f": {cause}" if cause else ": the solution changes faster than the "
+                                         "tolerances allow (a singularity?)"))
             t, h, x = float(c[0]), float(c[1]), c[2:].copy()
             if progress is not None:
                 progress(t)

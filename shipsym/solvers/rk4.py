@@ -14,7 +14,8 @@ import numpy as np
 
 from ..core.model import ShipModel
 from ..errors import SolverError
-from .base import MAX_CHUNK, LoopCache, Run, Solver, TimeGrid, check_chunk, loop_build, step_symbols
+from .base import (MAX_CHUNK, LoopCache, Run, Solver, TimeGrid, check_chunk, loop_build, solver_option,
+                   step_symbols)
 
 
 def rk4_step(model: ShipModel) -> ca.Function:
@@ -73,6 +74,12 @@ class RK4(Solver):
     loops = _LOOPS
     fixed_step = True
     handles_discrete = True
+
+    def __post_init__(self) -> None:
+        dt = solver_option(self.dt, "RK4(dt=)", "time")
+        if dt is not None and not dt > 0:
+            raise SolverError(f"RK4(dt=): the step must be positive; got {dt:g} s")
+        object.__setattr__(self, "dt", dt)
 
     def with_defaults(self, sim) -> "RK4":
         return self if self.dt is not None else replace(self, dt=sim.dt)

@@ -15,7 +15,7 @@ from ..core.model import ShipModel, quaternion_gain
 from ..errors import SolverError
 from ..scenario.load import parse_initial
 from ..scenario.spec import InitialSpec
-from .base import SimulationResult, Solver, warn_on_envelopes
+from .base import SimulationResult, Solver, check_finite_start, solver_option, warn_on_envelopes
 from .registry import SOLVER_NAMES, SOLVERS
 
 
@@ -31,6 +31,20 @@ def check_memory(model: ShipModel, grid) -> None:
         raise SolverError(f"the run would keep {grid.n + 1:,} outputs of {model.n_states + len(model.channels)} "
                           f"variables, about {size / 1e9:.3g} GB, over the memory budget of {budget / 1e9:g} GB "
                           "(SHIPSYM_MEMORY_BUDGET): give a larger simulation.output_step or a shorter t_end")
+
+
+def _parameter_vector(model: ShipModel, p: Any) -> np.ndarray:
+    """A whole parameter vector given by the caller: numbers, one per model parameter, finite."""
+    try:
+        vector = np.array(p, dtype=float)
+    except (TypeError, ValueError):
+        raise SolverError(f"p: expected {model.parameters.size} numbers (model.parameter_values()); got {p!r}") from None
+    if vector.shape != (model.parameters.size,):
+        raise SolverError(f"p: expected a vector of {model.parameters.size} parameters; got shape {vector.shape}")
+    if not np.all(np.isfinite(vector)):
+        k = int(np.argmax(~np.isfinite(vector)))
+        raise SolverError(f"p: {model.parameters.names[k]} is not finite")
+    return vector
 
 
 def solver_for(solver: str | Solver | None, model: ShipModel, dt: float | None = None, rtol: float | None = None,
@@ -68,23 +82,32 @@ def simulate(
     `parameters`: values by name (SI) over the defaults, or `p` the whole vector; `initial`: a mapping
     like the YAML `initial:` section ({"u": "15 kn", "psi": "10 deg"}), replacing the scenario's.
     """
+    if not isinstance(model, ShipModel):
+        raise SolverError(f"simulate: expected a ShipModel; got {type(model).__name__}")
     sim = model.simulation
-    solver = solver_for(solver, model, dt, rtol, atol)
+    if solver is not None and not isinstance(solver, (str, Solver)):
+        raise SolverError(f"solver: expected a name ({', '.join(SOLVER_NAMES)}) or a solver object; got {solver!r}")
+    solver = solver_for(solver, model, solver_option(dt, "dt", "time"), solver_option(rtol, "rtol"),
+                        solver_option(atol, "atol"))
     if model.has_discrete and not solver.handles_discrete:
         raise SolverError(f"this scenario has switching logic (e.g. a zig-zag rudder): solver {solver.name} "
                           "cannot run it; use rk4")
     if p is not None and parameters is not None:
         raise SolverError("give parameters by name or the vector p, not both")
-    p = model.parameter_values(parameters) if p is None else np.array(p, dtype=float)
+    p = model.parameter_values(parameters) if p is None else _parameter_vector(model, p)
     if sim.quaternion_gain is None:
         p[model.parameters.index("numerics.quaternion_gain")] = quaternion_gain(None, solver.fixed_step)
     if initial is not None and not isinstance(initial, InitialSpec):
-        initial = parse_initial(initial, model.layout.forced if model.layout else ())
-    t_end = sim.t_end if t_end is None else float(t_end)
+        if not isinstance(initial, Mapping):
+            raise SolverError(f"initial: expected a mapping like the YAML initial: section ({{'u': '15 kn'}}); got "
+                              f"{initial!r}")
+        initial = parse_initial(dict(initial), model.layout.forced if model.layout else ())
+    t_end = sim.t_end if t_end is None else solver_option(t_end, "t_end", "time")
     grid = solver.grid(sim, t_end)
     check_memory(model, grid)
     s0 = model.initial_state(p, initial)
     model.check_forcing(grid.t0, s0, p)
+    check_finite_start(model, grid.t0, s0, p)
     tic = time.perf_counter()
     announce = (lambda line: print(f"{model.name}: {line}", file=sys.stderr, flush=True)) if progress else None
     run = solver.prepare(model, grid, compiled, announce)
