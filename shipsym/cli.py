@@ -217,12 +217,8 @@ def _polar(args: argparse.Namespace) -> int:
     from .io.results import netcdf_writer
 
     spec = load_polar_spec(args.polar)
-    out = checked_output(args.output or f"out/{spec.name}.nc", "-o/--output", ".nc")
-    items = [(out, None)]
-    if args.csv:
-        items.append((checked_output(args.csv, "--csv", ".csv"), None))
-    if not args.no_plot:
-        items.append((out.with_suffix(".png"), None))
+    outputs = _run_outputs(args, spec.name)
+    items = [(outputs[k], None) for k in ("nc", "csv", "png") if k in outputs]
     print(f"{spec.name}: {len(spec.tws)} TWS x {len(spec.twa)} TWA x {len(spec.conditions)} conditions "
           f"({len(spec.tws) * len(spec.twa) * len(spec.conditions)} steady states)", file=sys.stderr, flush=True)
     ds = compute_polar(spec, dask_address=args.dask, progress=_progress_lines(f"{spec.name}: rows"))
@@ -258,8 +254,8 @@ def _captive(args: argparse.Namespace) -> int:
     from .io.results import netcdf_writer
 
     spec = load_captive_spec(args.programme)
-    out = checked_output(args.output or f"out/{spec.name}.nc", "-o/--output", ".nc")
-    csv_path = checked_output(args.csv, "--csv", ".csv") if args.csv else None
+    outputs = _run_outputs(args, spec.name)
+    out, csv_path = outputs["nc"], outputs.get("csv")
     print(f"{spec.name}: {len(spec.tests)} captive tests on {spec.ship.name} (free: {', '.join(spec.free) or 'none'})",
           file=sys.stderr, flush=True)
     ds = run_programme(spec, dask_address=args.dask, progress=_progress_lines(f"{spec.name}: tests"))
@@ -601,8 +597,17 @@ class Terminated(BaseException):
 
 
 def _on_sigterm(signum, frame) -> None:
+    _quiet_threads()
     _stop_children()
     raise Terminated()
+
+
+def _quiet_threads() -> None:
+    """Once the command stops, the pool's management thread sees its workers vanish and would print its own
+    traceback (InvalidStateError: CANCELLED): threads are silent from then on."""
+    import threading
+
+    threading.excepthook = lambda args: None
 
 
 def _plain_warning(message, category, filename, lineno, file=None, line=None) -> None:
@@ -628,6 +633,7 @@ def main(argv: list[str] | None = None) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 141
     except KeyboardInterrupt:
+        _quiet_threads()
         _stop_children()
         print("\nshipsym: interrupted" if sys.stderr.isatty() else "shipsym: interrupted", file=sys.stderr)
         return 130
@@ -646,11 +652,15 @@ def _main_thread() -> bool:
 
 
 def _stop_children() -> None:
-    """Process-pool workers must not outlive the command."""
+    """Process-pool workers and the optimised builds started in the background must not outlive a stopped
+    command (a build finishing later would write into the cache after it)."""
     import multiprocessing
+
+    from .solvers.compiled import stop_background_builds
 
     for child in multiprocessing.active_children():
         child.terminate()
+    stop_background_builds()
 
 
 if __name__ == "__main__":

@@ -6,6 +6,7 @@ back in the order of the work.
 """
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor
 from typing import Any
@@ -31,11 +32,7 @@ def parallel_map(fn: Callable[[Any], Any], work: Sequence[Any], *, dask_address:
             from distributed import Client, as_completed
         except ImportError:
             raise ScenarioError("--dask", "Dask is needed: pip install -e '.[dask]'") from None
-        try:
-            client = Client(dask_address, timeout=DASK_CONNECT_TIMEOUT)
-        except (OSError, TimeoutError, ValueError) as exc:
-            raise ScenarioError("--dask", f"cannot reach a Dask scheduler at {dask_address!r} within "
-                                f"{DASK_CONNECT_TIMEOUT:g} s ({exc.__class__.__name__})") from None
+        client = _dask_client(Client, dask_address)
         with client:
             futures = client.map(fn, work, pure=False)
             for done, _ in enumerate(as_completed(futures), start=1):
@@ -45,18 +42,59 @@ def parallel_map(fn: Callable[[Any], Any], work: Sequence[Any], *, dask_address:
         return _collect(executor.map(fn, work), n, report)
     if n <= 1 or workers <= 1:
         return _collect(map(fn, work), n, report)
-    with ProcessPoolExecutor(max_workers=min(n, workers), initializer=_quiet_worker) as pool:
+    with ProcessPoolExecutor(max_workers=min(n, workers), initializer=_quiet_worker, initargs=(os.getpid(),)) as pool:
         return _collect(pool.map(fn, work), n, report)
 
 
-def _quiet_worker() -> None:
+def _dask_client(Client, address: str):
+    """A client of the Dask scheduler at `address`, or a one-line error within the connect timeout: the
+    connection runs in a thread given DASK_CONNECT_TIMEOUT (+ 2 s), since a server that is not a Dask scheduler
+    may never answer, or answer with bytes that Dask reads as an absurd message length."""
+    import threading
+
+    timeout = float(os.environ.get("SHIPSYM_DASK_TIMEOUT", DASK_CONNECT_TIMEOUT))
+    box: dict[str, Any] = {}
+
+    def connect() -> None:
+        try:
+            box["client"] = Client(address, timeout=timeout)
+        except BaseException as exc:  # anything a non-scheduler provokes (MemoryError included)
+            box["error"] = exc
+
+    thread = threading.Thread(target=connect, daemon=True, name="dask-connect")
+    thread.start()
+    thread.join(timeout + 2.0)
+    if "client" in box:
+        return box["client"]
+    why = type(box["error"]).__name__ if "error" in box else "no answer"
+    raise ScenarioError("--dask", f"cannot reach a Dask scheduler at {address!r} within {timeout:g} s ({why})")
+
+
+def _quiet_worker(parent: int) -> None:
     """A forked worker must not inherit the command's signal handling: SIGTERM (sent by the command when it
     stops) ends it at once, and Ctrl-C, which the terminal sends to the whole group, is the command's to handle;
-    otherwise each worker would print a traceback of its own."""
+    otherwise each worker would print a traceback of its own. It dies with the command, even a killed one
+    (Linux: a parent-death signal)."""
     import signal
 
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    die_with_parent(parent)
+
+
+def die_with_parent(parent: int, sig: int = 9) -> None:
+    """Ask the kernel to send `sig` (default SIGKILL) to this process when its parent dies (Linux prctl
+    PR_SET_PDEATHSIG; elsewhere nothing); if the parent is already gone, exit now."""
+    import ctypes
+    import sys
+
+    if sys.platform.startswith("linux"):
+        try:
+            ctypes.CDLL(None, use_errno=True).prctl(1, sig, 0, 0, 0)  # PR_SET_PDEATHSIG = 1
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent:
+        os._exit(1)
 
 
 def _collect(results, n: int, report: Callable[[int, int], None]) -> list[Any]:

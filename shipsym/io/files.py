@@ -84,7 +84,10 @@ def write_all(items: Sequence[tuple[str | Path, Callable[[str], None]]]) -> list
             fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
             os.close(fd)
             temps.append((tmp, target))
-            writer(tmp)
+            try:
+                writer(tmp)
+            except (OSError, RuntimeError) as exc:  # netCDF4 reports a full disk as RuntimeError "HDF error"
+                raise _write_error(target, exc) from None
             os.chmod(tmp, mode)  # mkstemp makes 0600; the rename keeps the temporary file's mode
         for tmp, target in temps:
             os.replace(tmp, target)
@@ -93,6 +96,27 @@ def write_all(items: Sequence[tuple[str | Path, Callable[[str], None]]]) -> list
             Path(tmp).unlink(missing_ok=True)
         raise
     return [target for _, target in temps]
+
+
+#: a folder with less free space than this after a failed write was full
+FULL_MARGIN = 1 << 20  # bytes
+
+
+def _write_error(target: Path, exc: BaseException) -> OutputError:
+    """The one-line error of a failed write: 'no space left' when the disk is (or was) full."""
+    import errno
+    import shutil
+
+    full = getattr(exc, "errno", None) == errno.ENOSPC
+    if not full:
+        try:
+            full = shutil.disk_usage(target.parent).free < FULL_MARGIN
+        except OSError:
+            pass
+    if full:
+        return OutputError(f"{target}: no space left on the device (nothing written)")
+    reason = getattr(exc, "strerror", None) or str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    return OutputError(f"{target}: could not write it ({reason}; nothing written)")
 
 
 def atomic_write(path: str | Path, writer: Callable[[str], None]) -> None:

@@ -32,6 +32,8 @@ QUICK_FIRST_BYTES = 100_000
 #: measured on the 2-core reference machine with gcc 14, per MB of generated C (for the announcement)
 SECONDS_PER_MB = {"-O0": 1.7, "-O1": 10.0, "-O2": 10.0}
 _BACKGROUND: list[subprocess.Popen] = []
+#: pid -> (lock file, work folder) of each background build
+_BACKGROUND_FILES: dict[int, tuple[Path, Path]] = {}
 _WARNED_NO_COMPILER = False
 
 
@@ -220,7 +222,29 @@ def _start_background(source: str, lib: Path, flags: list[str], cc: str) -> bool
     proc = subprocess.Popen(["sh", "-c", script], stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True)
     _BACKGROUND.append(proc)
+    _BACKGROUND_FILES[proc.pid] = (lock, work)
     return True
+
+
+def stop_background_builds() -> None:
+    """End the background builds this process started (their process groups) and remove their locks and work
+    folders: a stopped command leaves no compiler running."""
+    import shutil
+    import signal
+
+    for proc in _BACKGROUND:
+        if proc.poll() is None:
+            try:
+                os.killpg(proc.pid, signal.SIGKILL)
+            except OSError:
+                pass
+            proc.wait()
+            lock, work = _BACKGROUND_FILES.get(proc.pid, (None, None))
+            if work is not None:
+                shutil.rmtree(work, ignore_errors=True)
+                lock.unlink(missing_ok=True)
+    _BACKGROUND.clear()
+    _BACKGROUND_FILES.clear()
 
 
 def wait_for_background_builds(timeout: float = 600.0) -> None:
