@@ -37,6 +37,11 @@ DEG = np.pi / 180
 GUESS_SERVO_TIME_CONSTANT = 0.5  # s, full scale, assumed
 
 
+#: the largest NLP the heading OCP builds: shooting nodes, and RK4 steps per interval (unrolled symbolically)
+MAX_NODES = 20_000
+MAX_SUBSTEPS = 100
+
+
 @dataclass(frozen=True)
 class OCPSpec:
     """An OCP scenario: the ship scenario it optimises and the problem's settings (SI)."""
@@ -60,9 +65,16 @@ class OCPSpec:
         if self.horizon < self.interval:
             raise ScenarioError("ocp.horizon", f"{self.horizon:g} s is shorter than one interval ({self.interval:g} s)")
         n = round(self.horizon / self.interval)
+        if n > MAX_NODES:
+            raise ScenarioError("ocp.interval", f"{self.horizon:g} s in intervals of {self.interval:g} s is {n:,.0f} "
+                                f"shooting nodes, more than {MAX_NODES:,} (an NLP of that size would not fit in memory "
+                                "nor solve in a session): give a longer interval or a shorter horizon")
         if abs(n * self.interval - self.horizon) > 1e-9 * self.horizon:
             raise ScenarioError("ocp.horizon", f"{self.horizon:g} s is not a whole number of intervals of "
                                 f"{self.interval:g} s: give {n * self.interval:g} s or another interval")
+        if self.substeps > MAX_SUBSTEPS:
+            raise ScenarioError("ocp.substeps", f"{self.substeps:,} RK4 steps per interval (unrolled in the NLP's "
+                                f"expressions): more than {MAX_SUBSTEPS}; give a shorter interval instead")
 
 
 def load_ocp_spec(path: str | Path) -> OCPSpec:

@@ -160,12 +160,27 @@ def _target_speed(text: str) -> float:
     return check_range(parse_quantity(text, "speed", "--speed"), "--speed", positive=True, unit="m/s")
 
 
+def _solve_option(text: str | None, allowed: tuple[str, ...]) -> tuple[str, ...]:
+    """--solve: comma-separated names among `allowed`, each once (empty: nothing solved)."""
+    if text is None:
+        return ()
+    names = tuple(t.strip() for t in text.split(","))
+    if any(not n for n in names):
+        raise ScenarioError("--solve", f"expected comma-separated names among {', '.join(allowed)}; got {text!r}")
+    unknown = [n for n in names if n not in allowed]
+    if unknown:
+        raise ScenarioError("--solve", f"cannot solve for {unknown[0]!r}; expected among {', '.join(allowed)}")
+    if len(set(names)) < len(names):
+        raise ScenarioError("--solve", f"{text!r} names a control twice")
+    return names
+
+
 def _equilibrium(args: argparse.Namespace) -> int:
     from .analysis.equilibrium import solve_equilibrium, with_heading_forced
     from .core.model import ShipModel
     from .scenario.load import load_scenario
 
-    solve = tuple(s for s in (args.solve or "").split(",") if s)
+    solve = _solve_option(args.solve, ("rudder", "rpm", "speed"))
     speed = _target_speed(args.speed) if args.speed else None
     scenario = load_scenario(args.scenario)
     if args.heading_forced:
@@ -186,7 +201,7 @@ def _stability(args: argparse.Namespace) -> int:
     from .scenario.load import load_scenario
     from .scenario.units import parse_quantity
 
-    solve = tuple(s for s in (args.solve or "rudder").split(",") if s and s != "none")
+    solve = tuple(s for s in _solve_option(args.solve or "rudder", ("rudder", "rpm", "none")) if s != "none")
     speed = _target_speed(args.speed) if args.speed else None
     scenario = load_scenario(args.scenario)
     figure = None
@@ -211,7 +226,7 @@ def _stability(args: argparse.Namespace) -> int:
 
 
 def _polar(args: argparse.Namespace) -> int:
-    from .analysis.polar import compute_polar, load_polar_spec, summary
+    from .analysis.polar import POLAR_SECONDS_PER_POINT, compute_polar, load_polar_spec, summary
     from .io.files import checked_output, write_all
     from .io.plotting import figure_writer, polar_figure
     from .io.results import netcdf_writer
@@ -219,8 +234,10 @@ def _polar(args: argparse.Namespace) -> int:
     spec = load_polar_spec(args.polar)
     outputs = _run_outputs(args, spec.name)
     items = [(outputs[k], None) for k in ("nc", "csv", "png") if k in outputs]
+    points = len(spec.tws) * len(spec.twa) * len(spec.conditions)
     print(f"{spec.name}: {len(spec.tws)} TWS x {len(spec.twa)} TWA x {len(spec.conditions)} conditions "
-          f"({len(spec.tws) * len(spec.twa) * len(spec.conditions)} steady states)", file=sys.stderr, flush=True)
+          f"({points} steady states, about {points * POLAR_SECONDS_PER_POINT:.2g} s on one core)", file=sys.stderr,
+          flush=True)
     ds = compute_polar(spec, dask_address=args.dask, progress=_progress_lines(f"{spec.name}: rows"))
     writers = [netcdf_writer(ds)]
     if args.csv:
@@ -258,7 +275,8 @@ def _captive(args: argparse.Namespace) -> int:
     out, csv_path = outputs["nc"], outputs.get("csv")
     print(f"{spec.name}: {len(spec.tests)} captive tests on {spec.ship.name} (free: {', '.join(spec.free) or 'none'})",
           file=sys.stderr, flush=True)
-    ds = run_programme(spec, dask_address=args.dask, progress=_progress_lines(f"{spec.name}: tests"))
+    ds = run_programme(spec, dask_address=args.dask, progress=_progress_lines(f"{spec.name}: tests"),
+                       announce=lambda line: print(f"{spec.name}: {line}", file=sys.stderr, flush=True))
     items = [(out, netcdf_writer(ds))]
     if csv_path is not None:
         items.append((csv_path, lambda tmp: steady_table(ds).to_csv(tmp, index=False)))

@@ -32,8 +32,13 @@ from ..parallel import parallel_map
 from ..scenario.load import load_ship, open_study_file
 from ..scenario.schema import Node
 from ..scenario.spec import Scenario
+from ..solvers.base import memory_budget
 from ..version import __version__
 from .equilibrium import Equilibrium, SteadyProblem
+
+#: the time of one polar point on one core, for the estimate printed before a polar runs (measured: the
+#: 304-point KVLCC2 polar in 2.2 s serial)
+POLAR_SECONDS_PER_POINT = 0.008  # s
 
 #: status codes of a polar point (the dataset's `status` variable, CF flag_values / flag_meanings)
 BALANCED, FURLED, RUDDER_LIMIT, NO_STEADY_STATE, OUTSIDE_VALIDITY = 0, 1, 2, 3, 4
@@ -112,6 +117,15 @@ def load_polar_spec(path: str | Path) -> PolarSpec:
     furl = p.boolean("furl", True)
     p.finish()
     top.finish()
+    points = len(tws) * len(twa) * (len(rpm) + len(speeds) + len(powers))
+    size = 8.0 * points * (len(VARIABLES) + 1)
+    if size > memory_budget():
+        raise ScenarioError("polar", f"{points:,} points would need about {size / 1e9:.3g} GB, over the memory "
+                                     f"budget of {memory_budget() / 1e9:g} GB (SHIPSYM_MEMORY_BUDGET): coarser grids")
+    if len(set(rpm)) < len(rpm) or len(set(speeds)) < len(speeds) or len(set(powers)) < len(powers):
+        raise ScenarioError("polar", "a condition is given twice (rpm, speed or power): give each value once")
+    if len(set(tws)) < len(tws) or len(set(twa)) < len(twa):
+        raise ScenarioError("polar", "a wind speed or angle is given twice (tws, twa): give each value once")
     if not rpm and not speeds and not powers:
         raise ScenarioError("polar", "give the propeller speeds held ('rpm'), the ship speeds held ('speed') or the "
                                      "delivered powers held ('power')")

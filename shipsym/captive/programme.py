@@ -138,11 +138,13 @@ def _expand(t: Node, kind: str, speed: float, rpm: float, length: float, where: 
         amps = angles("amplitude")
     else:
         raw_a = t.raw("amplitude")
-        amps = (_values(t, "amplitude", "length") if isinstance(raw_a, str) else
-                [a * length for a in _values(t, "amplitude", "", nondimensional=True)])
+        of_length = not isinstance(raw_a, str) and not (isinstance(raw_a, list) and any(isinstance(v, str) for v in raw_a))
+        amps = ([a * length for a in _values(t, "amplitude", "", nondimensional=True)] if of_length else
+                _values(t, "amplitude", "length"))
     for k, a in enumerate(amps):
         if not a > 0:
-            shown = f"{np.degrees(a):g} deg" if kind == "pure_yaw" else f"{a:g} m"
+            shown = (f"{np.degrees(a):g} deg" if kind == "pure_yaw" else f"{a / length:g} (of L)" if of_length
+                     else f"{a:g} m")
             raise ScenarioError(f"{t.sub('amplitude')}[{k}]", f"expected a positive amplitude; got {shown}")
     return [CaptiveTest(kind, frequency=w, amplitude=a, **base) for a, w in itertools.product(amps, freqs)]
 
@@ -175,12 +177,18 @@ def load_captive_spec(path: str | Path) -> CaptiveSpec:
     c = top.node("carriage")
     speed = c.quantity("speed", "speed", positive=True)
     propeller = next((f for f in ship.forces if f.kind == "propeller"), None)
-    ship_rpm = propeller.speed.constant if propeller is not None and propeller.speed.table is None else 0.0
+    if propeller is not None and propeller.speed.table is not None:
+        raise ScenarioError("ship.file", f"the propeller's speed is a table ({propeller.name}.speed): each captive "
+                                         "test holds it constant; give the ship a constant speed (carriage."
+                                         "propeller_speed or a test's propeller_speed then sets it)")
+    ship_rpm = propeller.speed.constant if propeller is not None else 0.0
     rpm = c.quantity("propeller_speed", "angular_speed", ship_rpm, nonnegative=True)
     free = tuple(c.list("free", ["heave", "pitch"]))
     for k, dof in enumerate(free):
         if dof not in ("heave", "roll", "pitch"):
             raise ScenarioError(f"{c.sub('free')}[{k}]", f"expected heave, roll or pitch; got {dof!r}")
+        if dof in free[:k]:
+            raise ScenarioError(f"{c.sub('free')}[{k}]", f"{dof} is listed twice")
     dof_names = {"heave": "z", "roll": "phi", "pitch": "theta"}
     rig = None
     if c.has("rig"):

@@ -22,7 +22,7 @@ from ..core.dynamics import fictitious_force
 from ..core.model import ShipModel
 from ..errors import ForcingError, ScenarioError
 from ..parallel import parallel_map
-from ..solvers.base import TimeGrid
+from ..solvers.base import TimeGrid, memory_budget
 from ..solvers.rk4 import RK4
 from ..version import __version__
 from .carriage import captive_scenario
@@ -53,9 +53,22 @@ class CaptiveRig:
         self.propeller = next((f for f in spec.ship.forces if f.kind == "propeller"), None)
         tests = spec.tests
         L = spec.length
-        longest = max(t.duration(L, spec.settle, spec.transient_periods, spec.periods) for t in tests)
+        durations = [t.duration(L, spec.settle, spec.transient_periods, spec.periods) for t in tests]
+        longest = int(np.argmax(durations))
         # one output step count for every test; the RK4 step divides each test's output step
-        self.every = max(1, int(np.ceil(longest / spec.samples / m.simulation.dt)))
+        steps = np.ceil(durations[longest] / spec.samples / m.simulation.dt)
+        size = 8.0 * (m.n_states + 1) * steps  # the RK4 states between two outputs that the loop keeps
+        if not np.isfinite(size) or size > memory_budget():
+            raise ScenarioError(f"tests[{longest}]", f"the {tests[longest].kind} test lasts {durations[longest]:.4g} s "
+                                f"({durations[longest] * tests[longest].speed / L:.4g} ship lengths): "
+                                f"{steps:.4g} RK4 steps of {m.simulation.dt:g} s between outputs would need about "
+                                f"{size / 1e9:.3g} GB, over the memory budget of {memory_budget() / 1e9:g} GB "
+                                "(SHIPSYM_MEMORY_BUDGET): check its frequency, carriage.speed and settle_lengths")
+        self.every = max(1, int(steps))
+        #: the programme's RK4 steps and a time estimate (s, one core; about 3e9 instructions/s assumed, four
+        #: right-hand sides a step)
+        self.steps = len(tests) * spec.samples * self.every
+        self.estimated_time = self.steps * 4 * m.rhs_core.n_instructions() / 3e9
 
     def parameters(self, test: CaptiveTest) -> np.ndarray:
         m = self.model
@@ -201,12 +214,15 @@ def _one(rig: CaptiveRig, test: CaptiveTest) -> tuple[dict[str, float], dict[str
 
 
 def run_programme(spec: CaptiveSpec, *, workers: int = 2, dask_address: str | None = None,
-                  progress=None) -> xr.Dataset:
+                  progress=None, announce=None) -> xr.Dataset:
     """Every test of the programme: a Dataset with a `test` dimension (steady values) and the time series
-    (dims test, sample)."""
+    (dims test, sample). `announce(line)` hears the size and time estimate before the tests run."""
     n = len(spec.tests)
     rig = CaptiveRig(spec)
     check_programme(rig)
+    if announce is not None:
+        announce(f"{rig.steps:.3g} RK4 steps, about {rig.estimated_time / max(1, min(workers, n)):.2g} s on "
+                 f"{max(1, min(workers, n))} worker(s)")
     if spec.path is not None and (workers > 1 or dask_address) and n > 1:
         rig.loop(spec.tests[0])  # compiles the loop once, into the cache the workers read
         chunks = np.array_split(np.arange(n), min(n, 4 * max(workers, 1)))

@@ -9,6 +9,8 @@ from ..errors import ScenarioError
 from .units import DIMENSIONS, FroudeScaling, check_range, parse_number, parse_quantity
 
 _REQUIRED = object()
+#: the most values one sweep ({from, to, step} or a list) may have
+MAX_GRID = 100_000
 
 
 class Node:
@@ -138,8 +140,14 @@ class Node:
             g.finish()
             if hi < lo:
                 raise ScenarioError(path, f"empty grid: 'to' ({hi:g}) is below 'from' ({lo:g})")
-            return list(lo + step * np.arange(int(np.floor((hi - lo) / step + 1e-9)) + 1))
+            count = np.floor((hi - lo) / step + 1e-9) + 1
+            if count > MAX_GRID:
+                raise ScenarioError(f"{path}.step", f"{count:.3g} values from {lo:g} to {hi:g}: more than "
+                                                    f"{MAX_GRID:,} in one sweep; give a larger step")
+            return list(lo + step * np.arange(int(count)))
         items = raw if isinstance(raw, list) else [raw]
+        if len(items) > MAX_GRID:
+            raise ScenarioError(path, f"{len(items):,} values: more than {MAX_GRID:,} in one sweep")
         if not items:
             raise ScenarioError(path, "empty grid: expected at least one value")
         out = []

@@ -30,6 +30,21 @@ INLINE_LIMIT = 3000
 MAX_CHUNK = 500
 
 
+#: the largest results a run may keep in memory (states and outputs, 8 bytes each); SHIPSYM_MEMORY_BUDGET in GB
+DEFAULT_MEMORY_BUDGET = 4e9  # bytes
+
+
+def memory_budget() -> float:
+    """The memory a command may use for its results and loops, bytes (SHIPSYM_MEMORY_BUDGET, GB)."""
+    import os
+
+    try:
+        return float(os.environ.get("SHIPSYM_MEMORY_BUDGET", DEFAULT_MEMORY_BUDGET / 1e9)) * 1e9
+    except ValueError:
+        raise SolverError(f"SHIPSYM_MEMORY_BUDGET: expected a number of GB; got "
+                          f"{os.environ['SHIPSYM_MEMORY_BUDGET']!r}") from None
+
+
 def step_symbols(model: ShipModel):
     """SX (inline the right-hand side: small models) or MX (call it: large ones) for building steps."""
     return ca.SX if model.rhs_core.n_instructions() <= INLINE_LIMIT else ca.MX

@@ -14,8 +14,8 @@ import numpy as np
 
 from ..core.model import ShipModel
 from ..errors import SolverError
-from .base import (MAX_CHUNK, LoopCache, Run, Solver, TimeGrid, check_chunk, loop_build, solver_option,
-                   step_symbols)
+from .base import (MAX_CHUNK, LoopCache, Run, Solver, TimeGrid, check_chunk, loop_build, memory_budget,
+                   solver_option, step_symbols)
 
 
 def rk4_step(model: ShipModel) -> ca.Function:
@@ -65,6 +65,16 @@ def rk4_chunk_function(model: ShipModel, output_every: int, chunk_size: int) -> 
 _LOOPS = LoopCache()
 
 
+def check_loop_memory(model: ShipModel, every: int, output_step: float, dt: float) -> None:
+    """Refuse a loop whose RK4 steps between two outputs would not fit the memory budget (CasADi's mapaccum
+    keeps each step's state)."""
+    size = 8.0 * (model.n_states + 1) * every
+    if size > memory_budget():
+        raise SolverError(f"{every:,} RK4 steps of {dt:g} s between two outputs {output_step:g} s apart would "
+                          f"need about {size / 1e9:.3g} GB, over the memory budget of {memory_budget() / 1e9:g} GB "
+                          "(SHIPSYM_MEMORY_BUDGET): give a smaller output step or a larger dt")
+
+
 @dataclass(frozen=True)
 class RK4(Solver):
     """Classical fixed-step RK4; `dt` the step (default: the scenario's)."""
@@ -96,6 +106,7 @@ class RK4(Solver):
 
     def prepare(self, model: ShipModel, grid: TimeGrid, compiled: bool, announce=None):
         every = int(round(grid.output_step / self.dt))
+        check_loop_memory(model, every, grid.output_step, self.dt)
         n_chunks = -(-grid.n // MAX_CHUNK)
         K = -(-grid.n // n_chunks)  # equal chunks: the last one computes no waste
         build = _LOOPS.get(model, (every, K, compiled),

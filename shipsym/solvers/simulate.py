@@ -15,17 +15,13 @@ from ..core.model import ShipModel, quaternion_gain
 from ..errors import SolverError
 from ..scenario.load import parse_initial
 from ..scenario.spec import InitialSpec
-from .base import SimulationResult, Solver, check_finite_start, solver_option, warn_on_envelopes
+from .base import SimulationResult, Solver, check_finite_start, memory_budget, solver_option, warn_on_envelopes
 from .registry import SOLVER_NAMES, SOLVERS
-
-
-#: the largest results a run may keep in memory (states and outputs, 8 bytes each); SHIPSYM_MEMORY_BUDGET in GB
-DEFAULT_MEMORY_BUDGET = 4e9  # bytes
 
 
 def check_memory(model: ShipModel, grid) -> None:
     """Refuse, before it starts, a run whose results would not fit the memory budget."""
-    budget = float(os.environ.get("SHIPSYM_MEMORY_BUDGET", DEFAULT_MEMORY_BUDGET / 1e9)) * 1e9
+    budget = memory_budget()
     size = 8.0 * (grid.n + 1) * (model.n_states + len(model.channels)) * 2  # results and the chunks they come from
     if size > budget:
         raise SolverError(f"the run would keep {grid.n + 1:,} outputs of {model.n_states + len(model.channels)} "
