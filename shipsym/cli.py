@@ -312,9 +312,12 @@ def _identify(args: argparse.Namespace) -> int:
         vessel = Path(args.vessel)
         if not vessel.is_file():
             raise ScenarioError("--vessel", f"no such vessel file: {vessel}")
-        from .scenario.load import read_text
+        from .scenario.load import read_text, read_yaml
 
-        text = ident.vessel_file(read_text(vessel), vessel.name)
+        vessel_text = read_text(vessel, "--vessel")
+        if not isinstance(read_yaml(vessel_text, f"--vessel: {vessel.name}"), dict):
+            raise ScenarioError(f"--vessel: {vessel.name}", "not a vessel file (expected a mapping of keys)")
+        text = ident.vessel_file(vessel_text, vessel.name)
     else:
         text = ident.to_yaml()
     atomic_write(out, lambda tmp: Path(tmp).write_text(text))

@@ -50,8 +50,9 @@ def critical_damping(node: Node, vessel) -> np.ndarray:
     frac.finish()
     if "linear_hydrostatics" not in vessel.model_data:
         raise ScenarioError(frac.path, "needs the vessel file's linear_hydrostatics data for the stiffness")
-    data, scaling = vessel.model_data["linear_hydrostatics"]
-    hydro = LinearHydrostatics.from_node("hydrostatics", Node(dict(data), frac.path, Path("."), scaling), vessel)
+    data, scaling, origins = vessel.model_data["linear_hydrostatics"]
+    hydro = LinearHydrostatics.from_node("hydrostatics", Node(dict(data), frac.path, Path("."), scaling,
+                                                              origins=origins), vessel)
     K = hydro.stiffness_numeric(vessel.rho, vessel.g, vessel.mass)
     M = np.diag([vessel.mass] * 3 + list(np.diag(vessel.inertia))) + vessel.added_mass
     B = np.zeros((6, 6))

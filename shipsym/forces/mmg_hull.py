@@ -95,6 +95,7 @@ class MMGHull(ForceModel):
 
     @classmethod
     def parse(cls, node, vessel) -> MMGHullInputs:
+        node.expect(*MASS_TERMS, *X_TERMS, *Y_TERMS, *N_TERMS, "R_0")
         inputs = MMGHullInputs(
             vessel.particular("lpp", node.sub("model")), vessel.particular("draught", node.sub("model")),
             MappingProxyType({k: node.number(k) for k in (*MASS_TERMS, *X_TERMS, *Y_TERMS, *N_TERMS)}),

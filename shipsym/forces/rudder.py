@@ -217,6 +217,7 @@ class Rudder(ForceModel):
 
     @classmethod
     def parse(cls, node, vessel) -> RudderInputs:
+        node.expect(*RUDDER_COEFFICIENTS)
         servo_default = DEFAULT_SERVO_TIME_CONSTANT * (vessel.scaling.factor("time") if vessel.scaling else 1.0)
         inputs = RudderInputs(
             L=vessel.particular("lpp", node.sub("model")),

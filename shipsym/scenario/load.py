@@ -47,7 +47,43 @@ def read_vessel_file(node: Node, env: EnvironmentSpec) -> VesselSpec:
     node.finish()
     if not path.is_file():
         raise ScenarioError(node.sub("file"), f"no such vessel file: {path}")
-    data = read_yaml(read_text(path, node.sub("file")), f"{node.sub('file')}: {path.name}")
+    text = read_text(path, node.sub("file"))
+    data = read_yaml(text, f"{node.sub('file')}: {path.name}")
+    lines = key_lines(text)
+    try:
+        return _vessel_file_spec(data, path, lines, env, scale)
+    except ScenarioError as exc:  # named in the vessel file, with the line of the key
+        if exc.path.startswith(f"{path.name}:"):
+            raise
+        line = lines.get(exc.path) or lines.get(exc.path.rsplit(".", 1)[0])
+        raise ScenarioError(f"{path.name}:{line}: {exc.path}" if line else f"{path.name}: {exc.path}",
+                            exc.message) from None
+
+
+def key_lines(text: str) -> dict[str, int]:
+    """{dotted YAML path: line number} of every mapping key of a YAML text (list items as [k])."""
+    out: dict[str, int] = {}
+
+    def walk(node, path: str) -> None:
+        if isinstance(node, yaml.MappingNode):
+            for key_node, value_node in node.value:
+                sub = f"{path}.{key_node.value}" if path else str(key_node.value)
+                out.setdefault(sub, key_node.start_mark.line + 1)
+                walk(value_node, sub)
+        elif isinstance(node, yaml.SequenceNode):
+            for k, item in enumerate(node.value):
+                out.setdefault(f"{path}[{k}]", item.start_mark.line + 1)
+                walk(item, f"{path}[{k}]")
+
+    try:
+        walk(yaml.compose(text, Loader=yaml.SafeLoader), "")
+    except yaml.YAMLError:
+        pass
+    return out
+
+
+def _vessel_file_spec(data: Any, path: Path, lines: dict[str, int], env: EnvironmentSpec, scale: float) -> VesselSpec:
+    """The vessel of a parsed vessel file; its models' data remember where each key is (file, path, line)."""
     vnode = Node(data, "", path.parent)
     rho_ref = vnode.quantity("reference_density", "density", 1025.0, positive=True)  # read before scaling is switched on
     scaling = FroudeScaling(scale, env.rho / rho_ref) if (scale != 1.0 or env.rho != rho_ref) else None
@@ -59,11 +95,12 @@ def read_vessel_file(node: Node, env: EnvironmentSpec) -> VesselSpec:
     model_data = {}
     for kind in list(models.data):
         models.raw(kind)
-        model_data[kind] = (models.data[kind] or {}, scaling)
-    try:
-        vnode.finish()
-    except ScenarioError as exc:
-        raise ScenarioError(f"{path.name}: {exc.path}", exc.message) from None
+        block = models.data[kind] or {}
+        if not isinstance(block, dict):
+            raise ScenarioError(f"models.{kind}", f"expected a mapping of keys to values; got {block!r}")
+        origins = {key: f"{path.name}:{lines.get(f'models.{kind}.{key}', '?')}: models.{kind}.{key}" for key in block}
+        model_data[kind] = (block, scaling, origins)
+    vnode.finish()
     return spec.replace(name=name, model_data=model_data, scaling=scaling, rho=env.rho, g=env.g, waves=env.waves)
 
 
@@ -168,12 +205,15 @@ def _forces(items: list, path: str, base: Path, vessel: VesselSpec) -> tuple[For
         names.add(name)
         if kind in vessel.model_data:
             # the vessel file's data for this model (Froude-scaled), overridden key by key by the scenario's
-            defaults, scaling = vessel.model_data[kind]
+            defaults, scaling, origins = vessel.model_data[kind]
             for group in REGISTRY[kind].exclusive_keys:
                 if group & set(item):
                     defaults = {k: v for k, v in defaults.items() if k not in group}
             merged = {**defaults, **item}
-            node = Node(merged, f"{path}[{k}]", base, scaling, {key for key in defaults if key not in item})
+            from_file = {key for key in defaults if key not in item}
+            node = Node(merged, f"{path}[{k}]", base, scaling, from_file,
+                        origins={key: origins[key] for key in from_file},
+                        missing_in=f"{vessel.name}'s vessel file, models.{kind}")
             node.raw("model"), node.raw("name", None)
         models.append(REGISTRY[kind].from_node(name, node, vessel))
     _check_dependencies(models, path)
@@ -482,7 +522,23 @@ def load_ship(top: Node, key: str = "ship", overridden: Mapping[str, str] | None
     if both:
         raise ScenarioError(node.sub("add"), f"{', '.join(both)}: both set and added; give each key once")
     node.finish()
-    return load_edited(ship_file, edits["set"], edits["add"])
+    try:
+        return load_edited(ship_file, edits["set"], edits["add"])
+    except ScenarioError as exc:
+        raise _edit_error(exc, node, edits, ship_file) from None
+
+
+def _edit_error(exc: ScenarioError, node: Node, edits: dict[str, dict], ship_file: Path) -> ScenarioError:
+    """An error of an edited ship scenario, named at the study file's edit that caused it (`ship.add.forces.
+    rudder.area`) when one did, else in the ship's file."""
+    if exc.path.startswith(("ship", ship_file.name)):
+        return exc
+    for kind, paths in edits.items():
+        for path in paths:
+            first, last = re.split(r"[.\[]", path, maxsplit=1)[0], path.rsplit(".", 1)[-1]
+            if exc.path.split(".")[0].split("[")[0] == first and (exc.path.endswith(f".{last}") or exc.path == path):
+                return ScenarioError(f"{node.sub(kind)}.{path}", exc.message)
+    return ScenarioError(f"{ship_file.name}: {exc.path}", exc.message)
 
 
 def hold_at_initial(scenario: Scenario, columns: Mapping[int, str]) -> Scenario:

@@ -18,7 +18,7 @@ class Node:
 
     def __init__(
         self, data: Any, path: str, base_dir: Path, scaling: FroudeScaling | None = None,
-        scaled_keys: set[str] | None = None,
+        scaled_keys: set[str] | None = None, origins: dict[str, str] | None = None, missing_in: str = "",
     ) -> None:
         if not isinstance(data, dict):
             raise ScenarioError(path or "<top>", f"expected a mapping of keys to values; got {type(data).__name__}")
@@ -29,6 +29,12 @@ class Node:
         self.scaling = scaling
         self.scaled_keys = scaled_keys
         self._read: set[str] = set()
+        #: where keys that came from another file are (an included vessel file: "kvlcc2.yaml:42: models.x.k")
+        self.origins = origins or {}
+        #: where else a missing key could be given (an included vessel file's block), for the message
+        self.missing_in = missing_in
+        #: every key this node's reader knows (`expect`), so that a missing one is not taken for a misspelling
+        self._known: set[str] = set()
         #: the admissible ranges (SI) stated for the keys read: {key: {"positive": True, …}}; a parameter
         #: override of the built model is checked against the same range
         self.ranges: dict[str, dict[str, Any]] = {}
@@ -44,7 +50,14 @@ class Node:
         return self.scaling.factor(dimension)
 
     def sub(self, key: str) -> str:
+        if key in self.origins:
+            return self.origins[key]
         return f"{self.path}.{key}" if self.path else key
+
+    def expect(self, *keys: str) -> None:
+        """Declare keys this node's reader will read (a missing one is then reported missing, not as a
+        misspelling of another known key)."""
+        self._known.update(keys)
 
     def has(self, key: str) -> bool:
         return key in self.data
@@ -54,14 +67,16 @@ class Node:
         if key not in self.data:
             if default is _REQUIRED:
                 self._refuse_misspelling(key)
-                raise ScenarioError(self.sub(key), "missing required field")
+                raise ScenarioError(self.sub(key), "missing required field" + (
+                    f" (give it here or in {self.missing_in})" if self.missing_in else ""))
             return default
         return self.data[key]
 
     def _refuse_misspelling(self, *keys: str) -> None:
         """A missing key is likelier misspelt than forgotten: name the given key that is close to one of them."""
+        others = [str(k) for k in self.data if k not in keys and k not in self._read and k not in self._known]
         for key in keys:
-            near = difflib.get_close_matches(key, [str(k) for k in self.data if k not in keys], n=1)
+            near = difflib.get_close_matches(key, others, n=1)
             if near:
                 raise ScenarioError(self.sub(near[0]), f"unknown key; did you mean {key!r}?")
 
@@ -78,6 +93,7 @@ class Node:
         value = self.raw(key, default)
         scaled = self.scaling if self.scaled_keys is None or key in self.scaled_keys else None
         return Node({} if value is None else value, self.sub(key), self.base_dir, scaled)
+
 
     def quantity(self, key: str, dimension: str, default: Any = _REQUIRED, *, positive: bool = False,
                  nonnegative: bool = False, between: tuple[float, float] | None = None) -> float:
