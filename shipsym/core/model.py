@@ -411,6 +411,10 @@ class ShipModel:
             attrs["vessel_lpp"] = sc.vessel.particulars["lpp"]
         for f in self.forces:
             attrs.update(f.dataset_attributes())
+        taken = [f"{f.name}.{k} = {v:g}" if isinstance(v, float) else f"{f.name}.{k} = {v}"
+                 for f in self.forces for k, v in f.defaults_taken.items()]
+        # the documented defaults a run relied on: nothing that changes the physics is silent
+        attrs["defaults_taken"] = "; ".join(taken) if taken else "none"
         if self.layout is not None:
             attrs["forced_dofs"] = " ".join(self.forced_dofs)
             attrs["T_tau_mu"] = np.asarray(self.forcing_spec.T_tau_mu).ravel()

@@ -149,13 +149,16 @@ class ForceModel(ABC):
     #: as a diagonal replaces the file's critical fractions)
     exclusive_keys: ClassVar[tuple[frozenset[str], ...]] = ()
 
-    def __init__(self, name: str, inputs: Any, admissible: Mapping[str, Mapping[str, Any]] | None = None) -> None:
+    def __init__(self, name: str, inputs: Any, admissible: Mapping[str, Mapping[str, Any]] | None = None,
+                 defaults_taken: Mapping[str, Any] | None = None) -> None:
         if not isinstance(inputs, self.Inputs):
             raise TypeError(f"{type(self).__name__} takes a {self.Inputs.__name__} record")
         object.__setattr__(self, "name", name)
         object.__setattr__(self, "inputs", inputs)
         #: the admissible ranges its YAML keys state (the parameters of the same names are checked against them)
         object.__setattr__(self, "admissible", MappingProxyType(dict(admissible or {})))
+        #: the keys its YAML did not give whose documented defaults it took (recorded in result files)
+        object.__setattr__(self, "defaults_taken", MappingProxyType(dict(defaults_taken or {})))
 
     @classmethod
     @abstractmethod
@@ -165,10 +168,10 @@ class ForceModel(ABC):
     @classmethod
     def from_node(cls, name: str, node: Node, vessel: "VesselSpec") -> "ForceModel":
         inputs = cls.parse(node, vessel)
-        return cls(name, inputs, node.ranges)
+        return cls(name, inputs, node.ranges, node.defaults_taken)
 
     def __getattr__(self, key: str) -> Any:
-        if key in ("inputs", "admissible") or key.startswith("__"):
+        if key in ("inputs", "admissible", "defaults_taken") or key.startswith("__"):
             raise AttributeError(key)
         try:
             return getattr(self.inputs, key)
@@ -208,7 +211,8 @@ class ForceModel(ABC):
 
     def replace(self, **changes: Any) -> "ForceModel":
         """A copy with some inputs changed (fields of `inputs`); the original is left as it is."""
-        return type(self)(self.name, dataclasses.replace(self.inputs, **changes), self.admissible)
+        return type(self)(self.name, dataclasses.replace(self.inputs, **changes), self.admissible,
+                          {k: v for k, v in self.defaults_taken.items() if k not in changes})
 
     @abstractmethod
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:

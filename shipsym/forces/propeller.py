@@ -74,6 +74,7 @@ class Propeller(ForceModel):
         kt = tuple(float(k) for k in kt) if kt is not None else None
         if kt_model == "mmg_quadratic" and (kt is None or len(kt) != 3):
             raise ScenarioError(node.sub("kt_quadratic"), "expected [k0, k1, k2] of K_T = k0 + k1 J + k2 J^2")
+        bseries = () if kt_model == "wageningen" else (0.0,)
         inputs = PropellerInputs(
             L=vessel.particular("lpp", node.sub("model")), D=node.quantity("diameter", "length", positive=True),
             t_P=node.number("thrust_deduction", between=(0.0, 0.99)), w_P0=node.number("wake_fraction", between=(0.0, 0.99)),
@@ -81,9 +82,10 @@ class Propeller(ForceModel):
             C1=node.number("wake_C1", 0.0, nonnegative=True), C2p=node.number("wake_C2_positive", 1.0, positive=True),
             C2n=node.number("wake_C2_negative", 1.0, positive=True), kt_model=kt_model, kt=kt,
             # the B-series polynomials' domain (Oosterveld & van Oossanen 1975)
-            blades=node.number("blades", 4, integer=True, between=(2, 7)),
-            pitch_ratio=node.number("pitch_ratio", 0.7, between=(0.5, 1.4)),
-            area_ratio=node.number("area_ratio", 0.5, between=(0.3, 1.05)),
+            # required for the B-series (they set K_T and K_Q); unused by the quadratic
+            blades=node.number("blades", *bseries, integer=True, between=(2, 7)),
+            pitch_ratio=node.number("pitch_ratio", *bseries, between=(0.5, 1.4)),
+            area_ratio=node.number("area_ratio", *bseries, between=(0.3, 1.05)),
             shaft_depth=node.quantity("shaft_depth", "length", None),
             speed=read_signal(node, "speed", "angular_speed", nonnegative=True),  # '99 rpm' or a table; no astern
         )

@@ -38,6 +38,8 @@ class Node:
         #: the admissible ranges (SI) stated for the keys read: {key: {"positive": True, …}}; a parameter
         #: override of the built model is checked against the same range
         self.ranges: dict[str, dict[str, Any]] = {}
+        #: the keys not given whose documented default was taken: {key: value (SI)}, recorded in results
+        self.defaults_taken: dict[str, Any] = {}
 
     def _remember_range(self, key: str, **limits: Any) -> None:
         limits = {k: v for k, v in limits.items() if v}
@@ -101,6 +103,8 @@ class Node:
         self._remember_range(key, positive=positive, nonnegative=nonnegative, between=between)
         if key not in self.data and default is not _REQUIRED:
             self._read.add(key)
+            if default is not None:
+                self.defaults_taken[key] = float(default)
             return default if default is None else float(default)
         value = parse_quantity(self.raw(key), dimension, self.sub(key)) * self._scale(key, dimension)
         unit = DIMENSIONS[dimension][1]
@@ -112,6 +116,8 @@ class Node:
         self._remember_range(key, positive=positive, nonnegative=nonnegative, between=between)
         value = self.raw(key, default)
         if key not in self.data:
+            if value is not None:
+                self.defaults_taken[key] = value
             return value
         value = parse_number(value, self.sub(key), positive=positive, integer=integer)
         return check_range(value, self.sub(key), nonnegative=nonnegative, between=between)
