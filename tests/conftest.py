@@ -49,6 +49,36 @@ def study_file(tmp: Path, name: str, *, replace: dict | None = None, update: dic
     return path
 
 
+def captive_hull_table() -> str:
+    """tests/data/captive_hull.csv: static drift and rotating-arm rows at delta = 0 made from the KVLCC2 vessel
+    file's MMG hull polynomials (a 3 m model, U = 1 m/s given in knots, beta in radians, N in kN m), with the
+    propeller force and the added-mass Coriolis terms the identification takes off."""
+    import yaml
+
+    c = yaml.safe_load((SCENARIOS / "vessels" / "kvlcc2.yaml").read_text())["models"]["mmg_hull"]
+    L, d, rho, U = 3.0, 0.2, 1000.0, 1.0
+    q = 0.5 * rho * L * d * U**2
+    m_x, m_y = c["m_x"] * 0.5 * rho * L**2 * d, c["m_y"] * 0.5 * rho * L**2 * d
+    rows = ["type,U [kn],beta [rad],r_prime,delta,X,Y,N [kN*m],L,d,rho,X_P,m_x,m_y"]
+    for rp in (0.0, 0.2, -0.3, 0.5):
+        for beta_deg in (-12.0, -6.0, 0.0, 6.0, 12.0, 18.0):
+            if rp == 0.0 and beta_deg == 0.0:
+                continue
+            beta = float(np.radians(beta_deg))
+            u, v_m, r = U * float(np.cos(beta)), -U * float(np.sin(beta)), rp * U / L
+            v = v_m / U
+            Xp = -c["R_0"] + c["X_vv"] * v**2 + c["X_vr"] * v * rp + c["X_rr"] * rp**2 + c["X_vvvv"] * v**4
+            terms = (v, rp, v**3, v**2 * rp, v * rp**2, rp**3)
+            Yp = sum(c[k] * t for k, t in zip(("Y_v", "Y_r", "Y_vvv", "Y_vvr", "Y_vrr", "Y_rrr"), terms))
+            Np = sum(c[k] * t for k, t in zip(("N_v", "N_r", "N_vvv", "N_vvr", "N_vrr", "N_rrr"), terms))
+            X_P = 0.3 * q
+            X, Y, N = q * Xp + X_P + m_y * v_m * r, q * Yp - m_x * u * r, q * L * Np
+            kind = "static_drift" if rp == 0.0 else "circular_motion"
+            rows.append(f"{kind},{U * 3600 / 1852!r},{beta!r},{rp!r},0,{X!r},{Y!r},{N / 1e3!r},{L},{d},{rho},{X_P!r},"
+                        f"{c['m_x']},{c['m_y']}")
+    return "\n".join(rows) + "\n"
+
+
 def damped_oscillator(t, x0, m, b, k):
     """Free decay of m x'' + b x' + k x = 0 from x(0) = x0, x'(0) = 0 (underdamped)."""
     wn = np.sqrt(k / m)

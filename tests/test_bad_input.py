@@ -276,6 +276,11 @@ CASES = {
 @pytest.mark.parametrize("case", sorted(CASES), ids=sorted(CASES))
 def test_bad_input_is_one_line_exit_2_and_leaves_nothing(case, tmp_path, capsys, monkeypatch):
     build, message = CASES[case]
+    run_case(build, message, tmp_path, capsys, monkeypatch)
+
+
+def run_case(build, message: str, tmp_path, capsys, monkeypatch) -> None:
+    """Run one bad-input case: exit 2, the message in the one error line, no traceback, nothing left."""
     monkeypatch.chdir(tmp_path)  # a default output folder (out/) would appear here
     argv = build(tmp_path)
     before = {p for p in tmp_path.rglob("*")}

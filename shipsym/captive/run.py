@@ -22,8 +22,8 @@ from ..core.dynamics import fictitious_force
 from ..core.model import ShipModel
 from ..errors import ForcingError, ScenarioError
 from ..parallel import parallel_map
-from ..solvers.base import TimeGrid, memory_budget
-from ..solvers.rk4 import RK4
+from ..solvers.base import TimeGrid
+from ..solvers.rk4 import MAX_STEPS_PER_OUTPUT, RK4
 from ..version import __version__
 from .carriage import captive_scenario
 from .programme import MEAN_FRACTION, CaptiveSpec, CaptiveTest, load_captive_spec
@@ -57,13 +57,11 @@ class CaptiveRig:
         longest = int(np.argmax(durations))
         # one output step count for every test; the RK4 step divides each test's output step
         steps = np.ceil(durations[longest] / spec.samples / m.simulation.dt)
-        size = 8.0 * (m.n_states + 1) * steps  # the RK4 states between two outputs that the loop keeps
-        if not np.isfinite(size) or size > memory_budget():
+        if not np.isfinite(steps) or steps > MAX_STEPS_PER_OUTPUT:
             raise ScenarioError(f"tests[{longest}]", f"the {tests[longest].kind} test lasts {durations[longest]:.4g} s "
-                                f"({durations[longest] * tests[longest].speed / L:.4g} ship lengths): "
-                                f"{steps:.4g} RK4 steps of {m.simulation.dt:g} s between outputs would need about "
-                                f"{size / 1e9:.3g} GB, over the memory budget of {memory_budget() / 1e9:g} GB "
-                                "(SHIPSYM_MEMORY_BUDGET): check its frequency, carriage.speed and settle_lengths")
+                                f"({durations[longest] * tests[longest].speed / L:.4g} ship lengths): {steps:.4g} RK4 "
+                                f"steps of {m.simulation.dt:g} s between its {spec.samples} outputs, more than "
+                                f"{MAX_STEPS_PER_OUTPUT:,}: check its frequency, carriage.speed and settle_lengths")
         self.every = max(1, int(steps))
         #: the programme's RK4 steps and a time estimate (s, one core; about 3e9 instructions/s assumed, four
         #: right-hand sides a step)

@@ -14,8 +14,8 @@ import numpy as np
 
 from ..core.model import ShipModel
 from ..errors import SolverError
-from .base import (MAX_CHUNK, LoopCache, Run, Solver, TimeGrid, check_chunk, loop_build, memory_budget,
-                   solver_option, step_symbols)
+from .base import (MAX_CHUNK, LoopCache, Run, Solver, TimeGrid, check_chunk, loop_build, solver_option,
+                   step_symbols)
 
 
 def rk4_step(model: ShipModel) -> ca.Function:
@@ -39,6 +39,29 @@ def rk4_step(model: ShipModel) -> ca.Function:
                        ["s", "t0", "dt", "p", "d"], ["s_next"], {"cse": True})
 
 
+#: the widest single mapaccum of RK4 steps: CasADi keeps every iteration's work (about 30 kB a step for the
+#: KVLCC2), so longer runs of steps between two outputs are nested loops of at most this many
+REPEAT_WIDTH = 64
+#: the most RK4 steps between two outputs (beyond, the output grid is far coarser than the dynamics)
+MAX_STEPS_PER_OUTPUT = 1_000_000
+
+
+def repeated_step(step: ca.Function, n: int, ns: int, nd: int) -> ca.Function:
+    """n RK4 steps as one function (s_aug, t0, dt, p, d) -> s_aug after n steps, with memory that grows with
+    REPEAT_WIDTH x log(n), not n: loops of at most REPEAT_WIDTH steps nested, then the remainder."""
+    s_in, t0, dt, p, d = ca.MX.sym("s", ns + 1), ca.MX.sym("t0"), ca.MX.sym("dt"), ca.MX.sym("p", step.size1_in(3)), \
+        ca.MX.sym("d", nd)
+    if n <= REPEAT_WIDTH:
+        out = step.mapaccum(f"rk4_{n}", n)(s_in, t0, dt, p, d)[:, -1]
+        return ca.Function(f"steps_{n}", [s_in, t0, dt, p, d], [out])
+    blocks, rest = divmod(n, REPEAT_WIDTH)
+    block = repeated_step(step, REPEAT_WIDTH, ns, nd)
+    out = repeated_step(block, blocks, ns, nd)(s_in, t0, dt, p, d) if blocks > 1 else block(s_in, t0, dt, p, d)
+    if rest:
+        out = repeated_step(step, rest, ns, nd)(out, t0, dt, p, d)
+    return ca.Function(f"steps_{n}", [s_in, t0, dt, p, d], [out])
+
+
 def rk4_chunk_function(model: ShipModel, output_every: int, chunk_size: int) -> ca.Function:
     """(s_aug, t0, dt, p) -> (S_aug, Y[, W]): chunk_size output steps of output_every RK4 steps each."""
     step = rk4_step(model)
@@ -46,12 +69,7 @@ def rk4_chunk_function(model: ShipModel, output_every: int, chunk_size: int) -> 
     sa = ca.MX.sym("s_aug", ns + 1)
     t0, dt, p = ca.MX.sym("t0"), ca.MX.sym("dt"), ca.MX.sym("p", model.parameters.size)
     d = model.derived(p)  # parameter-only terms (M_T^-1), once per chunk, not per step
-    if output_every > 1:
-        inner = step.mapaccum("rk4_inner", output_every)
-        s_in, d_in = ca.MX.sym("s", ns + 1), ca.MX.sym("d", d.numel())
-        macro = ca.Function("macro_step", [s_in, t0, dt, p, d_in], [inner(s_in, t0, dt, p, d_in)[:, -1]])
-    else:
-        macro = step
+    macro = repeated_step(step, output_every, ns, d.numel()) if output_every > 1 else step
     S = macro.mapaccum("rk4_loop", chunk_size)(sa, t0, dt, p, d)
     T = t0 + dt * S[ns, :]
     outs = [S, model.outputs_core.map(chunk_size)(T, S[:ns, :], p, d)]
@@ -66,13 +84,10 @@ _LOOPS = LoopCache()
 
 
 def check_loop_memory(model: ShipModel, every: int, output_step: float, dt: float) -> None:
-    """Refuse a loop whose RK4 steps between two outputs would not fit the memory budget (CasADi's mapaccum
-    keeps each step's state)."""
-    size = 8.0 * (model.n_states + 1) * every
-    if size > memory_budget():
-        raise SolverError(f"{every:,} RK4 steps of {dt:g} s between two outputs {output_step:g} s apart would "
-                          f"need about {size / 1e9:.3g} GB, over the memory budget of {memory_budget() / 1e9:g} GB "
-                          "(SHIPSYM_MEMORY_BUDGET): give a smaller output step or a larger dt")
+    """Refuse a loop of more than MAX_STEPS_PER_OUTPUT RK4 steps between two outputs."""
+    if every > MAX_STEPS_PER_OUTPUT:
+        raise SolverError(f"{every:,} RK4 steps of {dt:g} s between two outputs {output_step:g} s apart: more than "
+                          f"{MAX_STEPS_PER_OUTPUT:,}; give a smaller output step or a larger dt")
 
 
 @dataclass(frozen=True)

@@ -78,7 +78,7 @@ def test_failed_solve_names_the_binding_constraint(tmp_path, capsys):
     (tmp_path / "ocp.yaml").write_text(f"""
 name: too_small_rudder
 ship: {tmp_path}/ship.yaml
-ocp: {{horizon: 120 s, interval: 1 s, heading_tolerance: 1 deg, max_iterations: 40}}
+ocp: {{horizon: 120 s, interval: 1 s, heading_tolerance: 1 deg, max_iterations: 100}}
 """)
     code = main(["ocp", str(tmp_path / "ocp.yaml"), "-o", str(tmp_path / "o.nc")])
     err = capsys.readouterr().err
