@@ -42,3 +42,10 @@ class ParameterError(ShipsymError, KeyError):
 
     def __str__(self) -> str:  # KeyError would print the message in quotes
         return str(self.args[0])
+
+
+class VariableError(ShipsymError, KeyError):
+    """A state or output variable (or output time) that a result does not have."""
+
+    def __str__(self) -> str:
+        return str(self.args[0])

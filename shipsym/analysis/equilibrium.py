@@ -378,6 +378,11 @@ def solve_equilibrium(model: ShipModel, *, solve: tuple[str, ...] = (), speed: f
                       course_rate: float = 0.0) -> Equilibrium:
     """The steady state of the model (see the module docstring); `course_rate` with the rudder solved: a
     steady turn at that psi_dot (a reverse-spiral point)."""
+    if not isinstance(model, ShipModel):
+        raise AnalysisError(f"solve_equilibrium: expected a ShipModel; got {type(model).__name__}")
+    solve = (solve,) if isinstance(solve, str) else tuple(solve)
+    if speed is not None and (isinstance(speed, bool) or not isinstance(speed, (int, float, np.floating))):
+        raise AnalysisError(f"solve_equilibrium: the speed is a number in m/s; got {speed!r}")
     problem = SteadyProblem(model, solve, speed=speed is not None, t=t)
     return problem.solve(p, speed=speed, course_rate=course_rate, tol=tol)
 

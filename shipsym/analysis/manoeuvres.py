@@ -104,6 +104,11 @@ def angle_switch(ds: xr.Dataset, default: float) -> float:
 
 
 def indices(ds: xr.Dataset) -> Indices:
+    """The turning-circle or zig-zag indices of a run's Dataset (`res.to_dataset()` or a results file)."""
+    if not isinstance(ds, xr.Dataset):
+        raise AnalysisError(f"indices: expected a run's xarray Dataset (res.to_dataset()); got {type(ds).__name__}")
+    if "vessel_lpp" not in ds.attrs or not {"x", "y", "psi"} <= set(ds.variables):
+        raise AnalysisError("indices: not a manoeuvre's results (they need the vessel's Lpp and x, y, psi)")
     lpp = float(ds.attrs["vessel_lpp"])
     kind = ds.attrs.get("rudder_command", "")
     if kind == "zigzag":

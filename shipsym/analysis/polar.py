@@ -29,7 +29,7 @@ import xarray as xr
 from ..core.model import ShipModel
 from ..errors import AnalysisError, ScenarioError
 from ..parallel import parallel_map
-from ..scenario.load import load_ship, open_study_file
+from ..scenario.load import load_ship, open_study_file, path_argument
 from ..scenario.schema import Node
 from ..scenario.spec import Scenario
 from ..solvers.base import memory_budget
@@ -105,7 +105,7 @@ POLAR_SETS = {
 
 def load_polar_spec(path: str | Path) -> PolarSpec:
     """A polar file (see scenarios/kvlcc2_sails_polar.yaml)."""
-    path = Path(path)
+    path = path_argument(path, "load_polar_spec")
     text, top, name = open_study_file(path, "polar")
     ship = load_ship(top, overridden=POLAR_SETS)
     p = top.node("polar")
@@ -288,6 +288,8 @@ def polar_row(ship: PolarShip, condition: tuple[str, float], tws: float, twas: n
 def compute_polar(spec: PolarSpec, *, dask_address: str | None = None, workers: int = 2,
                   progress=None) -> xr.Dataset:
     """The polar of a spec as an xarray Dataset with dims (condition, tws, twa); `progress(done, total)` per row."""
+    if not isinstance(spec, PolarSpec):
+        raise ScenarioError("", f"compute_polar: expected a PolarSpec (load_polar_spec(path)); got {type(spec).__name__}")
     conditions = spec.conditions
     rows = [(c, i) for c in range(len(conditions)) for i in range(len(spec.tws))]
     if spec.path is not None and (workers > 1 or dask_address):

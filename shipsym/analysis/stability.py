@@ -217,6 +217,9 @@ def side_step(eq: Equilibrium, length: float) -> np.ndarray:
 
 def linearisations(eq: Equilibrium, linear: LinearModel | None = None) -> tuple[Linearisation, ...]:
     """The linearisation about a steady state; the two one-sided ones (starboard, port) on a kink."""
+    if not isinstance(eq, Equilibrium):
+        raise AnalysisError(f"linearisations: expected an Equilibrium (solve_equilibrium(model)); got "
+                            f"{type(eq).__name__}")
     linear = LinearModel(eq.model) if linear is None else linear
     L = _length(eq.model)
     e0 = linear.state_of(eq)
@@ -467,6 +470,8 @@ def analyse_stability(scenario: Scenario, *, solve: tuple[str, ...] = ("rudder",
     """The steady state (rudder held at a constant angle), its linearisations and optionally the spirals:
     the reverse spiral for |r'| up to that of the largest Dieudonné angle, Dieudonné's with holds of
     `hold` s (default 90 L/U), ±`spiral_range` in 1 deg steps, 0.25 deg steps within ±2 deg."""
+    if not isinstance(scenario, Scenario):
+        raise AnalysisError(f"analyse_stability: expected a Scenario (load_scenario(path)); got {type(scenario).__name__}")
     model = ShipModel(with_fixed_rudder(scenario))
     eq = SteadyProblem(model, solve, speed=speed is not None).solve(speed=speed)
     model_p = eq.p  # the rudder held at the solved angle (and the solved propeller speed) from now on

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ScenarioError
-from ..scenario.load import extra_force_column, load_ship, open_study_file
+from ..scenario.load import extra_force_column, load_ship, open_study_file, path_argument
 from ..scenario.schema import Node
 from ..scenario.spec import Scenario
 
@@ -163,7 +163,7 @@ CARRIAGE_SETS = {
 
 def load_captive_spec(path: str | Path) -> CaptiveSpec:
     """A captive-test programme file."""
-    path = Path(path)
+    path = path_argument(path, "load_captive_spec")
     text, top, name = open_study_file(path, "captive-test")
     ship = load_ship(top, overridden=CARRIAGE_SETS)
     if "lpp" not in ship.vessel.particulars or "draught" not in ship.vessel.particulars:

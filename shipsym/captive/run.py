@@ -215,6 +215,9 @@ def run_programme(spec: CaptiveSpec, *, workers: int = 2, dask_address: str | No
                   progress=None, announce=None) -> xr.Dataset:
     """Every test of the programme: a Dataset with a `test` dimension (steady values) and the time series
     (dims test, sample). `announce(line)` hears the size and time estimate before the tests run."""
+    if not isinstance(spec, CaptiveSpec):
+        raise ScenarioError("", f"run_programme: expected a CaptiveSpec (load_captive_spec(path)); got "
+                                f"{type(spec).__name__}")
     n = len(spec.tests)
     rig = CaptiveRig(spec)
     check_programme(rig)

@@ -136,6 +136,9 @@ class ShipModel:
     """
 
     def __init__(self, scenario: Scenario) -> None:
+        if not isinstance(scenario, Scenario):
+            raise ScenarioError("", f"ShipModel: expected a Scenario (shipsym.load_scenario(path)); got "
+                                    f"{type(scenario).__name__}")
         self.scenario = scenario
         self.name = scenario.name
         self.simulation = scenario.simulation

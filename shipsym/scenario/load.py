@@ -433,6 +433,8 @@ def parse_scenario(text: str, path: Path | None = None, overrides: Mapping[str, 
     (e.g. a rudder area the vessel file gives), and is then checked like any key of the file.
     """
     data = read_yaml(text)
+    if overrides is not None:
+        overrides = _checked_overrides(overrides)
     if overrides:
         data = edit_mapping(data, overrides, add=True)
         text = (f"# {path.name if path else 'scenario'} with overrides: "
@@ -463,10 +465,29 @@ def scenario_from_mapping(data: Any, text: str, path: Path | None = None) -> Sce
 
 def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None) -> Scenario:
     """A scenario from a YAML file, optionally with `overrides` of its fields (see `parse_scenario`)."""
-    path = Path(path)
+    path = path_argument(path, "load_scenario")
     if not path.is_file():
         raise ScenarioError("", f"no such scenario file: {path}")
     return parse_scenario(read_text(path), path, overrides)
+
+
+def path_argument(path: Any, what: str) -> Path:
+    """A file path given to a public function (text or os.PathLike), else a one-line error."""
+    import os
+
+    if isinstance(path, bool) or not isinstance(path, (str, os.PathLike)):
+        raise ScenarioError("", f"{what}: expected a file path; got {path!r}")
+    return Path(path)
+
+
+def _checked_overrides(overrides: Any) -> Mapping[str, Any]:
+    """Overrides given to a public function: a mapping of YAML paths (text) to values."""
+    if not isinstance(overrides, Mapping):
+        raise ScenarioError("overrides", f"expected a mapping of YAML paths to values; got {type(overrides).__name__}")
+    for key in overrides:
+        if not isinstance(key, str) or not key:
+            raise ScenarioError("overrides", f"expected YAML paths (text, e.g. 'simulation.t_end') as keys; got {key!r}")
+    return overrides
 
 
 def load_edited(path: str | Path, set: Mapping[str, Any] | None = None, add: Mapping[str, Any] | None = None,
@@ -485,7 +506,7 @@ def load_edited(path: str | Path, set: Mapping[str, Any] | None = None, add: Map
 def open_study_file(path: str | Path, what: str) -> tuple[str, Node, str]:
     """(text, top node, name) of a study file (OCP, polar, captive tests) that names a ship scenario: read with
     the guards of scenario files, its `name` (default the file's stem) and `description` taken."""
-    path = Path(path)
+    path = path_argument(path, f"a {what} file")
     if not path.is_file():
         raise ScenarioError("", f"no such {what} file: {path}")
     text = read_text(path)

@@ -16,7 +16,7 @@ import numpy as np
 
 from ..core.forcing import SINGULAR_RATIO, hadamard_ratio
 from ..core.model import ShipModel
-from ..errors import DivergenceError, ForcingError, ShipsymError, SolverError
+from ..errors import DivergenceError, ForcingError, ShipsymError, SolverError, VariableError
 from ..scenario.spec import nearest_grid_ends
 from .compiled import LoopBuild
 
@@ -128,6 +128,8 @@ class SimulationResult:
         return tuple(self.model.state_names) + tuple(ch.name for ch in self.model.channels)
 
     def __getitem__(self, name: str) -> np.ndarray:
+        if not isinstance(name, str):
+            raise VariableError(f"variables are named by text (res['psi']); got {name!r}")
         if name in self.model.state_names:
             return self.states[:, self.model.state_names.index(name)]
         try:
@@ -135,8 +137,9 @@ class SimulationResult:
         except KeyError:
             import difflib
 
-            near = difflib.get_close_matches(name, self.names, n=3)
-            raise KeyError(f"no state or output named {name!r}" + (f"; did you mean {', '.join(near)}?" if near else "")) from None
+            near = difflib.get_close_matches(str(name), self.names, n=3)
+            raise VariableError(f"no state or output named {name!r}" + (f"; did you mean {', '.join(near)}?" if near
+                                                                         else "")) from None
 
     def at(self, name: str, time: float) -> float:
         """The value of a variable at an output time (the nearest output, which must be within 1e-9 s)."""
@@ -144,7 +147,7 @@ class SimulationResult:
             raise SolverError(f"at(): expected a finite time in s; got {time!r}")
         k = int(np.argmin(np.abs(self.t - time)))
         if abs(self.t[k] - time) > 1e-9 * max(1.0, abs(time)):
-            raise KeyError(f"t = {time:g} s is not an output time (outputs every {self.t[1] - self.t[0]:g} s)")
+            raise VariableError(f"t = {time:g} s is not an output time (outputs every {self.t[1] - self.t[0]:g} s)")
         return float(self[name][k])
 
     def to_dataset(self) -> "xr.Dataset":
