@@ -23,6 +23,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
+from shipsym import stopping
 from shipsym.solvers.compiled import LoopBuild
 from shipsym.errors import ScenarioError
 from shipsym.forces.rudder import AutopilotCommand, RateCommand, Rudder
@@ -253,7 +254,9 @@ class HeadingOCP:
             sol = opti.solve()
             value, success = sol.value, True
         except RuntimeError:
+            stopping.check()  # a signal that IPOPT reported as an exception of its own is a stop, not a failure
             value, success = opti.debug.value, False
+        stopping.check()
         wall = time.perf_counter() - start
         stats = opti.stats()
         X = np.array(value(self.X)).T

@@ -9,7 +9,9 @@ import argparse
 import sys
 from pathlib import Path
 
+from . import stopping
 from .errors import ScenarioError, ShipsymError
+from .stopping import Terminated
 
 
 def _seconds(text: str) -> float:
@@ -613,14 +615,16 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-class Terminated(BaseException):
-    """SIGTERM, raised in the main thread so that temporary files are removed on the way out."""
-
-
 def _on_sigterm(signum, frame) -> None:
+    stopping.request("terminated")
     _quiet_threads()
     _stop_children()
     raise Terminated()
+
+
+def _on_sigint(signum, frame) -> None:
+    stopping.request("interrupted")
+    raise KeyboardInterrupt()
 
 
 def _quiet_threads() -> None:
@@ -643,11 +647,18 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     warnings.showwarning = _plain_warning
     previous = signal.signal(signal.SIGTERM, _on_sigterm) if _main_thread() else None
+    previous_int = signal.signal(signal.SIGINT, _on_sigint) if _main_thread() else None
     try:
         return args.func(args)
     except ShipsymError as exc:  # the user's input or run, in one line; anything else is a bug: a traceback
+        if stopping.requested():
+            return _stopped()
         print(f"shipsym: error: {exc}", file=sys.stderr)
         return 2
+    except Exception:
+        if stopping.requested():  # a native call (CasADi, IPOPT) turned the signal into its own error
+            return _stopped()
+        raise
     except BrokenPipeError:  # the reader went away (`| head`): stop quietly, as other command-line tools do
         import os
 
@@ -664,6 +675,19 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
+        if previous_int is not None:
+            signal.signal(signal.SIGINT, previous_int)
+
+
+def _stopped() -> int:
+    """The end of a command a signal stopped, however it came back."""
+    _quiet_threads()
+    _stop_children()
+    if stopping.requested() == "terminated":
+        print("shipsym: terminated", file=sys.stderr)
+        return 143
+    print("shipsym: interrupted", file=sys.stderr)
+    return 130
 
 
 def _main_thread() -> bool:

@@ -154,3 +154,117 @@ def test_ctrl_c_ends_a_run_in_one_line_with_exit_130_and_no_file(tmp_path):
     assert proc.returncode == 130, err
     assert err.rstrip().endswith("shipsym: interrupted") and "Traceback" not in err  # after the progress bar
     assert not list(tmp_path.rglob("*.nc")) and not list(tmp_path.rglob("*.tmp"))
+
+
+def _handles_sigterm(pid: int) -> bool:
+    """Whether the process has installed a SIGTERM handler (bit 15 of SigCgt in /proc/PID/status)."""
+    try:
+        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+            if line.startswith("SigCgt:"):
+                return bool(int(line.split()[1], 16) >> (signal.SIGTERM - 1) & 1)
+    except OSError:
+        pass
+    return False
+
+
+@pytest.mark.parametrize("delay", [0.5, 3.0, 7.0])
+def test_sigterm_at_any_phase_of_an_ocp_is_a_stop_not_a_failed_solve(tmp_path, delay):
+    """SIGTERM while the OCP builds, compiles, runs the forcing comparisons or sits in IPOPT (`delay` after the
+    command is up): exit 143 and 'shipsym: terminated' (IPOPT used to report the signal as
+    NonIpopt_Exception_Thrown, exit 1), no file."""
+    proc = subprocess.Popen([sys.executable, "-m", "shipsym.cli", "ocp", str(SCENARIOS / "ocp_heading_wind.yaml"),
+                             "-o", str(tmp_path / "o.nc")], cwd=tmp_path, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and proc.poll() is None and not _handles_sigterm(proc.pid):
+        time.sleep(0.05)
+    time.sleep(delay)
+    if proc.poll() is not None:
+        pytest.skip("the OCP finished before the signal")
+    proc.send_signal(signal.SIGTERM)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 143, err
+    assert err.strip().splitlines()[-1] == "shipsym: terminated" and "Traceback" not in err
+    assert not (tmp_path / "o.nc").exists() and not list(tmp_path.rglob("*.tmp"))
+
+
+def test_a_killed_pool_command_leaves_no_worker(tmp_path):
+    """SIGKILL of the command (no handler runs): its pool workers die with it (parent-death signal)."""
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    proc = subprocess.Popen([sys.executable, "-m", "shipsym.cli", "rudder-design", str(SCENARIOS / "ocp_heading_wind.yaml"),
+                             "--areas", "10,112.5", "-o", str(tmp_path / "f.png")], env=env, cwd=tmp_path,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    workers: list[int] = []
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and len(workers) < 2:
+        own = Path(f"/proc/{proc.pid}/cmdline").read_bytes() if proc.poll() is None else b""
+        workers = [c for c in _children(proc.pid) if _cmdline(c) == own] if own else []
+        time.sleep(0.2)
+    assert proc.poll() is None and workers, "the pool did not start"
+    proc.kill()
+    proc.communicate(timeout=30)
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and [w for w in workers if _alive(w)]:
+        time.sleep(0.2)
+    assert not [w for w in workers if _alive(w)], "pool workers outlived the killed command"
+
+
+def test_a_full_disk_is_one_line_naming_the_file(tmp_path, capsys, monkeypatch):
+    """A write that fails for lack of space (netCDF4 reports it as 'NetCDF: HDF error') is one line naming the
+    file and 'no space left', exit 2, nothing left."""
+    import errno
+
+    import xarray as xr
+
+    from shipsym.cli import main
+
+    def full(self, *args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", full)
+    code = main(["run", str(SCENARIOS / "towed_box.yaml"), "--no-plot", "-o", str(tmp_path / "r.nc")])
+    err = capsys.readouterr().err
+    assert code == 2 and "r.nc: no space left on the device" in err and "Traceback" not in err
+    assert not list(tmp_path.iterdir())
+
+
+def test_a_dask_address_that_is_not_a_scheduler_is_one_line_within_the_timeout(tmp_path, capsys, monkeypatch):
+    """A server on loopback that answers like a web server: one line naming --dask within the connect timeout."""
+    import socket
+    import threading
+
+    from shipsym.cli import main
+
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen(4)
+    port = server.getsockname()[1]
+    stop = threading.Event()
+
+    def answer() -> None:
+        server.settimeout(0.2)
+        while not stop.is_set():
+            try:
+                conn, _ = server.accept()
+            except OSError:
+                continue
+            conn.sendall(b"HTTP/1.0 200 OK\r\n\r\n" + b"\xff" * 64)
+            time.sleep(0.5)
+            conn.close()
+
+    thread = threading.Thread(target=answer, daemon=True)
+    thread.start()
+    monkeypatch.setenv("SHIPSYM_DASK_TIMEOUT", "3")
+    monkeypatch.chdir(tmp_path)
+    start = time.monotonic()
+    try:
+        code = main(["captive", str(SCENARIOS / "kvlcc2_captive.yaml"), "--dask", f"tcp://127.0.0.1:{port}",
+                     "--no-plot", "-o", str(tmp_path / "c.nc")])
+    finally:
+        stop.set()
+        thread.join()
+        server.close()
+    err = capsys.readouterr().err
+    assert code == 2 and "--dask: cannot reach a Dask scheduler" in err and "Traceback" not in err
+    assert time.monotonic() - start < 60  # the rig is built first; the connection gives up after 3 + 2 s
+    assert not (tmp_path / "c.nc").exists()
