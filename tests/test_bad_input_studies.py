@@ -391,3 +391,17 @@ def test_the_committed_measured_table_is_the_generated_one():
     from .conftest import captive_hull_table
 
     assert (DATA / "captive_hull.csv").read_text() == captive_hull_table()
+
+
+def test_a_byte_order_mark_and_the_default_output(tmp_path, capsys, monkeypatch):
+    """A table saved with a byte-order mark reads like the plain one; without -o, identify writes
+    out/<data>_coefficients.yaml like every other command writes under out/."""
+    from shipsym.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    bom = tmp_path / "bom.csv"
+    bom.write_bytes(b"\xef\xbb\xbf" + (DATA / "captive_hull.csv").read_bytes())
+    assert main(["identify", str(bom), "--hull"]) == 0
+    assert main(["identify", str(DATA / "captive_hull.csv"), "--hull", "-o", str(tmp_path / "plain.yaml")]) == 0
+    written = (tmp_path / "out" / "bom_coefficients.yaml").read_text().splitlines()
+    assert written[1:] == (tmp_path / "plain.yaml").read_text().splitlines()[1:]  # the first line names the source

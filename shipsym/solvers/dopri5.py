@@ -179,6 +179,9 @@ def integrate(model: ShipModel, x0: np.ndarray, p: np.ndarray, t0: float, t_out:
             stats.steps += int(acc.sum())
             stats.rejected += int(np.count_nonzero(rec[:, 0] < -0.5))
             if not np.all(np.isfinite(c)) or c[1] <= 0:
+                cause = first_non_finite(model, t, x, p)
+                if cause is not None:
+                    raise DivergenceError(f"the right-hand side is not finite at t = {t:g} s: {cause}")
                 raise DivergenceError(f"the adaptive integration failed at t = {c[0]:g} s (step size {c[1]:g} s)")
             if acc.any():
                 chunks.append(rec[acc])  # a copy: the buffer is overwritten by the next call

@@ -81,3 +81,29 @@ def test_ideal_actuator_needs_a_time_based_command():
     with pytest.raises(ScenarioError, match=r"forces\[5\]\.servo_time_constant.*ideal actuator"):
         scenario_with("kvlcc2_turning_35_stbd.yaml",
                       set={"forces.rudder.command": {"type": "autopilot", "heading": "10 deg", "kp": 2}})
+
+
+def test_a_non_finite_right_hand_side_stops_dopri5_with_its_cause(towed_box):
+    """A NaN in the right-hand side is never accepted by the error test: the integration stops at once naming
+    the first non-finite term (it used to reject steps forever at an unchanged step size)."""
+    import time
+
+    from shipsym.errors import DivergenceError
+    from shipsym.solvers.dopri5 import integrate
+
+    p = towed_box.parameter_values()
+    s0 = towed_box.initial_state(p)
+    s0[8] = np.nan  # sway velocity
+    tic = time.perf_counter()
+    with pytest.raises(DivergenceError, match="not finite at t = 0 s: the state v is not finite"):
+        integrate(towed_box, s0, p, 0.0, np.array([1.0, 2.0]), 1e-8, 1e-8)
+    assert time.perf_counter() - tic < 30
+
+
+def test_a_step_count_limit_names_the_cause(towed_box):
+    from shipsym.errors import DivergenceError
+    from shipsym.solvers.dopri5 import integrate
+
+    p = towed_box.parameter_values()
+    with pytest.raises(DivergenceError, match="more than 50 steps"):
+        integrate(towed_box, towed_box.initial_state(p), p, 0.0, np.linspace(1, 100, 100), 1e-12, 1e-12, max_steps=50)
