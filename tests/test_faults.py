@@ -268,3 +268,18 @@ def test_a_dask_address_that_is_not_a_scheduler_is_one_line_within_the_timeout(t
     assert code == 2 and "--dask: cannot reach a Dask scheduler" in err and "Traceback" not in err
     assert time.monotonic() - start < 60  # the rig is built first; the connection gives up after 3 + 2 s
     assert not (tmp_path / "c.nc").exists()
+
+
+def test_a_stopped_command_ends_its_background_compilers(towed_box, monkeypatch, tmp_path):
+    """What a SIGTERM or Ctrl-C does to the optimised build running in the background: its process group is
+    killed and its lock and work folder removed, so no compiler writes into the cache after the command."""
+    monkeypatch.setenv("SHIPSYM_CACHE", str(tmp_path))
+    monkeypatch.setattr(compiled, "QUICK_FIRST_BYTES", 1000)
+    LoopBuild([towed_box.rhs], "rhs_stop")
+    running = compiled.background_builds()
+    assert running and running[0].poll() is None
+    compiled.stop_background_builds()
+    assert all(p.poll() is not None for p in running)
+    time.sleep(0.5)
+    assert not list(tmp_path.glob("*.building")) and not [p for p in tmp_path.iterdir() if p.is_dir()]
+    assert len(list(tmp_path.glob("rhs_stop_*.so"))) == 1  # the quick -O0 build only

@@ -226,6 +226,11 @@ def _start_background(source: str, lib: Path, flags: list[str], cc: str) -> bool
     return True
 
 
+def background_builds() -> list[subprocess.Popen]:
+    """The background builds this process started and has not waited for or stopped."""
+    return list(_BACKGROUND)
+
+
 def stop_background_builds() -> None:
     """End the background builds this process started (their process groups) and remove their locks and work
     folders: a stopped command leaves no compiler running."""
