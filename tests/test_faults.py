@@ -283,3 +283,24 @@ def test_a_stopped_command_ends_its_background_compilers(towed_box, monkeypatch,
     time.sleep(0.5)
     assert not list(tmp_path.glob("*.building")) and not [p for p in tmp_path.iterdir() if p.is_dir()]
     assert len(list(tmp_path.glob("rhs_stop_*.so"))) == 1  # the quick -O0 build only
+
+
+def test_a_full_disk_reported_as_an_hdf_error_is_no_space_left(tmp_path, capsys, monkeypatch):
+    """netCDF4 reports ENOSPC as RuntimeError('NetCDF: HDF error'): the free space decides the message."""
+    import shutil
+    from collections import namedtuple
+
+    import xarray as xr
+
+    from shipsym.cli import main
+
+    def hdf_error(self, *args, **kwargs):
+        raise RuntimeError("NetCDF: HDF error")
+
+    usage = namedtuple("usage", "total used free")
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", hdf_error)
+    monkeypatch.setattr(shutil, "disk_usage", lambda path: usage(10**9, 10**9, 0))
+    code = main(["run", str(SCENARIOS / "towed_box.yaml"), "--no-plot", "-o", str(tmp_path / "r.nc")])
+    err = capsys.readouterr().err
+    assert code == 2 and "r.nc: no space left on the device" in err and "Traceback" not in err
+    assert not list(tmp_path.iterdir())
