@@ -14,7 +14,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy.optimize import brentq, fsolve
 
 from ..errors import AnalysisError
 
@@ -75,6 +74,8 @@ class HullForm:
             pe, pr = np.exp(v)
             area, xb = integrals(pe, pr)
             return [area / L - target_cp, xb / L - self.lcb]
+
+        from scipy.optimize import fsolve
 
         sol = fsolve(eqs, [np.log(2.0), np.log(2.0)], xtol=1e-13)
         pe, pr = np.exp(sol)
@@ -239,4 +240,4 @@ def waterplane(mesh: Mesh, tol: float = 1e-9) -> tuple[float, float, float, floa
     return A, cx, Ixx, Iyy - A * cx**2
 
 
-__all__ = ["HullForm", "Mesh", "hull_mesh", "mesh_hydrostatics", "Hydrostatics", "brentq"]
+__all__ = ["HullForm", "Mesh", "hull_mesh", "mesh_hydrostatics", "Hydrostatics"]

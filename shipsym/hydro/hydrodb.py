@@ -10,11 +10,15 @@ converted to the same layout (`shipsym.wamit`, `shipsym hydrodb convert`).
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    import xarray as xr
+
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import xarray as xr
 
 from ..errors import AnalysisError
 from .hull import Mesh
@@ -67,6 +71,8 @@ def build_database(mesh: Mesh, omegas, headings, *, rho: float = 1025.0, g: floa
                    water_depth: float = np.inf, rotation_center=(0.0, 0.0, 0.0), lid: bool = True) -> xr.Dataset:
     """Run Capytaine on the immersed part of the mesh (body axes): radiation for the six rigid DOFs and
     diffraction for each heading, plus A(inf) and A(0); returns Capytaine's dataset (complex values)."""
+    import xarray as xr
+
     import capytaine as cpt
 
     cmesh = _to_capytaine(mesh).immersed_part()
@@ -107,6 +113,8 @@ def merge_complex(ds: xr.Dataset) -> xr.Dataset:
 
 def split_complex(ds: xr.Dataset) -> xr.Dataset:
     """The inverse of `merge_complex`: NetCDF has no complex type."""
+    import xarray as xr
+
     out = ds.copy()
     for name, var in ds.data_vars.items():
         if np.iscomplexobj(var.values):
@@ -123,6 +131,8 @@ def write_plain(ds: xr.Dataset, path: str | Path) -> None:
 
 def read_database(path: str | Path) -> HydroDB:
     """A Capytaine NetCDF database (or one converted from WAMIT), in shipsym's body axes."""
+    import xarray as xr
+
     with xr.open_dataset(path) as raw:
         ds = merge_complex(raw.load())
     om = ds["omega"].values

@@ -1,12 +1,16 @@
 """Quantities with units in scenario files ('15 kn', '15 deg', '1000 t'), converted to SI with pint."""
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    import pint
+
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
 
 import numpy as np
-import pint
 
 from ..errors import ScenarioError
 
@@ -47,8 +51,10 @@ _EXAMPLES = {
 
 
 @lru_cache(maxsize=1)
-def registry() -> pint.UnitRegistry:
-    """The unit registry (built once: pint's registry is slow to create)."""
+def registry() -> "pint.UnitRegistry":
+    """The unit registry (built once: pint's registry is slow to create, and pint is imported only here)."""
+    import pint
+
     return pint.UnitRegistry()
 
 
@@ -81,7 +87,7 @@ def parse_quantity(value: Any, dimension: str, path: str) -> float:
         q = ureg.Quantity(value.strip())
     except Exception:
         raise ScenarioError(path, f"cannot read {value!r} as a quantity with a unit, e.g. {example}") from None
-    if not isinstance(q, pint.Quantity) or q.unitless and dimension != "angle":
+    if not isinstance(q, ureg.Quantity) or q.unitless and dimension != "angle":
         raise ScenarioError(path, f"missing unit in {value!r}: expected {_a(dimension)}, e.g. {example}")
     target = ureg.Unit(si_unit)
     if dimension == "angle":

@@ -9,7 +9,6 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
-from tqdm import tqdm
 
 from ..core.model import ShipModel, quaternion_gain
 from ..errors import SolverError
@@ -108,6 +107,8 @@ def simulate(
     announce = (lambda line: print(f"{model.name}: {line}", file=sys.stderr, flush=True)) if progress else None
     run = solver.prepare(model, grid, compiled, announce)
     prepare_time = time.perf_counter() - tic
+    from tqdm import tqdm
+
     bar = tqdm(total=grid.n, unit="out", desc=model.name, delay=2.0, disable=not progress, leave=False)
     tic = time.perf_counter()
     y0 = model.outputs(grid.t0, s0, p).full().ravel()
