@@ -10,8 +10,8 @@ from shipsym.scenario.load import load_scenario
 from shipsym.solvers.simulate import simulate
 
 from .heading import HeadingOCP, OCPResult, OCPSpec, heading_error, node_outputs
+from shipsym.scenario.units import DEGREE
 
-DEG = np.pi / 180
 
 
 @dataclass
@@ -66,7 +66,7 @@ def compare_with_forcing(spec: OCPSpec, horizon: float | None = None, announce=N
         rows.append((f"{what}: optimal rudder vs {name}", float(np.mean(opt[window]) * scale),
                      float(np.mean(frc[window]) * scale), float(np.sqrt(np.mean(d**2)) * scale)))
     for name, run in forced.items():
-        for var, unit, sc in (("x", "m", 1.0), ("y", "m", 1.0), ("phi", "deg", 1 / DEG)):
+        for var, unit, sc in (("x", "m", 1.0), ("y", "m", 1.0), ("phi", "deg", 1 / DEGREE)):
             d = (out[var] if var in out else res.states[:, res.model.state_names.index(var)]) - run[var]
             rows.append((f"{var} [{unit}]: optimal rudder − {name} (max |difference|)", float("nan"), float("nan"),
                          float(np.max(np.abs(d)) * sc)))

@@ -24,9 +24,9 @@ from shipsym.scenario.load import load_scenario
 from shipsym.solvers.simulate import simulate
 
 from .heading import heading_error, load_ocp_spec, solve_heading_ocp
+from shipsym.scenario.units import DEGREE
 
-DEG = np.pi / 180
-HEADING_TOLERANCE = 1.0 * DEG
+HEADING_TOLERANCE = 1.0 * DEGREE
 
 
 @dataclass

@@ -32,8 +32,8 @@ from shipsym.scenario.load import load_scenario, open_study_file
 from shipsym.scenario.spec import Scenario
 from shipsym.solvers.rk4 import rk4_step
 from shipsym.solvers.simulate import simulate
+from shipsym.scenario.units import DEGREE
 
-DEG = np.pi / 180
 #: servo of the autopilot run that makes the initial guess when the rudder's actuator is ideal
 GUESS_SERVO_TIME_CONSTANT = 0.5  # s, full scale, assumed
 
@@ -141,6 +141,13 @@ class OCPResult:
     p: np.ndarray
     message: str = ""
 
+    def __repr__(self) -> str:
+        """A summary of a few lines (the trajectories are in `states` and `rate`)."""
+        return (f"OCPResult of {self.model.name}: {'solved' if self.success else 'FAILED'} ({self.status}) in "
+                f"{self.iterations} iterations, {self.solve_time:.3g} s\n"
+                f"  {len(self.t) - 1} intervals to t = {self.t[-1]:g} s, objective {self.objective:.6g}, "
+                f"max |rudder rate| {np.degrees(np.max(np.abs(self.rate))):.3g} deg/s")
+
     def psi(self) -> np.ndarray:
         q = self.states[:, 3:7]
         return np.arctan2(2 * (q[:, 1] * q[:, 2] + q[:, 0] * q[:, 3]), 1 - 2 * (q[:, 2] ** 2 + q[:, 3] ** 2))
@@ -201,7 +208,7 @@ class HeadingOCP:
         if spec.heading_tolerance is not None:
             opti.subject_to(opti.bounded(-spec.heading_tolerance, heading_error(psi, spec.heading),
                                          spec.heading_tolerance))
-        err = heading_error(psi, spec.heading) / DEG
+        err = heading_error(psi, spec.heading) / DEGREE
         residual = ca.vertcat(ca.vec(np.sqrt(h * spec.w_heading) * err), ca.vec(np.sqrt(h * spec.w_rate) * self.U / self.rate_max))
         J = ca.sumsqr(residual)
         opti.minimize(J)
@@ -277,17 +284,17 @@ class HeadingOCP:
         at_rate = np.abs(res.rate) >= self.rudder.rate * (1 - tol)
         parts = [f"IPOPT: {res.status}"]
         if at_angle.any():
-            parts.append(f"rudder angle limit ±{self.rudder.max_angle / DEG:.3g}° binds at {int(at_angle.sum())} of "
+            parts.append(f"rudder angle limit ±{self.rudder.max_angle / DEGREE:.3g}° binds at {int(at_angle.sum())} of "
                          f"{len(at_angle)} nodes (from t = {res.t[np.argmax(at_angle)]:.0f} s)")
         if at_rate.any():
-            parts.append(f"rudder rate limit ±{self.rudder.rate / DEG:.3g}°/s binds on {int(at_rate.sum())} intervals")
+            parts.append(f"rudder rate limit ±{self.rudder.rate / DEGREE:.3g}°/s binds on {int(at_rate.sum())} intervals")
         nxt = np.array([self.F(res.states[k], res.rate[k], res.t[k], res.p, self.model.derived(res.p)).full().ravel()
                         for k in range(self.N)])
         defect = np.max(np.abs((nxt - res.states[1:]) / self.scale))
         if defect > 1e-6:
             parts.append(f"the dynamics are not satisfied (largest scaled defect {defect:.2g})")
-        parts.append(f"max |ψ − ψ_ref| = {np.max(np.abs(heading_error(res.psi(), self.spec.heading))) / DEG:.2f}°"
-                     + (f" (bound {self.spec.heading_tolerance / DEG:g}°)" if self.spec.heading_tolerance else ""))
+        parts.append(f"max |ψ − ψ_ref| = {np.max(np.abs(heading_error(res.psi(), self.spec.heading))) / DEGREE:.2f}°"
+                     + (f" (bound {self.spec.heading_tolerance / DEGREE:g}°)" if self.spec.heading_tolerance else ""))
         return "; ".join(parts)
 
 
@@ -311,14 +318,14 @@ def ocp_dataset(res: OCPResult, spec: OCPSpec):
     """The OCP solution as an xarray Dataset on the node times."""
     import xarray as xr
 
-    from shipsym.version import __version__
+    from shipsym.io.results import result_attributes
 
     model = res.model
     data = {n: ("time", res.states[:, i], {"units": u}) for i, (n, u) in enumerate(zip(model.state_names, model.state_units))}
     for c in model.channels:
         data.setdefault(c.name, ("time", node_outputs(res)[c.name], {"units": c.unit, "long_name": c.long_name}))
     data["rudder_rate"] = ("time", np.append(res.rate, np.nan), {"units": "rad/s", "long_name": "optimal rudder rate"})
-    attrs = {"title": f"shipsym OCP: {spec.name}", "scenario": spec.text, "ship_scenario": model.scenario.text,
-             "shipsym_version": __version__, "ipopt_status": res.status, "iterations": res.iterations,
-             "solve_time_s": res.solve_time, "objective": res.objective, "success": int(res.success)}
+    attrs = result_attributes("OCP", spec.name, spec.text, ship_scenario=model.scenario.text, ipopt_status=res.status,
+                              iterations=res.iterations, solve_time_s=res.solve_time, objective=res.objective,
+                              success=int(res.success))
     return xr.Dataset(data, coords={"time": ("time", res.t, {"units": "s"})}, attrs=attrs)

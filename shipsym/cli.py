@@ -229,7 +229,7 @@ def _stability(args: argparse.Namespace) -> int:
 
 def _polar(args: argparse.Namespace) -> int:
     from .analysis.polar import POLAR_SECONDS_PER_POINT, compute_polar, load_polar_spec, summary
-    from .io.files import checked_output, write_all
+    from .io.files import write_all
     from .io.plotting import figure_writer, polar_figure
     from .io.results import netcdf_writer
 
@@ -268,7 +268,7 @@ def _progress_lines(what: str):
 def _captive(args: argparse.Namespace) -> int:
     from .captive.programme import load_captive_spec
     from .captive.run import run_programme, steady_table
-    from .io.files import checked_output, write_all
+    from .io.files import write_all
     from .io.plotting import captive_figure, figure_writer
     from .io.results import netcdf_writer
 

@@ -91,18 +91,11 @@ CASES = {
     "resistance mmg without R_0": (
         lambda t: eq(t, name=TURN, set={"vessel.file": str(_vessel_without(t, "R_0"))}),
         "R_0: missing required field"),
-    "missing N_rrr in the vessel file": (
-        lambda t: eq(t, name=TURN, set={"vessel.file": str(_vessel_without(t, "N_rrr"))}),
-        "forces[3].N_rrr: missing required field (give it here or in"),
-    "missing Y_v in the vessel file": (
-        lambda t: eq(t, name=TURN, set={"vessel.file": str(_vessel_without(t, "Y_v"))}),
-        "forces[3].Y_v: missing required field"),
-    "missing N_r in the vessel file": (
-        lambda t: eq(t, name=TURN, set={"vessel.file": str(_vessel_without(t, "N_r"))}),
-        "forces[3].N_r: missing required field"),
-    "missing m_y in the vessel file": (
-        lambda t: eq(t, name=TURN, set={"vessel.file": str(_vessel_without(t, "m_y"))}),
-        "forces[3].m_y: missing required field"),
+    # a coefficient missing from the vessel file is missing, not a misspelling of its neighbour (Y_rrr, Y_r, …)
+    **{f"missing {key} in the vessel file": (
+        lambda t, key=key: eq(t, name=TURN, set={"vessel.file": str(_vessel_without(t, key))}),
+        f"forces[3].{key}: missing required field (give it here or in KVLCC2's vessel file, models.mmg_hull)")
+       for key in ("N_rrr", "Y_v", "N_r", "m_y", "Y_rrr", "X_vvvv")},
     "misspelt key in the vessel file": (
         lambda t: eq(t, name=TURN, set={"vessel.file": str(_vessel_renamed(t, "gm_transverse", "gm_tranverse"))}),
         "k.yaml:"),

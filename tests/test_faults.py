@@ -103,20 +103,26 @@ def test_files_get_the_users_umask(tmp_path, monkeypatch):
         assert (tmp_path / name).stat().st_mode & 0o777 == 0o644, name
 
 
+def _pool_workers(proc: subprocess.Popen) -> list[int]:
+    """The pids of a command's two process-pool workers, once both have started (forked workers carry the
+    parent's command line)."""
+    workers: list[int] = []
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and len(workers) < 2:
+        own = Path(f"/proc/{proc.pid}/cmdline").read_bytes() if proc.poll() is None else b""
+        workers = [c for c in _children(proc.pid) if _cmdline(c) == own] if own else []
+        time.sleep(0.2)
+    assert proc.poll() is None and workers, "the pool did not start"
+    return workers
+
+
 def test_sigterm_stops_a_pool_run_in_one_line_with_no_orphan_and_no_temporary_file(tmp_path):
     """The rudder design study runs on a process pool: SIGTERM terminates the workers too."""
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     proc = subprocess.Popen([sys.executable, "-m", "shipsym.cli", "rudder-design", str(SCENARIOS / "ocp_heading_wind.yaml"),
                              "--areas", "10,112.5", "-o", str(tmp_path / "f.png")], env=env, cwd=tmp_path,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    workers: list[int] = []
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and len(workers) < 2:
-        # forked pool workers carry the parent's command line
-        own = Path(f"/proc/{proc.pid}/cmdline").read_bytes() if proc.poll() is None else b""
-        workers = [c for c in _children(proc.pid) if _cmdline(c) == own] if own else []
-        time.sleep(0.2)
-    assert proc.poll() is None and workers, "the pool did not start"
+    workers = _pool_workers(proc)
     time.sleep(1.0)
     proc.send_signal(signal.SIGTERM)
     out, err = proc.communicate(timeout=60)
@@ -194,13 +200,7 @@ def test_a_killed_pool_command_leaves_no_worker(tmp_path):
     proc = subprocess.Popen([sys.executable, "-m", "shipsym.cli", "rudder-design", str(SCENARIOS / "ocp_heading_wind.yaml"),
                              "--areas", "10,112.5", "-o", str(tmp_path / "f.png")], env=env, cwd=tmp_path,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    workers: list[int] = []
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and len(workers) < 2:
-        own = Path(f"/proc/{proc.pid}/cmdline").read_bytes() if proc.poll() is None else b""
-        workers = [c for c in _children(proc.pid) if _cmdline(c) == own] if own else []
-        time.sleep(0.2)
-    assert proc.poll() is None and workers, "the pool did not start"
+    workers = _pool_workers(proc)
     proc.kill()
     proc.communicate(timeout=30)
     deadline = time.monotonic() + 10

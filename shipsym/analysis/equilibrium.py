@@ -26,7 +26,7 @@ from ..scenario.spec import Scenario
 from ..errors import AnalysisError, ScenarioError
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Equilibrium:
     """A steady state: the full state s, the solved controls (SI), the residual and each model's force."""
 
@@ -43,6 +43,38 @@ class Equilibrium:
         if name in self.model.state_names:
             return float(self.s[self.model.state_names.index(name)])
         return self.outputs[name]
+
+    def __repr__(self) -> str:
+        """A summary of at most 10 lines (`report()` gives every model's force)."""
+        deg = 180 / np.pi
+        lines = [f"Equilibrium of {self.model.name} (relative residual {self.residual:.1e})",
+                 f"  u {self['u']:.6g} m/s, v {self['v']:.4g} m/s, r {self['r'] * deg:.4g} deg/s, "
+                 f"heel {self['phi'] * deg:.4g} deg, trim {self['theta'] * deg:.4g} deg, z {self['z']:.4g} m"]
+        lines += [f"  solved {name} = {value:.6g} (SI)" for name, value in list(self.solved.items())[:4]]
+        lines += [f"  forcing {k} = {v:.6g}" for k, v in self.outputs.items() if k.startswith("mu_")][:3]
+        if self.warnings:
+            lines.append(f"  {len(self.warnings)} warning(s): {self.warnings[0]}")
+        return "\n".join(lines[:10])
+
+    def to_dataset(self):
+        """The steady state as an xarray Dataset: every state and output (scalars with units), the solved
+        controls and the parameter vector, with the attributes every result file carries."""
+        import xarray as xr
+
+        from ..io.results import result_attributes
+
+        model = self.model
+        data = {name: ((), float(self.s[k]), {"units": unit})
+                for k, (name, unit) in enumerate(zip(model.state_names, model.state_units))}
+        for ch in model.channels:
+            data.setdefault(ch.name, ((), self.outputs[ch.name], {"units": ch.unit, "long_name": ch.long_name}))
+        for name, value in self.solved.items():
+            data[f"solved_{name}"] = ((), value, {"units": model.parameters.units[model.parameters.index(name)],
+                                                  "long_name": f"solved control {name}"})
+        data["parameter_values"] = ("parameter", self.p, {"long_name": "parameter values (SI)"})
+        attrs = result_attributes("steady state", model.name, model.scenario.text, residual=self.residual,
+                                  validity_warnings="\n".join(self.warnings))
+        return xr.Dataset(data, coords={"parameter": list(model.parameters.names)}, attrs=attrs)
 
     def report(self) -> str:
         """The steady state, the solved controls, each model's force at G and the residual, as text."""
@@ -63,7 +95,7 @@ class Equilibrium:
 
     def force_table(self) -> dict[str, np.ndarray]:
         """Each force model's 6-vector at G (body axes) in the steady state."""
-        return {f.name: np.array([self.outputs[f"{f.name}_{c}"] for c in "XYZKMN"]) for f in self.model.forces}
+        return {f.name: np.array([self.outputs[f"{f.name}_{c}"] for c in FORCE_COMPONENTS]) for f in self.model.forces}
 
 
 #: the rudder angle limit while a rudder angle is solved for (the real limit is checked afterwards)
@@ -390,7 +422,7 @@ def solve_equilibrium(model: ShipModel, *, solve: tuple[str, ...] = (), speed: f
 def _relative_residual(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float, outputs: dict[str, float]) -> float:
     """The force imbalance on each DOF relative to the largest force acting on it (V_dot times the inertia)."""
     s_dot = model.rhs(t, s, p).full().ravel()
-    tau = np.array([[outputs[f"{f.name}_{c}"] for c in "XYZKMN"] for f in model.forces])
+    tau = np.array([[outputs[f"{f.name}_{c}"] for c in FORCE_COMPONENTS] for f in model.forces])
     # a DOF that no model loads (sway in a straight run) is measured against the largest force on the ship
     # (for moments, times the largest radius of gyration)
     per_dof = np.max(np.abs(tau), axis=0)

@@ -33,7 +33,7 @@ from ..scenario.load import load_ship, open_study_file, path_argument
 from ..scenario.schema import Node
 from ..scenario.spec import Scenario
 from ..solvers.base import memory_budget
-from ..version import __version__
+from ..io.results import result_attributes
 from .equilibrium import Equilibrium, SteadyProblem
 
 #: the time of one polar point on one core, for the estimate printed before a polar runs (measured: the
@@ -261,13 +261,7 @@ def polar_row(ship: PolarShip, condition: tuple[str, float], tws: float, twas: n
         guess = eq
         if condition[0] == "speed":
             reference = bare_values["delivered_power"]
-        elif condition[0] == "power":  # the sails' gain in speed at that power, as the power saved at that speed
-            key = round(values["speed"], 12)
-            if key not in bare_power:
-                bare_power[key] = point_values(ship, ship.solve(False, ("speed", values["speed"]), 0.0, 0.0, bare))[
-                    "delivered_power"]
-            reference = bare_power[key]
-        else:
+        else:  # rpm or power held: the sails' gain in speed, as the power saved at that speed without sails
             key = round(values["speed"], 12)
             if key not in bare_power:
                 bare_power[key] = point_values(ship, ship.solve(False, ("speed", values["speed"]), 0.0, 0.0, bare))[
@@ -332,8 +326,8 @@ def compute_polar(spec: PolarSpec, *, dask_address: str | None = None, workers: 
     ds["status"] = (dims, status, {"flag_values": np.arange(5, dtype=np.int8), "flag_meanings": STATUS_MEANINGS,
                                    "long_name": "what the point is: balanced, balanced with the sails furled, or why "
                                                 "there is no balanced state"})
-    ds.attrs.update({"title": f"shipsym sailing polar {spec.name}", "shipsym_version": __version__,
-                     "polar": spec.text, "ship_scenario": spec.ship.text, "furl": int(spec.furl),
+    ds.attrs.update(result_attributes("sailing polar", spec.name, spec.text))
+    ds.attrs.update({"polar": spec.text, "ship_scenario": spec.ship.text, "furl": int(spec.furl),
                      "validity_warnings": "\n".join(
                          f"{_label(*conditions[c])}: " + ", ".join(f"{k} ({n} points)" for k, n in w.items())
                          for c, w in enumerate(warnings) if w)})

@@ -102,7 +102,7 @@ class CourseStability:
                 "T3'": self.T3 * U / L}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Linearisation:
     """A = de_dot/de and B = de_dot/du about a steady state (on one side of a kink, or smooth)."""
 
@@ -119,6 +119,40 @@ class Linearisation:
     def stable(self) -> bool:
         """No growing mode (a neutral heading mode, Re = 0, counts as stable)."""
         return all(m.growth_rate <= 1e-12 * max(1.0, np.max(np.abs(self.A))) for m in self.modes)
+
+    def __repr__(self) -> str:
+        """A summary of at most 10 lines (`report()` gives every mode)."""
+        growing = [m for m in self.modes if m.growth_rate > 0]
+        lines = [f"Linearisation of {self.equilibrium.model.name} ({self.side}): {len(self.states)} states, "
+                 f"{len(self.inputs)} inputs, {'stable' if self.stable else 'UNSTABLE'}"]
+        lines += [f"  growing mode {m.name}: eigenvalue {m.eigenvalue:.4g} 1/s, doubles in {m.time_to_double:.4g} s"
+                  for m in growing[:5]]
+        if self.course is not None:
+            verdict = "course-stable" if self.course.stable else "course-unstable"
+            lines.append(f"  C' = {self.course.C_prime:.4g} ({verdict}), Nomoto K = {self.course.K:.4g} 1/s, "
+                         f"T = {self.course.T:.4g} s")
+        return "\n".join(lines[:10])
+
+    def to_dataset(self):
+        """A, B and the modes as an xarray Dataset (state and input coordinates), with the attributes every
+        result file carries."""
+        import xarray as xr
+
+        from ..io.results import result_attributes
+
+        model = self.equilibrium.model
+        ev = np.array([m.eigenvalue for m in self.modes])
+        data = {"A": (("state", "state_from"), self.A, {"long_name": "d e_dot / d e"}),
+                "B": (("state", "input"), self.B, {"long_name": "d e_dot / d u"}),
+                "eigenvalue_real": ("mode", ev.real, {"units": "1/s"}),
+                "eigenvalue_imag": ("mode", ev.imag, {"units": "rad/s"})}
+        coords = {"state": list(self.states), "state_from": list(self.states), "input": list(self.inputs),
+                  "mode": [m.name for m in self.modes]}
+        attrs = result_attributes("linearisation", model.name, model.scenario.text, side=self.side,
+                                  stable=int(self.stable))
+        if self.course is not None:
+            attrs.update({"C_prime": self.course.C_prime, "nomoto_K": self.course.K, "nomoto_T": self.course.T})
+        return xr.Dataset(data, coords=coords, attrs=attrs)
 
     def report(self) -> str:
         lines = [f"  linearisation ({self.side}): {len(self.states)} states, "

@@ -24,9 +24,10 @@ from ..errors import ForcingError, ScenarioError
 from ..parallel import parallel_map
 from ..solvers.base import TimeGrid
 from ..solvers.rk4 import MAX_STEPS_PER_OUTPUT, RK4
-from ..version import __version__
+from ..io.results import result_attributes
 from .carriage import captive_scenario
 from .programme import MEAN_FRACTION, CaptiveSpec, CaptiveTest, load_captive_spec
+from ..core.forcing import FORCE_COMPONENTS
 
 #: the time series kept for every test (model outputs and states), beside the hydrodynamic force
 SERIES = ("x", "y", "psi", "u", "v", "r", "z", "theta", "phi")
@@ -112,7 +113,7 @@ class CaptiveRig:
     def hydrodynamic_force(self, S: np.ndarray, Y: np.ndarray, V_dot: np.ndarray) -> np.ndarray:
         """F = M V_dot - C(V) V - tau_hat at G (rows: samples, columns X … N)."""
         m = self.model
-        tau_hat = np.column_stack([Y[:, m.channel_index(f"extra_force_{c}")] for c in "XYZKMN"])
+        tau_hat = np.column_stack([Y[:, m.channel_index(f"extra_force_{c}")] for c in FORCE_COMPONENTS])
         inertial = self.rigid_inertia.map(len(S))(S[:, 7:13].T, V_dot.T).full().T
         return inertial - tau_hat
 
@@ -282,15 +283,16 @@ def captive_dataset(spec: CaptiveSpec, rig: CaptiveRig,
         elif key in units:
             ds[key].attrs["units"] = units[key]
     rudder = rig.rudder
-    attrs = {
-        "title": f"shipsym captive tests {spec.name}", "shipsym_version": __version__, "programme": spec.text,
+    attrs = result_attributes("captive tests", spec.name, spec.text)
+    attrs.update({
+        "programme": spec.text,
         "ship_scenario": spec.ship.text, "lpp": spec.length, "draught": float(spec.ship.vessel.particulars["draught"]),
         "water_density": float(rig.model.parameter_values()[m.parameters.index("environment.water_density")]),
         "mass": rig.mass, "cog_x": rig.cog[0], "free_dofs": " ".join(spec.free) or "none",
         "reference_point": "midship (the body origin), body axes",
         "force_definition": "hydrodynamic force F = M_RB V_dot - C(V) V - tau_hat (rig force minus the rigid-body "
                             "inertia, sign as a force on the model)",
-    }
+    })
     if rudder is not None:
         attrs.update({"rudder_area": rudder.geom["area"], "rudder_f_alpha": rudder.coef["f_alpha"],
                       "rudder_x_R": rudder.coef["x_R"]})

@@ -21,6 +21,7 @@ from ..errors import ScenarioError
 from ..hydro.waves import Waves
 from ..hydro.hydrodb import load_for_vessel
 from .base import ForceContext, ForceModel, ForceResult, Scope
+from ..core.forcing import FORCE_COMPONENTS
 
 MIRROR = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
 
@@ -76,4 +77,4 @@ class Diffraction(ForceModel):
                 F[k] += sign * a * (re * c - im * s)
         T = ctx.origin_transform()
         tau = ca.mtimes(T.T, F)  # at the body origin -> at G
-        return ForceResult(tau, {f"at_origin_{c}": (F[k], "N" if k < 3 else "N*m") for k, c in enumerate("XYZKMN")})
+        return ForceResult(tau, {f"at_origin_{c}": (F[k], "N" if k < 3 else "N*m") for k, c in enumerate(FORCE_COMPONENTS)})

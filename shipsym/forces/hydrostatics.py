@@ -26,7 +26,6 @@ import numpy as np
 from ..errors import ScenarioError
 from .base import ForceContext, ForceModel, ForceResult, Scope
 
-_K_UNITS = ("stiffness_force", "force", "force", "moment", "stiffness_moment", "stiffness_moment")
 
 
 def _yaw_rotation(c: ca.SX, s: ca.SX) -> ca.SX:

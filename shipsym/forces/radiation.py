@@ -23,6 +23,7 @@ from ..errors import ScenarioError
 from ..hydro.hydrodb import load_for_vessel
 from ..hydro.state_space import StateSpace, fit_state_space
 from .base import ForceContext, ForceModel, ForceResult, Scope
+from ..core.forcing import FORCE_COMPONENTS
 
 _DOF = {"surge": 0, "sway": 1, "heave": 2, "roll": 3, "pitch": 4, "yaw": 5}
 
@@ -118,5 +119,5 @@ class Radiation(ForceModel):
         F += ca.mtimes(A_inf, LS_dV)
         tau = ca.mtimes(T.T, F)  # generalised force at O -> at G
         A_G = ca.mtimes(T.T, ca.mtimes(A_inf, T))
-        outputs = {f"memory_{c}": (F[d], "N" if d < 3 else "N*m") for c, d in zip("XYZKMN", range(6)) if d in self.dofs}
+        outputs = {f"memory_{c}": (F[d], "N" if d < 3 else "N*m") for c, d in zip(FORCE_COMPONENTS, range(6)) if d in self.dofs}
         return ForceResult(tau, outputs, state_rates=ca.vertcat(*rates), added_mass=A_G)

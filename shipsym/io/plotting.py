@@ -15,8 +15,9 @@ import xarray as xr
 from matplotlib.figure import Figure
 
 from .files import atomic_write
+from ..scenario.units import KNOT
+from ..core.forcing import FORCE_COMPONENTS
 
-KN = 1852 / 3600  # m/s per knot
 #: below these a motion is round-off, shown as zero (m, rad)
 ROUND_OFF = {"m": 1e-9, "rad": 1e-9}
 
@@ -91,7 +92,7 @@ def run_figure(ds: xr.Dataset) -> Figure:
         panels.append("propeller")
     extra = []
     if forced:
-        extra = [c for c in "XYZKMN" if np.nanmax(np.abs(ds[f"extra_force_{c}"].values)) > 0]
+        extra = [c for c in FORCE_COMPONENTS if np.nanmax(np.abs(ds[f"extra_force_{c}"].values)) > 0]
         panels += [f"extra_{c}" for c in extra]
     rows = -(-len(panels) // 2)
     fig = Figure(figsize=(11, 2.3 * rows + 0.8))
@@ -114,7 +115,7 @@ def run_figure(ds: xr.Dataset) -> Figure:
                 ax.legend(loc="best", fontsize=7)
             ax.set_ylabel(f"{ {'z': 'z', 'phi': 'φ', 'theta': 'θ', 'psi': 'ψ'}[panel]} [{unit}]")
         elif panel == "speed":
-            ax.plot(t, np.hypot(ds["u"].values, ds["v"].values) / KN)
+            ax.plot(t, np.hypot(ds["u"].values, ds["v"].values) / KNOT)
             ax.set_ylabel("speed [kn]")
         elif panel == "rudder":
             ax.plot(t, np.degrees(ds["rudder_delta"].values), label="angle")
@@ -183,7 +184,7 @@ def polar_figure(ds: xr.Dataset) -> Figure:
     for c, cond in enumerate(ds["condition"].values):
         sub = ds.sel(condition=cond)
         held_speed = np.isfinite(float(sub["held_ship_speed"]))
-        first = ("delivered_power", 1e-6, "delivered power [MW]") if held_speed else ("speed", 1 / KN, "ship speed [kn]")
+        first = ("delivered_power", 1e-6, "delivered power [MW]") if held_speed else ("speed", 1 / KNOT, "ship speed [kn]")
         panels = [first, ("power_saving", 100.0, "power saving [%]"), ("rudder_angle", 180 / np.pi, "rudder angle [deg]"),
                   ("drift_angle", 180 / np.pi, "drift (leeway) angle [deg]")]
         for k, (name, factor, label) in enumerate(panels):

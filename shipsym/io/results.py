@@ -22,6 +22,20 @@ _LONG_NAMES = {
 }
 
 
+def result_attributes(kind: str, name: str, scenario_text: str, **more: object) -> dict[str, object]:
+    """The attributes every shipsym result file carries (run, polar, captive tests, OCP): title, software and
+    version, the scenario (or study file) it came from, the unit convention; `more` adds to them."""
+    import platform
+
+    import casadi
+
+    return {"title": f"shipsym {kind}: {name}", "software": "shipsym", "shipsym_version": __version__,
+            "casadi_version": casadi.__version__, "python_version": platform.python_version(),
+            "scenario": scenario_text,
+            "conventions": "NED inertial frame; body x forward, y starboard, z down; SI units, angles in rad",
+            **more}
+
+
 def simulation_dataset(result: SimulationResult) -> xr.Dataset:
     """The dataset of a run: coordinate `time`, states, Euler angles, forces, extra force and mu."""
     model = result.model
@@ -32,10 +46,9 @@ def simulation_dataset(result: SimulationResult) -> xr.Dataset:
         data[name] = ("time", states[:, k], {"units": unit, "long_name": _LONG_NAMES.get(name, name)})
     for k, ch in enumerate(model.channels):
         data[ch.name] = ("time", result.outputs[:, k], {"units": ch.unit, "long_name": ch.long_name})
-    attrs: dict[str, object] = {"title": f"shipsym simulation: {model.name}"}
+    attrs = result_attributes("simulation", model.name, model.scenario.text)
     attrs.update(model.dataset_attributes())
     attrs.update({
-        "shipsym_version": __version__,
         "solver": result.solver,
         "dt": result.dt,
         "rk4_steps": result.steps,
@@ -43,7 +56,6 @@ def simulation_dataset(result: SimulationResult) -> xr.Dataset:
         "code": result.code,
         "parameter_names": "\n".join(model.parameters.names),
         "parameter_values": np.asarray(result.p),
-        "conventions": "NED inertial frame; body x forward, y starboard, z down; SI units, angles in rad",
     })
     for key, value in result.options.items():
         if value is not None:
@@ -70,11 +82,6 @@ def csv_writer(ds: xr.Dataset):
 def write_netcdf(ds: xr.Dataset, path: str | Path) -> None:
     """Write NetCDF through a temporary file renamed into place (no half-written output)."""
     atomic_write(Path(path), netcdf_writer(ds))
-
-
-def write_csv(ds: xr.Dataset, path: str | Path) -> None:
-    """Write the time series as CSV through a temporary file renamed into place."""
-    atomic_write(Path(path), csv_writer(ds))
 
 
 def read_results(path: str | Path, option: str = "results") -> xr.Dataset:

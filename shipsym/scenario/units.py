@@ -1,18 +1,20 @@
 """Quantities with units in scenario files ('15 kn', '15 deg', '1000 t'), converted to SI with pint."""
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
-if TYPE_CHECKING:
-    import pint
-
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..errors import ScenarioError
+
+if TYPE_CHECKING:
+    import pint
+
+#: one knot in m/s (exactly 1852 m per hour) and one degree in rad: the constants shipsym's prose and figures use
+KNOT = 1852 / 3600  # m/s
+DEGREE = np.pi / 180  # rad
 
 #: dimension name -> (pint dimensionality, SI unit used inside shipsym)
 DIMENSIONS: dict[str, tuple[str, str]] = {

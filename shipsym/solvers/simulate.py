@@ -2,7 +2,6 @@
 `initial:`, the checks before the run, one definition of wall time, the result."""
 from __future__ import annotations
 
-import os
 import sys
 import time
 from collections.abc import Mapping

@@ -4,10 +4,12 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
+from ..scenario.units import DEGREE
 
-DEG = 180 / np.pi
-MOTIONS = [("x", "x [m]", 1), ("y", "y [m]", 1), ("z", "z [m]", 1), ("phi", "φ [deg]", DEG),
-           ("theta", "θ [deg]", DEG), ("psi", "ψ [deg]", DEG)]
+PER_DEGREE = 1 / DEGREE  # deg per rad
+
+MOTIONS = [("x", "x [m]", 1), ("y", "y [m]", 1), ("z", "z [m]", 1), ("phi", "φ [deg]", PER_DEGREE),
+           ("theta", "θ [deg]", PER_DEGREE), ("psi", "ψ [deg]", PER_DEGREE)]
 FORCES = [("X", "N"), ("Y", "N"), ("Z", "N"), ("K", "N m"), ("M", "N m"), ("N", "N m")]
 
 

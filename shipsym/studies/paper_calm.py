@@ -12,8 +12,9 @@ from ..io.plotting import save_figure
 from .common import (PAPER_PSI_1200, PAPER_PSI_300, PAPER_RUDDER_AREA_RATIO, degrees_text, paper_rudder_area, heading_deg, mean_over, run_case, scenario,
                      value_at)
 from .figures import forces_figure, motions_figure, trajectory_figure, zigzag_figure
+from ..scenario.units import KNOT
+from ..core.forcing import FORCE_COMPONENTS
 
-KN = 1852 / 3600  # m/s per knot
 MANOEUVRES = ("kvlcc2_turning_35_stbd", "kvlcc2_turning_35_port", "kvlcc2_zigzag_10_stbd", "kvlcc2_zigzag_20_stbd")
 
 
@@ -57,14 +58,14 @@ def calm_water_section(out: Path) -> list[str]:
         else:
             save_figure(zigzag_figure({"6 DOF": six, "3 DOF (z, φ, θ forced)": three}, name.replace("_", " ")),
                         out / f"{name}.png")
-    ot_end = {c: float(ot[f"extra_force_{c}"][-1]) for c in "XYZKMN"}
-    bare_end = {c: float(bare[f"extra_force_{c}"][-1]) for c in "XYZKMN"}
+    ot_end = {c: float(ot[f"extra_force_{c}"][-1]) for c in FORCE_COMPONENTS}
+    bare_end = {c: float(bare[f"extra_force_{c}"][-1]) for c in FORCE_COMPONENTS}
     psi_free = heading_deg(free).to_dataset(name="psi")
     paper = {k: run_case(f"forced_heading_{k}_paper_setup", out) for k in ("free", "yaw_moment", "perfect_rudder")}
     psi_paper = heading_deg(paper["free"]).to_dataset(name="psi")
     sc_free = scenario("forced_heading_free")
     sail_height = -np.mean([s.position[2] for s in sc_free.force("sails").sails])
-    u0 = sc_free.initial.velocity["u"] / KN
+    u0 = sc_free.initial.velocity["u"] / KNOT
     sc_turn = scenario(MANOEUVRES[0])
     lines = [
         "# Reproduction of Babarit & Charlou (2023), §3",
@@ -87,8 +88,8 @@ def calm_water_section(out: Path) -> list[str]:
         f"| oblique towing: steady X, Y (model scale) | Fig. 4 | {ot_end['X']:.2f} N, {ot_end['Y']:.2f} N | — | full model |",
         f"| oblique towing: steady K, N | Fig. 4 | {ot_end['K']:.3f} N m, {ot_end['N']:.3f} N m | — | full model |",
         f"| bare hull: steady X, Y, N | — | {bare_end['X']:.2f} N, {bare_end['Y']:.2f} N, {bare_end['N']:.3f} N m | — | = −MMG hull force at β = 15° (to {100 * _bare_hull_check(bare):.2g} %) |",
-        f"| speed at 1200 s, heading held (yaw moment) | — | {float(yaw.u[-1]) / KN:.1f} kn | "
-        f"{float(paper['yaw_moment'].u[-1]) / KN:.1f} kn | {_rpm(sc_free):.0f} rpm and the sails |",
+        f"| speed at 1200 s, heading held (yaw moment) | — | {float(yaw.u[-1]) / KNOT:.1f} kn | "
+        f"{float(paper['yaw_moment'].u[-1]) / KNOT:.1f} kn | {_rpm(sc_free):.0f} rpm and the sails |",
         f"| forced heading, mean yaw moment 600–1200 s | Fig. 7 | {mean_over(yaw, 'extra_force_N', 600, 1200) / 1e6:.2f} MN m | {mean_over(paper['yaw_moment'], 'extra_force_N', 600, 1200) / 1e6:.2f} MN m | pure yaw moment |",
         f"| forced heading, mean rudder side force μ 600–1200 s | Fig. 7 | {mean_over(rud, 'mu_psi', 600, 1200) / 1e3:.1f} kN | {mean_over(paper['perfect_rudder'], 'mu_psi', 600, 1200) / 1e3:.1f} kN | at χ_rd = −170 m |",
         f"| forced heading: max \\|y\\| difference yaw moment vs perfect rudder | hardly visible | {float(np.abs(yaw.y - rud.y).max()):.1f} m | {float(np.abs(paper['yaw_moment'].y - paper['perfect_rudder'].y).max()):.1f} m | |",
@@ -110,13 +111,13 @@ def calm_water_section(out: Path) -> list[str]:
         "- Heave/roll/pitch in the calm-water §3.3 cases: linear hydrostatics and a fraction of critical damping "
         "(the wave cases below use the Capytaine database's radiation instead); the oblique towing uses radiation.",
         f"- Initial speed of the §3.3 cases: {u0:.0f} kn assumed. With {_rpm(sc_free):.0f} rpm and the sails the ship "
-        f"settles near {float(yaw.u[-1]) / KN:.1f} kn when the heading is held.",
+        f"settles near {float(yaw.u[-1]) / KNOT:.1f} kn when the heading is held.",
         "- The paper's Fig. 5 also has a regular wave (T = 8 s, H = 2 m, towards 120°): see the wave section below.",
         f"- Hence the free-heading drift is faster than the paper's ({degrees_text(PAPER_PSI_300)} at 300 s is matched in sign and "
         "order of magnitude, the 1200 s value is not): the yaw balance between sails and hull is sensitive to the sails' "
         "longitudinal position, the speed and the resistance set-up (sensitivity tables below).",
         "",
-        f"## Manoeuvres (full scale, {sc_turn.initial.velocity['u'] / KN:.1f} kn, self-propulsion rpm): 6 DOF and 3 DOF "
+        f"## Manoeuvres (full scale, {sc_turn.initial.velocity['u'] / KNOT:.1f} kn, self-propulsion rpm): 6 DOF and 3 DOF "
         "(z, φ, θ forced to 0)",
         "",
         "| scenario | index | 6 DOF | 3 DOF | IMO limit |",

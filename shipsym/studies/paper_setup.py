@@ -8,8 +8,8 @@ from ..analysis.trim import self_propulsion_speed
 from ..core.model import ShipModel
 from ..solvers.simulate import simulate
 from .common import PAPER_PSI_1200, PAPER_PSI_300, degrees_text, heading_deg, paper_rudder_area, scenario, value_at
+from ..scenario.units import KNOT
 
-KN = 1852 / 3600  # m/s per knot
 #: the independent 3-DOF check of issue 11 (its own MMG, Holtrop-Mennen and sail code): psi at 300/600/1200 s
 INDEPENDENT = {
     "base": (-7.6, -51.7, -207.0), "no_coriolis": (-6.4, -36.0, -155.0), "rudder": (-6.5, -39.0, -165.0),
@@ -33,7 +33,7 @@ def setup_sensitivity() -> list[tuple[str, str, tuple[float, float, float]]]:
     area = paper_rudder_area(std.scenario)
     big = {"rudder.area": area}
     sc = std.initial
-    fast = sc.replace(velocity=dict(sc.velocity, u=19.6 * KN))
+    fast = sc.replace(velocity=dict(sc.velocity, u=19.6 * KNOT))
     return [
         ("MMG standard, sails with the table's drag", "base", _psi(std)),
         ("without the added-mass Coriolis terms", "no_coriolis", _psi(no_cor)),
@@ -55,7 +55,7 @@ def paper_setup_section() -> list[str]:
     lines = ["", "## §3.3 as the authors' code most likely ran it", "",
              "`forced_heading_*_paper_setup.yaml` (the key-numbers table's 'paper set-up' column): no MMG added-mass "
              f"Coriolis terms (the authors' xdyn of 2023 had none), the rudder area of the paper's Table 1 "
-             f"({paper_rudder_area(sc):.1f} m²), the MMG R'_0 resistance (its self-propulsion speed at {u0 / KN:g} kn with the "
+             f"({paper_rudder_area(sc):.1f} m²), the MMG R'_0 resistance (its self-propulsion speed at {u0 / KNOT:g} kn with the "
              f"sails is {trim:.2f} rpm, the paper's {rpm:g} rpm: a hypothesis, not a fact) and the sails' table drag "
              "without induced drag; each choice and its evidence are in the scenarios' descriptions.", ""]
     rows = setup_sensitivity()

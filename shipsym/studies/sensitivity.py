@@ -6,10 +6,10 @@ import numpy as np
 
 from ..core.model import ShipModel
 from ..scenario.load import read_yaml
+from ..scenario.units import KNOT
 from .common import (PAPER_PSI_1200, PAPER_PSI_300, degrees_text, drift, scenario, scenarios_dir,
                      with_mmg_resistance)
 
-KN = 1852 / 3600  # m/s per knot
 
 
 def resistance_ratio(name: str) -> float:
@@ -45,7 +45,7 @@ def sensitivity_section() -> list[str]:
         rows.append(row(f"sails moved {abs(shift):g} m {'aft' if shift < 0 else 'forward'}",
                         model.parameter_values({n: v + shift for n, v in x0.items()})))
     for kn in (12.0, 18.0):
-        initial = sc.initial.replace(velocity=dict(sc.initial.velocity, u=kn * KN))
+        initial = sc.initial.replace(velocity=dict(sc.initial.velocity, u=kn * KNOT))
         rows.append(row(f"initial speed {kn:g} kn (sails at {base_height:g} m)", initial=initial))
     rows.append(row("resistance: MMG R'_0 (the model-scale coefficient) instead of Holtrop-Mennen",
                     of=ShipModel(with_mmg_resistance("forced_heading_free"))))
@@ -58,7 +58,7 @@ def sensitivity_section() -> list[str]:
               f"sail height moves the 1200 s heading by {max(h[2] for h in heights) - min(h[2] for h in heights):.1f}° "
               "over 30–50 m: it changes the heel, not the yaw balance; the sails' longitudinal position, the initial "
               f"speed and the resistance set-up move the drift markedly (the MMG R'_0 of the 7 m model gives "
-              f"{ratio:.1f} times the full-scale Holtrop-Mennen resistance at {sc.initial.velocity['u'] / KN:g} kn: the "
+              f"{ratio:.1f} times the full-scale Holtrop-Mennen resistance at {sc.initial.velocity['u'] / KNOT:g} kn: the "
               "ship is slower and, as the initial-speed rows show, a slower ship drifts less). None of these alone "
               f"brings the 1200 s heading to the paper's {degrees_text(PAPER_PSI_1200)}. One compiled model serves the "
               "first sweeps (the centres of effort are parameters).", ""]

@@ -26,8 +26,8 @@ from ..solvers.base import TimeGrid
 from ..solvers.rk4 import RK4
 from ..solvers.simulate import simulate
 from .common import scenarios_dir
+from ..scenario.units import KNOT
 
-KN = 1852 / 3600
 #: the window over which the drift's growth rate is fitted (the issue's "first 300 s")
 FIT_WINDOW = 300.0  # s
 
@@ -88,7 +88,7 @@ def steady_section(out: Path) -> list[str]:
              "exact Jacobian, the linearisation by CasADi's exact derivatives.", "",
              "### The §3.3 ship about its settled straight course", "",
              f"`forced_heading_free.yaml` (10 m/s wind from the port beam, 99 rpm): the straight course at heading 0° is "
-             f"a steady state at {eq['u'] / KN:.2f} kn with the rudder at {np.degrees(eq.solved['rudder.command_angle']):.3f}° "
+             f"a steady state at {eq['u'] / KNOT:.2f} kn with the rudder at {np.degrees(eq.solved['rudder.command_angle']):.3f}° "
              f"(drift {np.degrees(np.arctan2(-eq['v'], eq['u'])):.3f}°, heel {np.degrees(eq['phi']):.3f}°; relative residual "
              f"{eq.residual:.0e}). With the rudder held there, its linearisation (states z, φ, θ, ψ, u, v, w, p, q, r, "
              f"rudder angle) has these modes:", ""]
@@ -114,7 +114,7 @@ def steady_section(out: Path) -> list[str]:
                   f"{fit_mode:.5f} 1/s over the first {FIT_WINDOW:.0f} s ({100 * (fit_mode / unstable.growth_rate - 1):+.1f} % "
                   f"from the eigenvalue; {fit_mode_early:.5f} 1/s over the first {FIT_WINDOW / 2:.0f} s, "
                   "before the nonlinearity of a growing turn slows it). The scenario itself "
-                  f"starts at 15 kn, not the settled {eq['u'] / KN:.1f} kn, and accelerates while it drifts: its first "
+                  f"starts at 15 kn, not the settled {eq['u'] / KNOT:.1f} kn, and accelerates while it drifts: its first "
                   f"{FIT_WINDOW:.0f} s fit λ = {fit_scenario:.5f} 1/s.", ""]
     lines += _calm_spirals(out)
     lines += _polar(out)
@@ -133,9 +133,9 @@ def _calm_spirals(out: Path) -> list[str]:
         rows.append((factor, sides, a))
     U = analyses[1.0].equilibrium["u"]
     save_figure(spiral_figure(analyses[1.0].reverse, analyses[1.0].dieudonne,
-                              f"KVLCC2 in calm water, {U / KN:.1f} kn approach: spiral tests"), out / "kvlcc2_spiral.png")
+                              f"KVLCC2 in calm water, {U / KNOT:.1f} kn approach: spiral tests"), out / "kvlcc2_spiral.png")
     lines = ["### Course stability of the KVLCC2 in calm water", "",
-             f"`kvlcc2_turning_35_stbd.yaml`'s ship on a straight course at {U / KN:.1f} kn (MMG R'_0). The straight "
+             f"`kvlcc2_turning_35_stbd.yaml`'s ship on a straight course at {U / KNOT:.1f} kn (MMG R'_0). The straight "
              "course sits on a kink of the MMG model (γ_R and the propeller wake switch at β = 0), so each side has "
              "its own linearisation; the spirals test what the criterion says (`kvlcc2_spiral.png`).", "",
              "| rudder area | side | C' | course mode [1/s] | Nomoto K' | Nomoto T' | reverse-spiral loop [deg] | "
@@ -186,7 +186,7 @@ def _polar(out: Path) -> list[str]:
               "| --- " * (1 + len(twas) + 3) + "|"]
     for tws in (5.0, 10.0, 15.0, 20.0):
         saving = [100 * float(ds["power_saving"].sel(condition="15.5 kn", tws=tws, twa=np.radians(a))) for a in twas]
-        speed = [float(ds["speed"].sel(condition="99 rpm", tws=tws, twa=np.radians(a))) / KN for a in (60, 90, 120)]
+        speed = [float(ds["speed"].sel(condition="99 rpm", tws=tws, twa=np.radians(a))) / KNOT for a in (60, 90, 120)]
         lines.append(f"| {tws:g} | " + " | ".join(f"{v:.1f}" for v in saving) + " | " +
                      " | ".join(f"{v:.2f}" for v in speed) + " |")
     best = ds["power_saving"].sel(condition="15.5 kn")

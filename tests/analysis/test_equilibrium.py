@@ -145,3 +145,24 @@ def test_trim_and_equilibrium_beyond_the_models_validity_warn(capsys):
     assert "Froude number" in capsys.readouterr().err
     assert main(["trim", stbd]) == 0
     assert "warning" not in capsys.readouterr().err
+
+
+def test_summaries_are_short_and_datasets_carry_the_result_attributes():
+    """repr of an Equilibrium and a Linearisation: at most 10 lines; to_dataset() has the state, the solved
+    control with its unit, and the attributes every result file carries."""
+    from shipsym.analysis.stability import linearisations
+
+    model = shipsym.ShipModel(shipsym.load_scenario(SCENARIOS / "forced_heading_free.yaml"))
+    eq = solve_equilibrium(model, solve=("rudder",))
+    assert 2 <= len(repr(eq).splitlines()) <= 10
+    ds = eq.to_dataset()
+    assert float(ds["u"]) == pytest.approx(eq["u"]) and ds["u"].attrs["units"] == "m/s"
+    assert float(ds["solved_rudder.command_angle"]) == eq.solved["rudder.command_angle"]
+    assert ds["solved_rudder.command_angle"].attrs["units"] == "rad"
+    for key in ("title", "software", "shipsym_version", "scenario", "conventions"):
+        assert key in ds.attrs, key
+    for lin in linearisations(eq):
+        assert len(repr(lin).splitlines()) <= 10
+        lds = lin.to_dataset()
+        np.testing.assert_array_equal(lds["A"].values, lin.A)
+        assert list(lds["state"].values) == list(lin.states) and lds.attrs["side"] == lin.side
