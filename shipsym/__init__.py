@@ -10,6 +10,11 @@ The public API is what this module exports::
     ds = res.to_dataset()                                                   # xarray.Dataset
     psi = res["psi"]                                                        # numpy array, by name
 
+The studies on the same model are exported too (imported when first used, so `import shipsym` stays
+quick): `manoeuvre_indices(res)` (turning circle and zig-zag, IMO criteria), `solve_equilibrium(model, …)`,
+`linearise(eq)`, `analyse_stability(scenario, …)`, `load_polar_spec(path)` and `compute_polar(spec)`,
+`load_captive_spec(path)` and `run_captive(spec)`, `read_measured(path)` and `identify(ds)`.
+
 Everything else (subpackages `core`, `scenario`, `forces`, `hydro`, `solvers`, `io`, `analysis`,
 `studies`, `verification`) is reachable for those who need it, but only these names are the contract.
 """
@@ -17,25 +22,56 @@ from __future__ import annotations
 
 from . import solvers
 from .core.model import ShipModel
-from .errors import DivergenceError, ForcingError, ScenarioError, ShipsymError, SolverError
+from .errors import (AnalysisError, DivergenceError, ForcingError, ParameterError, ScenarioError, ShipsymError,
+                     SolverError, VariableError)
 from .scenario.load import load_scenario, parse_scenario
 from .scenario.spec import Scenario
 from .solvers.base import SimulationResult
 from .solvers.simulate import simulate
 from .version import __version__
 
+#: exported names imported on first use: name -> (module, attribute)
+_STUDIES = {
+    "manoeuvre_indices": ("shipsym.analysis.manoeuvres", "indices"),
+    "solve_equilibrium": ("shipsym.analysis.equilibrium", "solve_equilibrium"),
+    "linearise": ("shipsym.analysis.stability", "linearisations"),
+    "analyse_stability": ("shipsym.analysis.stability", "analyse_stability"),
+    "load_polar_spec": ("shipsym.analysis.polar", "load_polar_spec"),
+    "compute_polar": ("shipsym.analysis.polar", "compute_polar"),
+    "load_captive_spec": ("shipsym.captive.programme", "load_captive_spec"),
+    "run_captive": ("shipsym.captive.run", "run_programme"),
+    "read_measured": ("shipsym.captive.measured", "read_measured"),
+    "identify": ("shipsym.captive.identify", "identify"),
+}
+
+
+def __getattr__(name: str):
+    if name in _STUDIES:
+        import importlib
+
+        module, attribute = _STUDIES[name]
+        value = getattr(importlib.import_module(module), attribute)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'shipsym' has no attribute {name!r}")
+
+
 __all__ = [
+    "AnalysisError",
     "DivergenceError",
     "ForcingError",
+    "ParameterError",
     "Scenario",
     "ScenarioError",
     "ShipModel",
     "ShipsymError",
     "SimulationResult",
     "SolverError",
+    "VariableError",
     "__version__",
     "load_scenario",
     "parse_scenario",
     "simulate",
     "solvers",
+    *_STUDIES,
 ]

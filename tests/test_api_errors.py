@@ -176,3 +176,31 @@ def _finite(value) -> float | None:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         return None
     return float(value) if math.isfinite(value) else None
+
+
+def test_the_studies_are_on_the_public_api_and_import_on_first_use():
+    """shipsym exports the studies (imported when first used: `import shipsym` does not load scipy's
+    optimisers or xarray), and manoeuvre indices are keyed by identifiers."""
+    import subprocess
+    import sys
+
+    code = ("import sys, shipsym; assert 'scipy.optimize' not in sys.modules and 'xarray' not in sys.modules, "
+            "sorted(m for m in sys.modules if m.startswith(('scipy', 'xarray')));"
+            "shipsym.solve_equilibrium; assert 'scipy.optimize' in sys.modules")
+    subprocess.run([sys.executable, "-c", code], check=True)
+    for name in ("manoeuvre_indices", "solve_equilibrium", "linearise", "analyse_stability", "load_polar_spec",
+                 "compute_polar", "load_captive_spec", "run_captive", "read_measured", "identify"):
+        assert name in shipsym.__all__ and callable(getattr(shipsym, name)), name
+    with pytest.raises(AttributeError):
+        shipsym.no_such_name  # noqa: B018
+
+
+def test_manoeuvre_indices_by_identifier(turn):
+    res = shipsym.simulate(turn, t_end=600.0, solver="dopri5", progress=False)
+    idx = shipsym.manoeuvre_indices(res)
+    assert set(idx.values) == {"advance", "transfer", "tactical_diameter", "time_to_90", "time_to_180",
+                               "speed_ratio"}
+    assert 2.8 < idx["advance"] < 3.5 and idx.criteria["advance"] == (idx["advance"], 4.5, True)
+    assert idx["advance"] == shipsym.manoeuvre_indices(res.to_dataset())["advance"]
+    with pytest.raises(ShipsymError, match="no index 'advance / Lpp'"):
+        idx["advance / Lpp"]

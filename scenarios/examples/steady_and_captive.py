@@ -11,20 +11,14 @@ import numpy as np
 import yaml
 
 import shipsym
-from shipsym.analysis.equilibrium import solve_equilibrium
-from shipsym.analysis.polar import compute_polar, load_polar_spec
-from shipsym.analysis.stability import linearisations, with_fixed_rudder
-from shipsym.captive.identify import identify
-from shipsym.captive.programme import load_captive_spec
-from shipsym.captive.run import run_programme
 
 HERE = Path(__file__).resolve().parent
 SCENARIOS = HERE.parent
 
 # the straight course of the free §3.3 ship, the rudder angle that holds it, and its least stable mode
-model = shipsym.ShipModel(with_fixed_rudder(shipsym.load_scenario(SCENARIOS / "forced_heading_free.yaml")))
-eq = solve_equilibrium(model, solve=("rudder",))
-(lin,) = linearisations(eq)
+model = shipsym.ShipModel(shipsym.load_scenario(SCENARIOS / "forced_heading_free.yaml"))  # a constant rudder
+eq = shipsym.solve_equilibrium(model, solve=("rudder",))
+(lin,) = shipsym.linearise(eq)
 mode = lin.modes[0]
 print(f"straight course at {eq['u'] * 3600 / 1852:.2f} kn with {np.degrees(eq.solved['rudder.command_angle']):.3f} deg "
       f"of rudder; least stable mode {mode.name}: {mode.growth_rate:+.5f} 1/s, C' = {lin.course.C_prime:+.4f}")
@@ -35,7 +29,7 @@ with tempfile.TemporaryDirectory() as tmp:
     polar["ship"]["file"] = str(SCENARIOS / polar["ship"]["file"])
     polar["polar"] = {"tws": ["10 m/s"], "twa": ["60 deg", "120 deg"], "speed": ["15.5 kn"]}
     Path(tmp, "polar.yaml").write_text(yaml.safe_dump(polar))
-    ds = compute_polar(load_polar_spec(Path(tmp, "polar.yaml")), workers=1)
+    ds = shipsym.compute_polar(shipsym.load_polar_spec(Path(tmp, "polar.yaml")), workers=1)
     for twa, saving in zip(ds["twa"].values, ds["power_saving"].values.ravel()):
         print(f"TWS 10 m/s, TWA {np.degrees(twa):.0f} deg: power saving {100 * saving:.1f} %")
 
@@ -44,7 +38,7 @@ with tempfile.TemporaryDirectory() as tmp:
     captive["ship"]["file"] = str(SCENARIOS / captive["ship"]["file"])
     captive["carriage"]["free"] = []
     Path(tmp, "captive.yaml").write_text(yaml.safe_dump(captive))
-    tests = run_programme(load_captive_spec(Path(tmp, "captive.yaml")))
-    ident = identify(tests)
+    tests = shipsym.run_captive(shipsym.load_captive_spec(Path(tmp, "captive.yaml")))
+    ident = shipsym.identify(tests)
     print(f"{tests.sizes['test']} captive tests: Y'_v = {ident.hull['Y_v'].value:.4f}, N'_r = {ident.hull['N_r'].value:.4f}, "
           f"a_H = {ident.rudder['a_H'].value:.3f}, m'_y = {ident.hull['m_y'].value:.3f}")

@@ -8,20 +8,18 @@ from pathlib import Path
 import numpy as np
 
 import shipsym
-from shipsym.analysis.manoeuvres import turning_indices
 
 HERE = Path(__file__).resolve().parent
 
 sc = shipsym.load_scenario(HERE.parent / "kvlcc2_turning_35_stbd.yaml")  # a frozen Scenario
 model = shipsym.ShipModel(sc)  # symbolic, built once
-lpp = sc.vessel.particulars["lpp"]
 print(f"{model.name}: {model.n_states} states, {model.parameters.size} parameters, "
       f"rhs inputs {model.rhs.name_in()}")
 
 for area in (112.5, 136.2):  # m^2: the MMG model's movable area, and the paper's A_R/L^2 = 0.00133
     res = shipsym.simulate(model, t_end=600.0, solver="dopri5", rtol=1e-8, atol=1e-8,
                            parameters={"rudder.area": area}, progress=False)
-    idx = turning_indices(res.to_dataset(), lpp).values
-    print(f"rudder {area:6.1f} m^2: advance {idx['advance / Lpp']:.2f} L, tactical diameter "
-          f"{idx['tactical diameter / Lpp']:.2f} L, speed after 600 s {res.at('u', 600.0):.2f} m/s, "
+    idx = shipsym.manoeuvre_indices(res)
+    print(f"rudder {area:6.1f} m^2: advance {idx['advance']:.2f} L, tactical diameter "
+          f"{idx['tactical_diameter']:.2f} L, speed after 600 s {res.at('u', 600.0):.2f} m/s, "
           f"heading {np.degrees(np.unwrap(res['psi']))[-1]:.0f} deg ({res.steps} steps, {res.wall_time * 1e3:.1f} ms)")

@@ -15,20 +15,42 @@ import xarray as xr
 from ..errors import AnalysisError
 
 
+#: the indices by identifier, with the label a report prints; lengths in Lpp, times in s, angles in deg
+LABELS = {
+    "advance": "advance / Lpp", "transfer": "transfer / Lpp", "tactical_diameter": "tactical diameter / Lpp",
+    "time_to_90": "time to 90 deg [s]", "time_to_180": "time to 180 deg [s]",
+    "speed_ratio": "final speed / approach speed",
+    "rudder_angle": "rudder angle [deg]", "first_overshoot": "first overshoot [deg]",
+    "second_overshoot": "second overshoot [deg]", "length_time": "L/V [s]",
+}
+
+
 @dataclass
 class Indices:
+    """Manoeuvre indices by identifier (`LABELS`): turning circle `advance`, `transfer`, `tactical_diameter`
+    (in Lpp, at midship from rudder execute), `time_to_90`, `time_to_180` (s), `speed_ratio` (final over
+    approach speed); zig-zag `rudder_angle`, `first_overshoot`, `second_overshoot` (deg), `length_time` (L/V,
+    s). `criteria`: identifier -> (value, IMO MSC.137(76) limit, passed)."""
+
     kind: str
     values: dict[str, float]
     criteria: dict[str, tuple[float, float, bool]]  #: name -> (value, limit, passed)
 
+    def __getitem__(self, name: str) -> float:
+        try:
+            return self.values[name]
+        except KeyError:
+            raise AnalysisError(f"no index {name!r} for a {self.kind}; it has {', '.join(self.values)}") from None
+
     def report(self) -> str:
         lines = [f"{self.kind} manoeuvre"]
         for k, v in self.values.items():
-            lines.append(f"  {k:<28} {v:10.3f}")
+            lines.append(f"  {LABELS[k]:<28} {v:10.3f}")
         if self.criteria:
             lines.append("  IMO MSC.137(76):")
             for k, (v, lim, ok) in self.criteria.items():
-                lines.append(f"    {k:<26} {v:8.2f} <= {lim:6.2f}  {'pass' if ok else 'FAIL'}")
+                name = LABELS[k].split(" [")[0] + (f" ({self.kind.split()[0]})" if "zig-zag" in self.kind else "")
+                lines.append(f"    {name:<26} {v:8.2f} <= {lim:6.2f}  {'pass' if ok else 'FAIL'}")
         return "\n".join(lines)
 
 
@@ -57,16 +79,16 @@ def turning_indices(ds: xr.Dataset, lpp: float, rudder: str = "rudder") -> Indic
     t90, t180 = _crossing(t[i0:], dpsi[i0:], np.pi / 2), _crossing(t[i0:], dpsi[i0:], np.pi)
     if t90 is None or t180 is None:
         raise AnalysisError("the heading does not change by 180 deg: not a complete turning circle")
-    values["advance / Lpp"] = float(np.interp(t90, t, along)) / lpp
-    values["transfer / Lpp"] = float(np.interp(t90, t, across)) / lpp
-    values["tactical diameter / Lpp"] = float(np.interp(t180, t, across)) / lpp
-    values["time to 90 deg [s]"] = t90 - t[i0]
-    values["time to 180 deg [s]"] = t180 - t[i0]
+    values["advance"] = float(np.interp(t90, t, along)) / lpp
+    values["transfer"] = float(np.interp(t90, t, across)) / lpp
+    values["tactical_diameter"] = float(np.interp(t180, t, across)) / lpp
+    values["time_to_90"] = t90 - t[i0]
+    values["time_to_180"] = t180 - t[i0]
     u, v = ds["u"].values[-1], ds["v"].values[-1]
-    values["final speed / approach speed"] = float(np.hypot(u, v) / np.hypot(ds["u"].values[i0], ds["v"].values[i0]))
-    criteria = {
-        "advance / Lpp": (values["advance / Lpp"], 4.5, values["advance / Lpp"] <= 4.5),
-        "tactical diameter / Lpp": (values["tactical diameter / Lpp"], 5.0, values["tactical diameter / Lpp"] <= 5.0),
+    values["speed_ratio"] = float(np.hypot(u, v) / np.hypot(ds["u"].values[i0], ds["v"].values[i0]))
+    criteria = {  # IMO MSC.137(76): advance <= 4.5 L, tactical diameter <= 5 L
+        "advance": (values["advance"], 4.5, values["advance"] <= 4.5),
+        "tactical_diameter": (values["tactical_diameter"], 5.0, values["tactical_diameter"] <= 5.0),
     }
     return Indices("turning circle", values, criteria)
 
@@ -85,16 +107,16 @@ def zigzag_indices(ds: xr.Dataset, lpp: float, rudder: str = "rudder") -> Indice
     second = np.max(-sgn[i0] * psi[switches[1]:switches[2]]) - angle_switch(ds, angle)
     U0 = float(np.hypot(ds["u"].values[i0], ds["v"].values[i0]))
     LV = lpp / U0
-    values = {"rudder angle [deg]": angle, "first overshoot [deg]": float(first),
-              "second overshoot [deg]": float(second), "L/V [s]": LV}
+    values = {"rudder_angle": angle, "first_overshoot": float(first), "second_overshoot": float(second),
+              "length_time": LV}
     criteria = {}
     if abs(angle - 10) < 0.5:
         lim1 = 10.0 if LV < 10 else (20.0 if LV >= 30 else 5 + 0.5 * LV)
         lim2 = 25.0 if LV < 10 else (40.0 if LV >= 30 else 17.5 + 0.75 * LV)
-        criteria["first overshoot (10/10)"] = (float(first), lim1, first <= lim1)
-        criteria["second overshoot (10/10)"] = (float(second), lim2, second <= lim2)
+        criteria["first_overshoot"] = (float(first), lim1, first <= lim1)
+        criteria["second_overshoot"] = (float(second), lim2, second <= lim2)
     elif abs(angle - 20) < 0.5:
-        criteria["first overshoot (20/20)"] = (float(first), 25.0, first <= 25.0)
+        criteria["first_overshoot"] = (float(first), 25.0, first <= 25.0)
     return Indices(f"{angle:g}/{angle:g} zig-zag", values, criteria)
 
 
@@ -103,8 +125,11 @@ def angle_switch(ds: xr.Dataset, default: float) -> float:
     return float(ds.attrs.get("zigzag_heading_deg", default))
 
 
-def indices(ds: xr.Dataset) -> Indices:
-    """The turning-circle or zig-zag indices of a run's Dataset (`res.to_dataset()` or a results file)."""
+def indices(ds) -> Indices:
+    """The turning-circle or zig-zag indices of a run (a SimulationResult, or its Dataset or results file's),
+    with the IMO MSC.137(76) criteria; keys in `Indices`."""
+    if hasattr(ds, "to_dataset") and not isinstance(ds, xr.Dataset):
+        ds = ds.to_dataset()
     if not isinstance(ds, xr.Dataset):
         raise AnalysisError(f"indices: expected a run's xarray Dataset (res.to_dataset()); got {type(ds).__name__}")
     if "vessel_lpp" not in ds.attrs or not {"x", "y", "psi"} <= set(ds.variables):

@@ -71,6 +71,10 @@ def loop_build(fn: ca.Function, compiled: bool, announce: Callable[[str], None] 
     return LoopBuild([fn], fn.name(), compiled, announce)
 
 
+#: the most output steps a time grid may have (its results would not fit any memory long before)
+MAX_OUTPUTS = 1e12
+
+
 @dataclass(frozen=True)
 class TimeGrid:
     """Output times t0 + k h, k = 0 … n (h = the output step, a whole number of steps dt for RK4)."""
@@ -85,7 +89,11 @@ class TimeGrid:
         if not np.isfinite(t_end):
             raise SolverError(f"t_end must be finite; got {t_end!r}")
         span = t_end - t0
-        n = int(round(span / output_step))
+        count = span / output_step
+        if not np.isfinite(count) or abs(count) > MAX_OUTPUTS:
+            raise SolverError(f"t_end = {t_end:g} s is {count:.3g} output steps of {output_step:g} s: more than "
+                              f"{MAX_OUTPUTS:.0e}; give a shorter t_end or a larger output step")
+        n = int(round(count))
         if n < 1:
             raise SolverError(f"t_end - t_start = {span:g} s is shorter than one output step ({output_step:g} s)")
         ends = nearest_grid_ends(t0, t_end, output_step)

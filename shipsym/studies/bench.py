@@ -272,8 +272,8 @@ def run_turning_benchmark(tol: float = 1e-8) -> dict[str, float]:
           f"{'tact.diam/L':>13}")
     for label, (ds, wall, steps, total) in runs.items():
         ind = turning_indices(ds, L).values
-        print(f"  {label:<34}{wall * 1e3:>12.2f}{total * 1e3:>10.2f}{steps or '':>7}{ind['advance / Lpp']:>11.4f}"
-              f"{ind['transfer / Lpp']:>12.4f}{ind['tactical diameter / Lpp']:>13.4f}")
+        print(f"  {label:<34}{wall * 1e3:>12.2f}{total * 1e3:>10.2f}{steps or '':>7}{ind['advance']:>11.4f}"
+              f"{ind['transfer']:>12.4f}{ind['tactical_diameter']:>13.4f}")
     out = {}
     if peer in runs:
         ratio = runs[peer][1] / runs["shipsym 3 DOF (forcing), dopri5"][1]

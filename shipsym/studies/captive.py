@@ -8,7 +8,7 @@ import numpy as np
 import xarray as xr
 import yaml
 
-from ..analysis.manoeuvres import indices
+from ..analysis.manoeuvres import LABELS, indices
 from ..captive.identify import HULL_N, HULL_X, HULL_Y, Identification, identify
 from ..captive.programme import load_captive_spec
 from ..captive.run import run_programme
@@ -83,8 +83,8 @@ def captive_section(out: Path) -> list[str]:
     add.update({f"forces.rudder.{k}": float(v) for k, v in values["rudder"].items()})
     again = indices(simulate(ShipModel(load_edited(path, add=add)), progress=False).to_dataset()).values
     lines += ["| 35° turn, 7 m model | vessel file | identified coefficients | diff. |", "| --- | --- | --- | --- |"]
-    for key in ("advance / Lpp", "tactical diameter / Lpp"):
-        lines.append(f"| {key} | {original[key]:.4f} | {again[key]:.4f} | {100 * (again[key] / original[key] - 1):+.4f} % |")
+    for key in ("advance", "tactical_diameter"):
+        lines.append(f"| {LABELS[key]} | {original[key]:.4f} | {again[key]:.4f} | {100 * (again[key] / original[key] - 1):+.4f} % |")
     m_y = rad_ident.hull["m_y"].value
     shift = rad_ident.hull["X_vr"].value - _vessel_models()["mmg_hull"]["X_vr"]
     lines += ["", f"`scenarios/kvlcc2_captive_radiation.yaml` (`kvlcc2_captive_radiation.png`): the full-scale ship of "

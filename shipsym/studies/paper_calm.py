@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from ..analysis.manoeuvres import indices
+from ..analysis.manoeuvres import LABELS, indices
 from ..io.plotting import save_figure
 from .common import (PAPER_PSI_1200, PAPER_PSI_300, PAPER_RUDDER_AREA_RATIO, degrees_text, paper_rudder_area, heading_deg, mean_over, run_case, scenario,
                      value_at)
@@ -126,6 +126,6 @@ def calm_water_section(out: Path) -> list[str]:
     for name, (six, three) in man.items():
         for key, v in six.values.items():
             lim = six.criteria.get(key, (None, None, None))[1]
-            limit = next((f"≤ {c[1]:.1f}" for k, c in six.criteria.items() if k.startswith(key.split(" [")[0])), "")
-            lines.append(f"| {name} | {key} | {v:.3f} | {three.values[key]:.3f} | {limit if lim is None else f'≤ {lim:.1f}'} |")
+            limit = "" if lim is None else f"≤ {lim:.1f}"
+            lines.append(f"| {name} | {LABELS[key]} | {v:.3f} | {three.values[key]:.3f} | {limit} |")
     return lines

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..analysis.manoeuvres import indices
+from ..analysis.manoeuvres import LABELS, indices
 from ..core.model import ShipModel
 from ..io.results import write_netcdf
 from ..scenario.load import horizontal_only, load_scenario
@@ -14,12 +14,12 @@ from .common import scenarios_dir
 #: Yasukawa & Yoshimura (2015), J. Mar. Sci. Technol. 20:37–52: their MMG simulation and the free-running model
 #: tests (MARIN) — as transcribed second-hand in issue 11, NOT verified against the paper (no copy at hand)
 PUBLISHED = {
-    "turning_35_stbd": {"advance / Lpp": (3.31, 3.25), "tactical diameter / Lpp": (3.36, 3.34)},
-    "turning_35_port": {"advance / Lpp": (3.26, 3.11), "tactical diameter / Lpp": (3.26, 3.08)},
-    "zigzag_10_stbd": {"first overshoot [deg]": (5.2, 8.2), "second overshoot [deg]": (15.8, 21.9)},
-    "zigzag_10_port": {"first overshoot [deg]": (7.6, 9.5), "second overshoot [deg]": (10.2, 15.0)},
-    "zigzag_20_stbd": {"first overshoot [deg]": (10.9, 13.7), "second overshoot [deg]": (16.8, 14.8)},
-    "zigzag_20_port": {"first overshoot [deg]": (14.5, 15.1), "second overshoot [deg]": (12.4, 13.2)},
+    "turning_35_stbd": {"advance": (3.31, 3.25), "tactical_diameter": (3.36, 3.34)},
+    "turning_35_port": {"advance": (3.26, 3.11), "tactical_diameter": (3.26, 3.08)},
+    "zigzag_10_stbd": {"first_overshoot": (5.2, 8.2), "second_overshoot": (15.8, 21.9)},
+    "zigzag_10_port": {"first_overshoot": (7.6, 9.5), "second_overshoot": (10.2, 15.0)},
+    "zigzag_20_stbd": {"first_overshoot": (10.9, 13.7), "second_overshoot": (16.8, 14.8)},
+    "zigzag_20_port": {"first_overshoot": (14.5, 15.1), "second_overshoot": (12.4, 13.2)},
 }
 #: a difference to the published simulation above this is discussed in the report
 THRESHOLD = 0.03
@@ -56,7 +56,7 @@ def validation_section(out: Path) -> list[str]:
         six, three = _run(name, out, False), _run(name, out, True)
         for key, (sim, free) in published.items():
             d6, d3 = six[key] / sim - 1, three[key] / sim - 1
-            lines.append(f"| {name.replace('_', ' ')} | {key} | {six[key]:.2f} | {three[key]:.2f} | {sim:g} | {free:g} | "
+            lines.append(f"| {name.replace('_', ' ')} | {LABELS[key]} | {six[key]:.2f} | {three[key]:.2f} | {sim:g} | {free:g} | "
                          f"{100 * d6:+.1f} % |")
             if abs(d6) > THRESHOLD:
                 large.append((name, key, d6, d3))
@@ -66,7 +66,7 @@ def validation_section(out: Path) -> list[str]:
                 second[name] = six[key]
     lines += [""]
     if large:
-        items = "; ".join(f"{name.replace('_', ' ')} {key.split(' [')[0]} {100 * d6:+.1f} % (3 DOF {100 * d3:+.1f} %)"
+        items = "; ".join(f"{name.replace('_', ' ')} {LABELS[key].split(' [')[0]} {100 * d6:+.1f} % (3 DOF {100 * d3:+.1f} %)"
                           for name, key, d6, d3 in large)
         heel = max(abs(abs(d6) - abs(d3)) for _, _, d6, d3 in large)
         lines += [f"Differences to the published simulation larger than {100 * THRESHOLD:.0f} %: {items}. The 3-DOF runs "
@@ -79,7 +79,7 @@ def validation_section(out: Path) -> list[str]:
     from ..analysis.trim import self_propulsion_speed
 
     n_sp = self_propulsion_speed(ShipModel(model), model.initial.velocity["u"]) / (2 * np.pi)
-    moved = max(abs(_run(name, None, False, round(n_sp, 3))["second overshoot [deg]"] - value)
+    moved = max(abs(_run(name, None, False, round(n_sp, 3))["second_overshoot"] - value)
                 for name, value in second.items())
     lines += [f"With the R'_0 resistance the model's self-propulsion point at U0 is {n_sp:.2f} rps: at 10.4 rps it is under-propelled "
               "on a straight course (in a tank test at the ship's self-propulsion point a skin-friction correction force "

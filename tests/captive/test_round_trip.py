@@ -70,7 +70,7 @@ def test_turning_circle_with_identified_coefficients(three_dof, tmp_path):
     identified = load_edited(path, add=add)
     assert identified.force("mmg_hull").coef["Y_v"] == pytest.approx(values["mmg_hull"]["Y_v"])
     again = indices(shipsym.simulate(shipsym.ShipModel(identified), progress=False).to_dataset())
-    for key in ("advance / Lpp", "tactical diameter / Lpp"):
+    for key in ("advance", "tactical_diameter"):
         assert again.values[key] == pytest.approx(original.values[key], rel=5e-3), key
 
 
@@ -159,5 +159,5 @@ def test_identified_vessel_file_runs_the_same_turn(three_dof, tmp_path):
     original = indices(shipsym.simulate(shipsym.ShipModel(shipsym.load_scenario(path)), progress=False).to_dataset())
     again = indices(shipsym.simulate(shipsym.ShipModel(load_edited(path, set={"vessel.file": str(out)})),
                                      progress=False).to_dataset())
-    for key in ("advance / Lpp", "tactical diameter / Lpp"):
+    for key in ("advance", "tactical_diameter"):
         assert again.values[key] == pytest.approx(original.values[key], rel=5e-3), key

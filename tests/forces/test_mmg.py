@@ -100,11 +100,11 @@ def test_turning_circle_six_and_three_dof_agree():
     sc = load_scenario(SCENARIOS / "kvlcc2_turning_35_stbd.yaml")
     six = turning_indices(simulation_dataset(simulate(ShipModel(sc), progress=False)), L)
     three = turning_indices(simulation_dataset(simulate(ShipModel(horizontal_only(sc)), progress=False)), L)
-    for key in ("advance / Lpp", "transfer / Lpp", "tactical diameter / Lpp"):
+    for key in ("advance", "transfer", "tactical_diameter"):
         assert six.values[key] == pytest.approx(three.values[key], rel=1e-2)
     # published MMG predictions for KVLCC2 (Yasukawa & Yoshimura 2015): advance ~3.1 L, tactical diameter ~3.1-3.3 L
-    assert 2.8 < six.values["advance / Lpp"] < 3.5
-    assert 2.8 < six.values["tactical diameter / Lpp"] < 3.6
+    assert 2.8 < six.values["advance"] < 3.5
+    assert 2.8 < six.values["tactical_diameter"] < 3.6
     assert all(ok for _, _, ok in six.criteria.values())
 
 
@@ -169,5 +169,5 @@ def test_model_scale_turning_matches_the_independent_run_at_the_same_propeller_s
     assert sc.vessel.particular("lpp", "vessel") == pytest.approx(7.0, rel=1e-4)
     ds = shipsym.simulate(shipsym.ShipModel(sc), progress=False).to_dataset()
     ind = turning_indices(ds, 7.0).values
-    assert ind["advance / Lpp"] == pytest.approx(3.23, rel=0.01)
-    assert ind["tactical diameter / Lpp"] == pytest.approx(3.22, rel=0.01)
+    assert ind["advance"] == pytest.approx(3.23, rel=0.01)
+    assert ind["tactical_diameter"] == pytest.approx(3.22, rel=0.01)
