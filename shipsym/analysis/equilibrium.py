@@ -1,4 +1,4 @@
-"""Steady states of the symbolic model by Newton's method on its exact Jacobian (a first part of issue 13).
+"""Steady states of the symbolic model by Newton's method on its exact Jacobian.
 
 A steady state holds the velocities, heave, heel, trim and every internal state constant: V_dot = 0,
 z_dot = 0, phi_dot = theta_dot = 0, internal-state rates = 0. Which further unknown closes the system:
@@ -115,7 +115,7 @@ def attitude_state(model: ShipModel, z: ca.SX, phi: ca.SX, theta: ca.SX, psi: ca
 class SteadyProblem:
     """The steady-state equations of a model for one choice of unknowns, built once and symbolic in the
     parameters p, the heading psi and the targets (speed, course rate): one function serves a whole sweep
-    (spiral, polar)."""
+    (spiral, polar). Its unknowns w = [heave z, phi, theta, V (6), the models' states, the solved controls]."""
 
     def __init__(self, model: ShipModel, solve: tuple[str, ...] = (), *, speed: bool = False, power: bool = False,
                  t: float | None = None) -> None:
@@ -151,12 +151,12 @@ class SteadyProblem:
         self.course_given = forced or "rudder" in solve
         self.speed_given = speed
         self.n_internal = model.n_states - 13
-        n_z = 9 + self.n_internal + len(controls)
-        z, p, psi = ca.SX.sym("z", n_z), ca.SX.sym("p", model.parameters.size), ca.SX.sym("psi")
+        n_unknowns = 9 + self.n_internal + len(controls)
+        w, p, psi = ca.SX.sym("w", n_unknowns), ca.SX.sym("p", model.parameters.size), ca.SX.sym("psi")
         targets = ca.SX.sym("targets", 3)  # speed, course rate, delivered power
-        V = z[3:9]
-        s, rates = attitude_state(model, z[0], z[1], z[2], psi, V, z[9:9 + self.n_internal], p)
-        P = ca.vertcat(*[z[9 + self.n_internal + controls.index(k)] if k in controls else p[k]
+        V = w[3:9]
+        s, rates = attitude_state(model, w[0], w[1], w[2], psi, V, w[9:9 + self.n_internal], p)
+        P = ca.vertcat(*[w[9 + self.n_internal + controls.index(k)] if k in controls else p[k]
                          for k in range(model.parameters.size)])
         s_dot = model.rhs(self.t, s, P)
         # the internal states' steady equations, not their rates: a saturated actuator's rate is flat in its
@@ -164,7 +164,7 @@ class SteadyProblem:
         eqs = [s_dot[7:13], s_dot[2], rates[3], rates[4], model.steady_rates(self.t, s, P)]
         if model.layout is not None:  # forced heave, heel, trim sit at their prescription (else mu takes any)
             Xi_hat = model.prescribed(self.t, P)[0]
-            eqs += [unknown - Xi_hat[dof] for dof, unknown in zip((2, 3, 4), (z[0], z[1], z[2]))
+            eqs += [unknown - Xi_hat[dof] for dof, unknown in zip((2, 3, 4), (w[0], w[1], w[2]))
                     if dof in model.layout.forced]
         if self.course_given:
             eqs.append(rates[5] - targets[1])
@@ -178,7 +178,7 @@ class SteadyProblem:
             torque = model.outputs(self.t, s, P)[model.channel_index(f"{prop.name}_torque")]
             eqs.append((P[model.parameters.index(f"{prop.name}.speed")] * torque - targets[2]) / ca.fmax(targets[2], 1.0))
         F = ca.vertcat(*eqs)
-        self.function = ca.Function("steady", [z, p, psi, targets], [F, ca.jacobian(F, z), ca.jacobian(F, psi)])
+        self.function = ca.Function("steady", [w, p, psi, targets], [F, ca.jacobian(F, w), ca.jacobian(F, psi)])
 
     def guess_from(self, s: np.ndarray, p: np.ndarray, t: float | None = None) -> np.ndarray:
         """The unknowns of state s with parameters p (a starting point)."""
@@ -204,17 +204,17 @@ class SteadyProblem:
         if psi is not None and not np.isfinite(psi):
             raise AnalysisError(f"the heading must be finite (got {psi})")
         if guess is not None:
-            z0 = self.guess_from(guess.s, guess.p)
+            w0 = self.guess_from(guess.s, guess.p)
             psi = guess["psi"] if psi is None else psi
         else:
-            z0, psi_0 = self._initial_guess(p, speed)
+            w0, psi_0 = self._initial_guess(p, speed)
             psi = psi_0 if psi is None else psi
         targets = [0.0 if speed is None else speed, course_rate, 0.0 if power is None else power]
-        attempt = self._attempt(p, psi, targets, z0)
+        attempt = self._attempt(p, psi, targets, w0)
         if attempt[1] > tol and guess is None:
-            attempt = self._continued(p, psi, targets, z0, tol) or attempt
-        zs, residual, nfev, p_search = attempt
-        return self._equilibrium(zs, residual, nfev, p, p_search, psi, course_rate, tol, check_limits)
+            attempt = self._continued(p, psi, targets, w0, tol) or attempt
+        ws, residual, nfev, p_search = attempt
+        return self._equilibrium(ws, residual, nfev, p, p_search, psi, course_rate, tol, check_limits)
 
     def _initial_guess(self, p: np.ndarray, speed: float | None) -> tuple[np.ndarray, float]:
         """The unknowns at the scenario's initial state (a solved rudder amidships, every rudder at its
@@ -223,22 +223,22 @@ class SteadyProblem:
         p0 = p.copy()
         p0[list(self.rudder_limits.values())] = 0.0  # a solved rudder angle starts amidships
         s0 = model.initial_state(p0)
-        z0 = self.guess_from(s0, p0, model.simulation.t_start)
+        w0 = self.guess_from(s0, p0, model.simulation.t_start)
         y0 = model.outputs(self.t, s0, p0).full().ravel()
         if speed is not None:
-            z0[3] = speed
-        return self._rudders_at_command(z0, p0), float(y0[model.channel_index("psi")])
+            w0[3] = speed
+        return self._rudders_at_command(w0, p0), float(y0[model.channel_index("psi")])
 
-    def _rudders_at_command(self, z: np.ndarray, p: np.ndarray) -> np.ndarray:
-        """The unknowns z with every rudder angle at its command under parameters p (the steady angle)."""
+    def _rudders_at_command(self, w: np.ndarray, p: np.ndarray) -> np.ndarray:
+        """The unknowns w with every rudder angle at its command under parameters p (the steady angle)."""
         model = self.model
-        z = z.copy()
+        w = w.copy()
         y = model.outputs(self.t, model.initial_state(p), p).full().ravel()
         for f in model.forces:
             if f.kind == "rudder" and f"{f.name}_delta" in model.state_names:
                 k = 9 + model.state_names.index(f"{f.name}_delta") - 13
-                z[k] = y[model.channel_index(f"{f.name}_delta_command")]
-        return z
+                w[k] = y[model.channel_index(f"{f.name}_delta_command")]
+        return w
 
     def _search_parameters(self, p: np.ndarray) -> np.ndarray:
         """p with the solved rudders' angle limits lifted, so that an angle beyond them is found and named."""
@@ -248,26 +248,26 @@ class SteadyProblem:
         p[list(self.rudder_limits)] = RUDDER_SEARCH_LIMIT
         return p
 
-    def _attempt(self, p: np.ndarray, psi: float, targets: list[float], z0: np.ndarray):
+    def _attempt(self, p: np.ndarray, psi: float, targets: list[float], w0: np.ndarray):
         """(unknowns, relative residual, iterations, search parameters) of one Levenberg–Marquardt solve."""
         p_search = self._search_parameters(p)
         fun = lambda x: self.function(x, p_search, psi, targets)  # noqa: E731
-        scale = np.maximum(np.abs(z0), 1e-3)
+        scale = np.maximum(np.abs(w0), 1e-3)
         # equations scaled by their Jacobian rows at the guess: accelerations, rates and speeds weigh alike
-        rows = np.linalg.norm(fun(z0)[1].full() * scale, axis=1)
+        rows = np.linalg.norm(fun(w0)[1].full() * scale, axis=1)
         rows = np.where(np.isfinite(rows), rows, 1.0)
         weight = 1.0 / np.maximum(rows, 1e-12 * max(rows.max(), 1e-300))
         try:
-            sol = least_squares(lambda x: weight * fun(x * scale)[0].full().ravel(), z0 / scale,
+            sol = least_squares(lambda x: weight * fun(x * scale)[0].full().ravel(), w0 / scale,
                                 jac=lambda x: weight[:, None] * fun(x * scale)[1].full() * scale, method="lm",
                                 xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=2000)
         except ValueError:  # a non-finite residual at the guess
-            return z0, np.inf, 0, p_search
-        zs = sol.x * scale
-        s_num, p_num = self._state(zs, p, p_search, psi)
-        return zs, self._residual(s_num, p_num), sol.nfev, p_search
+            return w0, np.inf, 0, p_search
+        ws = sol.x * scale
+        s_num, p_num = self._state(ws, p, p_search, psi)
+        return ws, self._residual(s_num, p_num), sol.nfev, p_search
 
-    def _continued(self, p: np.ndarray, psi: float, targets: list[float], z0: np.ndarray, tol: float):
+    def _continued(self, p: np.ndarray, psi: float, targets: list[float], w0: np.ndarray, tol: float):
         """The attempt reached by continuation on the rudder commands, or None: from a turn that Newton
         reaches from the straight course (the same rudder direction, at CONTINUATION_STARTS), stepped to p's
         commands in steps that grow on success and halve on failure."""
@@ -280,17 +280,17 @@ class SteadyProblem:
         for start in CONTINUATION_STARTS:
             p_start = p.copy()
             p_start[commands] = final * (start / largest)
-            attempt = self._attempt(p_start, psi, targets, self._rudders_at_command(z0, p_start))
+            attempt = self._attempt(p_start, psi, targets, self._rudders_at_command(w0, p_start))
             if attempt[1] > tol:
                 continue
-            done, step, z = 0.0, CONTINUATION_FIRST_STEP / max(abs(largest - start), 1e-12), attempt[0]
+            done, step, w = 0.0, CONTINUATION_FIRST_STEP / max(abs(largest - start), 1e-12), attempt[0]
             while done < 1.0:
                 trial = min(1.0, done + step)
                 p_trial = p.copy()
                 p_trial[commands] = p_start[commands] + trial * (final - p_start[commands])
-                attempt = self._attempt(p_trial, psi, targets, self._rudders_at_command(z, p_trial))
+                attempt = self._attempt(p_trial, psi, targets, self._rudders_at_command(w, p_trial))
                 if attempt[1] <= tol:
-                    done, z, step = trial, attempt[0], step * 1.5
+                    done, w, step = trial, attempt[0], step * 1.5
                 else:
                     step /= 2
                     if step * abs(largest - start) < CONTINUATION_SMALLEST_STEP:
@@ -299,14 +299,14 @@ class SteadyProblem:
                 return attempt
         return None
 
-    def _state(self, zs: np.ndarray, p: np.ndarray, p_search: np.ndarray, psi: float) -> tuple[np.ndarray, np.ndarray]:
-        """The model state and parameters of the unknowns zs."""
+    def _state(self, ws: np.ndarray, p: np.ndarray, p_search: np.ndarray, psi: float) -> tuple[np.ndarray, np.ndarray]:
+        """The model state and parameters of the unknowns ws."""
         n_int = self.n_internal
-        s_num = np.concatenate([[0.0, 0.0, zs[0]], ca.DM(quaternion_from_euler(zs[1], zs[2], psi)).full().ravel(),
-                                zs[3:9], zs[9:9 + n_int]])
+        s_num = np.concatenate([[0.0, 0.0, ws[0]], ca.DM(quaternion_from_euler(ws[1], ws[2], psi)).full().ravel(),
+                                ws[3:9], ws[9:9 + n_int]])
         p_num = p_search.copy()
         for j, k in enumerate(self.controls):
-            p_num[k] = zs[9 + n_int + j]
+            p_num[k] = ws[9 + n_int + j]
         # the limit restored: within it, the clip is inactive and the state the same
         if all(abs(p_num[k]) <= p[lim] for lim, k in self.rudder_limits.items()):
             p_num[list(self.rudder_limits)] = p[list(self.rudder_limits)]
@@ -320,20 +320,20 @@ class SteadyProblem:
         return max(_relative_residual(model, s_num, p_num, self.t, outputs),
                    _internal_residual(model, s_num, p_num, self.t))
 
-    def _equilibrium(self, zs, residual, nfev, p, p_search, psi, course_rate, tol, check_limits) -> "Equilibrium":
+    def _equilibrium(self, ws, residual, nfev, p, p_search, psi, course_rate, tol, check_limits) -> "Equilibrium":
         """The checked Equilibrium of a converged attempt (or the error saying why there is none)."""
         model = self.model
-        s_num, p_num = self._state(zs, p, p_search, psi)
+        s_num, p_num = self._state(ws, p, p_search, psi)
         y = model.outputs(self.t, s_num, p_num).full().ravel()
         outputs = {ch.name: float(y[i]) for i, ch in enumerate(model.channels)}
         if not np.isfinite(residual) or residual > tol:
             raise AnalysisError(f"no steady state found (relative residual {residual:.2g} after {nfev} "
                                 f"iterations, largest on {_worst_equation(model, s_num, p_num, self.t)}); the "
                                 "controls may not balance it within their limits")
-        _, J, J_psi = (v.full() for v in self.function(zs, p_search, psi, [0.0, course_rate, 0.0]))
+        _, J, J_psi = (v.full() for v in self.function(ws, p_search, psi, [0.0, course_rate, 0.0]))
         weight = 1.0 / np.maximum(np.linalg.norm(J, axis=1), 1e-300)
-        turning = abs(course_rate_of(model, s_num, p_num)) > 1e-9 * max(abs(zs[3]), 1e-3) / _length_scale(model)
-        scale = np.maximum(np.abs(zs), 1e-3)
+        turning = abs(course_rate_of(model, s_num, p_num)) > 1e-9 * max(abs(ws[3]), 1e-3) / _length_scale(model)
+        scale = np.maximum(np.abs(ws), 1e-3)
         if turning and np.max(np.abs(weight * J_psi.ravel())) > 1e-6 * np.max(np.abs(weight[:, None] * J * scale)):
             raise AnalysisError("the forces depend on the heading (wind or waves): a turn is not a steady state; "
                                 "solve for the rudder (a straight course) or force the heading")

@@ -1,5 +1,5 @@
 """Sailing-performance polars of a wind-assisted ship: the balanced steady state over true wind speed and
-angle (issue 13). Conditions: propeller speeds held (`rpm`), ship speeds held (`speed`) or delivered powers
+angle. Conditions: propeller speeds held (`rpm`), ship speeds held (`speed`) or delivered powers
 held (`power`: the propeller speed solved for it, the speed follows).
 
 For each true wind speed (TWS) and angle (TWA, from the bow clockwise: 0-180 deg wind from starboard,

@@ -1,4 +1,4 @@
-"""Exact linearisation about a steady state, its modes, course stability and spiral tests (issue 13).
+"""Exact linearisation about a steady state, its modes, course stability and spiral tests.
 
 The linear state is e = (z, phi, theta, psi, u, v, w, p, q, r, force-model states): the horizontal position
 is left out (calm water does not depend on it), the attitude is in Euler angles (the quaternion has one

@@ -51,7 +51,7 @@ def simulation_dataset(result: SimulationResult) -> xr.Dataset:
     attrs.update({
         "solver": result.solver,
         "dt": result.dt,
-        "rk4_steps": result.steps,
+        "steps": result.steps,  # RK4 or DOPRI5 steps (0: CVODES, whose steps are internal)
         "wall_time_s": result.wall_time,
         "code": result.code,
         "parameter_names": "\n".join(model.parameters.names),

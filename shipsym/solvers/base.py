@@ -126,7 +126,7 @@ class SimulationResult:
     steps: int  #: RK4 or DOPRI5 steps taken (0 for CVODES, whose steps are internal)
     wall_time: float  #: integration and output evaluation, s (compilation and loading excluded)
     prepare_time: float = 0.0  #: building, compiling or loading the solver's loop, s
-    code: str = "compiled"  #: what ran: "C -O2 (cached)", "C -O0 (optimised build in the background)", "interpreted", …
+    code: str = "interpreted"  #: what ran: "C -O2 (cached)", "C -O0 (optimised build in the background)", "interpreted", …
     options: dict[str, Any] = field(default_factory=dict)  #: the solver's settings (rtol, atol, …)
     #: the states alone, s (DOPRI5, CVODES: outputs are evaluated after; RK4 evaluates them in its loop)
     integration_time: float | None = None

@@ -1,4 +1,4 @@
-"""The virtual towing tank (issue 12): the captive programme of the KVLCC2 model, the MMG coefficients
+"""The virtual towing tank: the captive programme of the KVLCC2 model, the MMG coefficients
 identified back from it, the turning circle they give, and the 6-DOF ship with radiation memory."""
 from __future__ import annotations
 

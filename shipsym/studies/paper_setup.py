@@ -1,5 +1,5 @@
 """The paper's §3.3 as its authors' code most likely ran it, beside the MMG standard set-up, and what each of
-the set-up choices does to the free-heading drift (issue 11's independent check, recomputed by shipsym)."""
+the set-up choices does to the free-heading drift (the independent check's choices, recomputed by shipsym)."""
 from __future__ import annotations
 
 import numpy as np
@@ -10,7 +10,7 @@ from ..solvers.simulate import simulate
 from .common import PAPER_PSI_1200, PAPER_PSI_300, degrees_text, heading_deg, paper_rudder_area, scenario, value_at
 from ..scenario.units import KNOT
 
-#: the independent 3-DOF check of issue 11 (its own MMG, Holtrop-Mennen and sail code): psi at 300/600/1200 s
+#: an independent 3-DOF check made for this project (its own MMG, Holtrop-Mennen and sail code): psi at 300/600/1200 s
 INDEPENDENT = {
     "base": (-7.6, -51.7, -207.0), "no_coriolis": (-6.4, -36.0, -155.0), "rudder": (-6.5, -39.0, -165.0),
     "both": (-5.6, -28.0, -123.0), "paper": (-4.7, -19.0, -84.0), "induced": (-9.0, -59.0, -211.0),
@@ -67,7 +67,7 @@ def paper_setup_section() -> list[str]:
         lines.append(f"| {label} | {a:.1f}° | {b:.1f}° | {c:.1f}° | {i[0]:g}° / {i[1]:g}° / {i[2]:g}° |")
     worst = max(abs(r[2][k] - INDEPENDENT[r[1]][k]) for r in rows for k in range(3))
     paper_row = next(r for r in rows if r[1] == "paper")[2]
-    lines += ["", f"shipsym and the independent check (issue 11: its own 3-DOF MMG, Holtrop-Mennen and sail code) agree "
+    lines += ["", f"shipsym and the independent check (its own 3-DOF MMG, Holtrop-Mennen and sail code) agree "
               f"within {worst:.1f}° on every row. No single choice reaches the paper's {degrees_text(PAPER_PSI_1200)} at "
               f"1200 s; the paper set-up gives {paper_row[2]:.0f}° ({paper_row[0]:.1f}° at 300 s against the paper's "
               f"{degrees_text(PAPER_PSI_300)}). The independent check finds the ship course-unstable to port with the rudder "

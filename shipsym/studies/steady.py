@@ -1,4 +1,4 @@
-"""Steady states, course stability and the sailing polar (issue 13): the §3.3 ship linearised about its settled
+"""Steady states, course stability and the sailing polar: the §3.3 ship linearised about its settled
 straight course, its drift against the linear prediction, the calm-water KVLCC2's spirals, and the polar."""
 from __future__ import annotations
 

@@ -12,7 +12,7 @@ from ..solvers.simulate import simulate
 from .common import scenarios_dir
 
 #: Yasukawa & Yoshimura (2015), J. Mar. Sci. Technol. 20:37–52: their MMG simulation and the free-running model
-#: tests (MARIN) — as transcribed second-hand in issue 11, NOT verified against the paper (no copy at hand)
+#: tests (MARIN) — as transcribed second-hand, NOT verified against the paper (no copy at hand)
 PUBLISHED = {
     "turning_35_stbd": {"advance": (3.31, 3.25), "tactical_diameter": (3.36, 3.34)},
     "turning_35_port": {"advance": (3.26, 3.11), "tactical_diameter": (3.26, 3.08)},
@@ -48,7 +48,7 @@ def validation_section(out: Path) -> list[str]:
              f"{model.force('propeller').speed.constant / (2 * np.pi):.1f} rps (the full-scale scenarios' self-propulsion "
              f"speed, {full * 30 / np.pi:.0f} rpm, would be {full / (2 * np.pi) * np.sqrt(scale):.1f} rps here), MMG R'_0 "
              "resistance, rudder 2.34°/s full scale Froude-scaled, basin water. The published values are transcribed "
-             "second-hand (issue 11) and not verified against the paper.", "",
+             "second-hand and not verified against the paper.", "",
              "| manoeuvre | index | shipsym 6 DOF | shipsym 3 DOF | YY2015 simulation | free running (MARIN) | "
              "6 DOF vs YY2015 sim. |", "| --- | --- | --- | --- | --- | --- | --- |"]
     large, overshoot_gap, second = [], [], {}
@@ -72,7 +72,7 @@ def validation_section(out: Path) -> list[str]:
         lines += [f"Differences to the published simulation larger than {100 * THRESHOLD:.0f} %: {items}. The 3-DOF runs "
                   f"differ from the 6-DOF ones by at most {100 * heel:.1f} points, so heel (absent from the published 3-DOF "
                   "simulation) does not explain them. An independent implementation at the same propeller speed gives "
-                  "shipsym's turning indices (3.23 L and 3.22 L for +35°, issue 11), so they are not an integration "
+                  "shipsym's turning indices (3.23 L and 3.22 L for +35°), so they are not an integration "
                   "matter; what remains is in the published simulation's exact inputs (rudder rate, wake and propeller "
                   "data, the values themselves), which could not be checked without the paper. These differences are "
                   "left open, not explained.", ""]
