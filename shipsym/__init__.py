@@ -27,7 +27,7 @@ from .errors import (AnalysisError, DivergenceError, ForcingError, ParameterErro
 from .scenario.load import load_scenario, parse_scenario
 from .scenario.spec import Scenario
 from .solvers.base import SimulationResult
-from .solvers.simulate import simulate
+from .solvers.simulate import PreparedRun, prepare, simulate
 from .version import __version__
 
 #: exported names imported on first use: name -> (module, attribute)
@@ -61,6 +61,7 @@ __all__ = [
     "DivergenceError",
     "ForcingError",
     "ParameterError",
+    "PreparedRun",
     "Scenario",
     "ScenarioError",
     "ShipModel",
@@ -71,6 +72,7 @@ __all__ = [
     "__version__",
     "load_scenario",
     "parse_scenario",
+    "prepare",
     "simulate",
     "solvers",
     *_STUDIES,

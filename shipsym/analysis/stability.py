@@ -421,22 +421,21 @@ def dieudonne_spiral(model: ShipModel, angles: np.ndarray, *, hold: float, dt: f
     serves every hold (the rudder angle is a parameter). `speed`: the approach speed for r'."""
     from ..solvers.base import TimeGrid
     from ..solvers.rk4 import RK4
+    from ..solvers.simulate import prepare
 
     p = model.parameter_values() if p is None else np.array(p, float)
     p[model.parameters.index("numerics.quaternion_gain")] = 1.0  # fixed-step RK4 (as `simulate` does)
     rudder = next(f for f in model.forces if f.kind == "rudder")
     k_angle = model.parameters.index(f"{rudder.name}.command_angle")
     L = _length(model)
-    solver = RK4(dt=dt)
-    grid = TimeGrid.between(0.0, hold, hold)
-    run = solver.prepare(model, grid, True, None)
+    run = prepare(model, solver=RK4(dt=dt), grid=TimeGrid.between(0.0, hold, hold))
     p[k_angle] = angles[0]
     start = SteadyProblem(model).solve(p)  # the steady turn at the first angle
     s = start.s
     rates = np.empty(len(angles))
     for k, angle in enumerate(angles):
         p[k_angle] = angle
-        s = run(s, p, lambda n: None).states[-1]
+        s = run.run(p=p, s0=s).states[-1]
         rates[k] = course_rate_of(model, s, p)
     return Spiral("dieudonne", np.asarray(angles, float), rates, L, speed)
 

@@ -24,6 +24,7 @@ from ..errors import ForcingError, ScenarioError
 from ..parallel import parallel_map
 from ..solvers.base import TimeGrid
 from ..solvers.rk4 import MAX_STEPS_PER_OUTPUT, RK4
+from ..solvers.simulate import PreparedRun, prepare
 from ..io.results import result_attributes
 from .carriage import captive_scenario
 from .programme import MEAN_FRACTION, CaptiveSpec, CaptiveTest, load_captive_spec
@@ -89,23 +90,19 @@ class CaptiveRig:
         m.check_forcing(0.0, s0, p)
         return p, s0
 
-    def loop(self, test: CaptiveTest):
-        """The time grid of a test and its compiled RK4 loop (one build serves every test)."""
+    def loop(self, test: CaptiveTest) -> PreparedRun:
+        """The prepared run of a test on its own time grid (one compiled RK4 loop serves every test)."""
         spec = self.spec
         h = test.duration(spec.length, spec.settle, spec.transient_periods, spec.periods) / spec.samples
-        grid = TimeGrid(0.0, h, spec.samples)
-        return grid, RK4(dt=h / self.every).prepare(self.model, grid, True, None)
+        return prepare(self.model, solver=RK4(dt=h / self.every), grid=TimeGrid(0.0, h, spec.samples))
 
     def run(self, test: CaptiveTest) -> dict[str, np.ndarray]:
         """The time series of one test: times, states, outputs, accelerations and the hydrodynamic force at
         midship (F)."""
         m = self.model
         p, s0 = self.start(test)
-        grid, loop = self.loop(test)
-        out = loop(s0, p, lambda n: None)
-        S = np.vstack([s0[None, :], out.states])
-        Y = np.vstack([m.outputs(0.0, s0, p).full().ravel()[None, :], out.outputs])
-        t = grid.times
+        res = self.loop(test).run(p=p, s0=s0)
+        S, Y, t = res.states, res.outputs, res.t
         V_dot = m.rhs.map(len(t))(t[None, :], S.T, p).full().T[:, 7:13]
         return {"t": t, "S": S, "Y": Y, "V_dot": V_dot, "p": p,
                 "F": self.at_midship(self.hydrodynamic_force(S, Y, V_dot))}

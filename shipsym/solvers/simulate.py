@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import sys
 import time
-from collections.abc import Mapping
+from dataclasses import dataclass
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
@@ -13,7 +14,7 @@ from ..core.model import ShipModel, quaternion_gain
 from ..errors import SolverError
 from ..scenario.load import parse_initial
 from ..scenario.spec import InitialSpec
-from .base import SimulationResult, Solver, check_finite_start, memory_budget, solver_option, warn_on_envelopes
+from .base import SimulationResult, Solver, TimeGrid, check_finite_start, memory_budget, solver_option, warn_on_envelopes
 from .registry import SOLVER_NAMES, SOLVERS
 
 
@@ -70,12 +71,23 @@ def simulate(
     compiled: bool = True,
     progress: bool = True,
 ) -> SimulationResult:
-    """Integrate the model from its initial state to t_end (default: the scenario's).
+    """Integrate the model from its initial state to t_end (default: the scenario's): `prepare(...).run(...)`.
 
     `solver`: a name (rk4, dopri5, cvodes) or a solver object (`RK4(dt=…)`, `Dopri5(rtol=…)`, …);
     `parameters`: values by name (SI) over the defaults, or `p` the whole vector; `initial`: a mapping
     like the YAML `initial:` section ({"u": "15 kn", "psi": "10 deg"}), replacing the scenario's.
     """
+    run = prepare(model, t_end=t_end, solver=solver, dt=dt, rtol=rtol, atol=atol, compiled=compiled,
+                  progress=progress)
+    return run.run(parameters=parameters, p=p, initial=initial)
+
+
+def prepare(model: ShipModel, *, t_end: float | None = None, solver: str | Solver | None = None,
+            dt: float | None = None, rtol: float | None = None, atol: float | None = None,
+            grid: TimeGrid | None = None, compiled: bool = True, progress: bool = False) -> "PreparedRun":
+    """The model's loop for one solver and time grid, built (compiled or loaded) once: `run()` it with other
+    parameters or initial states as many times as a study needs. `grid` replaces the scenario's time grid
+    (t_end, output step)."""
     if not isinstance(model, ShipModel):
         raise SolverError(f"simulate: expected a ShipModel; got {type(model).__name__}")
     sim = model.simulation
@@ -86,37 +98,68 @@ def simulate(
     if model.has_discrete and not solver.handles_discrete:
         raise SolverError(f"this scenario has switching logic (e.g. a zig-zag rudder): solver {solver.name} "
                           "cannot run it; use rk4")
-    if p is not None and parameters is not None:
-        raise SolverError("give parameters by name or the vector p, not both")
-    p = model.parameter_values(parameters) if p is None else _parameter_vector(model, p)
-    if sim.quaternion_gain is None:
-        p[model.parameters.index("numerics.quaternion_gain")] = quaternion_gain(None, solver.fixed_step)
-    if initial is not None and not isinstance(initial, InitialSpec):
-        if not isinstance(initial, Mapping):
-            raise SolverError(f"initial: expected a mapping like the YAML initial: section ({{'u': '15 kn'}}); got "
-                              f"{initial!r}")
-        initial = parse_initial(dict(initial), model.layout.forced if model.layout else ())
-    t_end = sim.t_end if t_end is None else solver_option(t_end, "t_end", "time")
-    grid = solver.grid(sim, t_end)
+    if grid is None:
+        grid = solver.grid(sim, sim.t_end if t_end is None else solver_option(t_end, "t_end", "time"))
     check_memory(model, grid)
-    s0 = model.initial_state(p, initial)
-    model.check_forcing(grid.t0, s0, p)
-    check_finite_start(model, grid.t0, s0, p)
     tic = time.perf_counter()
     announce = (lambda line: print(f"{model.name}: {line}", file=sys.stderr, flush=True)) if progress else None
-    run = solver.prepare(model, grid, compiled, announce)
-    prepare_time = time.perf_counter() - tic
-    from tqdm import tqdm
+    loop = solver.prepare(model, grid, compiled, announce)
+    return PreparedRun(model, solver, grid, loop, time.perf_counter() - tic, progress)
 
-    bar = tqdm(total=grid.n, unit="out", desc=model.name, delay=2.0, disable=not progress, leave=False)
-    tic = time.perf_counter()
-    y0 = model.outputs(grid.t0, s0, p).full().ravel()
-    out = run(s0, p, bar.update)
-    wall = time.perf_counter() - tic
-    bar.close()
-    states = np.vstack([s0[None, :], out.states])
-    outputs = np.vstack([y0[None, :], out.outputs])
-    warn_on_envelopes(model, grid.times, outputs)
-    return SimulationResult(model, p, grid.times, states, outputs, solver.name, getattr(solver, "dt", None) or
-                            grid.output_step, out.steps, wall, prepare_time, out.code, solver.options(),
-                            out.integration_time)
+
+@dataclass(frozen=True)
+class PreparedRun:
+    """A model's compiled loop for one solver and time grid (`prepare`); `run()` many times."""
+
+    model: ShipModel
+    solver: Solver
+    grid: TimeGrid
+    loop: Callable
+    prepare_time: float  #: building, compiling or loading the loop, s
+    progress: bool = False
+
+    def parameters(self, parameters: Mapping[str, float] | None = None, p: np.ndarray | None = None) -> np.ndarray:
+        """The parameter vector of a run: by name over the defaults, or whole; the quaternion gain the solver
+        needs where the scenario gives none (the one place it is set)."""
+        model = self.model
+        if p is not None and parameters is not None:
+            raise SolverError("give parameters by name or the vector p, not both")
+        p = model.parameter_values(parameters) if p is None else _parameter_vector(model, p)
+        if model.simulation.quaternion_gain is None:
+            p[model.parameters.index("numerics.quaternion_gain")] = quaternion_gain(None, self.solver.fixed_step)
+        return p
+
+    def run(self, *, parameters: Mapping[str, float] | None = None, p: np.ndarray | None = None,
+            initial: Mapping[str, Any] | InitialSpec | None = None, s0: np.ndarray | None = None) -> SimulationResult:
+        """One run: parameters by name or the vector p; `initial` like the YAML `initial:` section, or `s0` the
+        whole initial state (a study that sets it itself)."""
+        model, grid = self.model, self.grid
+        p = self.parameters(parameters, p)
+        if initial is not None and s0 is not None:
+            raise SolverError("give the initial state as `initial` or as the vector s0, not both")
+        if s0 is None:
+            if initial is not None and not isinstance(initial, InitialSpec):
+                if not isinstance(initial, Mapping):
+                    raise SolverError(f"initial: expected a mapping like the YAML initial: section ({{'u': '15 kn'}}); "
+                                      f"got {initial!r}")
+                initial = parse_initial(dict(initial), model.layout.forced if model.layout else ())
+            s0 = model.initial_state(p, initial, grid.t0)
+        else:
+            s0 = np.array(s0, dtype=float)
+        model.check_forcing(grid.t0, s0, p)
+        check_finite_start(model, grid.t0, s0, p)
+        from tqdm import tqdm
+
+        bar = tqdm(total=grid.n, unit="out", desc=model.name, delay=2.0, disable=not self.progress, leave=False)
+        tic = time.perf_counter()
+        y0 = model.outputs(grid.t0, s0, p).full().ravel()
+        out = self.loop(s0, p, bar.update)
+        wall = time.perf_counter() - tic
+        bar.close()
+        states = np.vstack([s0[None, :], out.states])
+        outputs = np.vstack([y0[None, :], out.outputs])
+        warn_on_envelopes(model, grid.times, outputs)
+        solver = self.solver
+        return SimulationResult(model, p, grid.times, states, outputs, solver.name, getattr(solver, "dt", None) or
+                                grid.output_step, out.steps, wall, self.prepare_time, out.code, solver.options(),
+                                out.integration_time)

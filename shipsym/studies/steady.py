@@ -24,7 +24,7 @@ from ..io.results import write_netcdf
 from ..scenario.load import load_scenario
 from ..solvers.base import TimeGrid
 from ..solvers.rk4 import RK4
-from ..solvers.simulate import simulate
+from ..solvers.simulate import prepare, simulate
 from .common import scenarios_dir
 from ..scenario.units import KNOT
 
@@ -41,12 +41,11 @@ def _drift_from_equilibrium(eq, lin, t_end: float):
     p[model.parameters.index("rudder.command_angle")] = 0.0
     p[model.parameters.index("numerics.quaternion_gain")] = 1.0
     grid = TimeGrid.between(0.0, t_end, 1.0)
-    out = RK4(dt=model.simulation.dt).prepare(model, grid, True, None)(eq.s, p, lambda n: None)
+    res = prepare(model, solver=RK4(dt=model.simulation.dt), grid=grid).run(p=p, s0=eq.s)
     t = grid.times
-    psi = np.r_[eq["psi"], out.outputs[:, model.channel_index("psi")]] - eq["psi"]
+    psi = res["psi"] - eq["psi"]
     psi_lin = linear_response(lin, [-eq.solved["rudder.command_angle"], 0.0], t)[:, lin.states.index("psi")]
-    S = np.vstack([eq.s[None, :], out.states])
-    Y = np.vstack([model.outputs(0.0, eq.s, p).full().ravel()[None, :], out.outputs])
+    S, Y = res.states, res.outputs
     linear = LinearModel(model)
     amplitude = modal_amplitude(lin, lin.modes[0], linear.states_of(S, Y) - linear.state_of(eq))
     return t, psi, psi_lin, amplitude
