@@ -288,9 +288,22 @@ CASES = {
     "OCP -o in /proc": (lambda t: ["ocp", ocp_file(t), "-o", "/proc/o.nc"], "-o/--output: cannot write in /proc"),
     "OCP missing ship": (lambda t: ["ocp", ocp_file(t, {"ship": str(t / "none.yaml")}), "-o", str(t / "o.nc")],
                          "ship: no such scenario file"),
+    # the BEM database
+    "hydrodb build --n-omega 0": (lambda t: _bem(t, "--n-omega", "0"), "--n-omega: expected 1 to 500"),
+    "hydrodb build --omega-min above max": (lambda t: _bem(t, "--omega-min", "2", "--omega-max", "1"),
+                                            "--omega-min/--omega-max: expected 0 < min < max"),
+    "hydrodb build --headings not numbers": (lambda t: _bem(t, "--headings", "0,north"),
+                                             "--headings: expected comma-separated angles"),
+    "hydrodb build --stations 1": (lambda t: _bem(t, "--stations", "1"), "--stations: expected 2 to 1000"),
+    "hydrodb build 1000 x 1000 panels (memory)": (lambda t: _bem(t, "--stations", "1000", "--levels", "1000"),
+                                                  "--stations/--levels: about 2,000,000 panels"),
     "rudder-design areas not numbers": (lambda t: ["rudder-design", ocp_file(t), "--areas", "5,x", "-o", str(t / "f.png")],
                                         "--areas: "),
 }
+
+
+def _bem(tmp, *options: str) -> list[str]:
+    return ["hydrodb", "build", str(SCENARIOS / "vessels" / "kvlcc2.yaml"), "-o", str(tmp / "db.nc"), *options]
 
 
 def _vessel_without(tmp, key: str):
