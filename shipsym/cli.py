@@ -379,8 +379,11 @@ def _ocp(args: argparse.Namespace) -> int:
     if not res.success:
         print(f"shipsym: error: the OCP failed: {res.message}", file=sys.stderr)
         return 1
-    psi_err = abs(res.psi() - spec.heading).max()
     import numpy as np
+
+    from ocp.heading import heading_error
+
+    psi_err = np.abs(heading_error(res.psi(), spec.heading)).max()
 
     print(f"max |psi - psi_ref| = {np.degrees(psi_err):.4f} deg; rudder angle "
           f"{np.degrees(res.states[:, i_delta].min()):.2f} … {np.degrees(res.states[:, i_delta].max()):.2f} deg")
