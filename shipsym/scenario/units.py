@@ -57,7 +57,10 @@ def registry() -> "pint.UnitRegistry":
     """The unit registry (built once: pint's registry is slow to create, and pint is imported only here)."""
     import pint
 
-    return pint.UnitRegistry()
+    try:  # pint's parsed definitions cached on disk (its own cache folder): a warm start skips the parsing
+        return pint.UnitRegistry(cache_folder=":auto:")
+    except Exception:  # an unwritable cache folder: the plain registry, parsed each time
+        return pint.UnitRegistry()
 
 
 #: pint unit names that make a value an angle (pint treats radians as dimensionless)
