@@ -5,12 +5,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from shipsym.core.model import ShipModel
-from shipsym.scenario.load import load_scenario
-from shipsym.solvers.simulate import simulate
+from shipsym import ShipModel, load_scenario, simulate
+from shipsym.extend import DEGREE
 
 from .heading import HeadingOCP, OCPResult, OCPSpec, heading_error, node_outputs
-from shipsym.scenario.units import DEGREE
 
 
 

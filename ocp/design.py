@@ -18,13 +18,10 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from shipsym.core.model import ShipModel
-from shipsym.parallel import parallel_map
-from shipsym.scenario.load import load_scenario
-from shipsym.solvers.simulate import simulate
+from shipsym import ShipModel, load_scenario, simulate
+from shipsym.extend import DEGREE, parallel_map, save_figure
 
 from .heading import heading_error, load_ocp_spec, solve_heading_ocp
-from shipsym.scenario.units import DEGREE
 
 HEADING_TOLERANCE = 1.0 * DEGREE
 
@@ -118,6 +115,5 @@ def design_figure(results: list[AreaResult], max_angle: float):
 
 def plot_design(results: list[AreaResult], path: Path, max_angle: float) -> None:
     """The design figure, written to `path` (PNG)."""
-    from shipsym.io.plotting import save_figure
 
     save_figure(design_figure(results, max_angle), path)

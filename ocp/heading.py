@@ -23,16 +23,9 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from shipsym import stopping
-from shipsym.solvers.compiled import LoopBuild
-from shipsym.errors import ScenarioError
-from shipsym.forces.rudder import AutopilotCommand, RateCommand, Rudder
-from shipsym.core.model import ShipModel
-from shipsym.scenario.load import load_scenario, open_study_file
-from shipsym.scenario.spec import Scenario
-from shipsym.solvers.rk4 import rk4_step
-from shipsym.solvers.simulate import simulate
-from shipsym.scenario.units import DEGREE
+from shipsym import Scenario, ScenarioError, ShipModel, load_scenario, simulate
+from shipsym.extend import (DEGREE, AutopilotCommand, LoopBuild, RateCommand, Rudder, check_stop, open_study_file,
+                            result_attributes, rk4_step)
 
 #: servo of the autopilot run that makes the initial guess when the rudder's actuator is ideal
 GUESS_SERVO_TIME_CONSTANT = 0.5  # s, full scale, assumed
@@ -261,9 +254,9 @@ class HeadingOCP:
             sol = opti.solve()
             value, success = sol.value, True
         except RuntimeError:
-            stopping.check()  # a signal that IPOPT reported as an exception of its own is a stop, not a failure
+            check_stop()  # a signal that IPOPT reported as an exception of its own is a stop, not a failure
             value, success = opti.debug.value, False
-        stopping.check()
+        check_stop()
         wall = time.perf_counter() - start
         stats = opti.stats()
         X = np.array(value(self.X)).T
@@ -317,8 +310,6 @@ def node_outputs(res: OCPResult) -> dict[str, np.ndarray]:
 def ocp_dataset(res: OCPResult, spec: OCPSpec):
     """The OCP solution as an xarray Dataset on the node times."""
     import xarray as xr
-
-    from shipsym.io.results import result_attributes
 
     model = res.model
     data = {n: ("time", res.states[:, i], {"units": u}) for i, (n, u) in enumerate(zip(model.state_names, model.state_units))}

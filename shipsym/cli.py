@@ -30,7 +30,7 @@ def _seconds(text: str) -> float:
 _seconds.__name__ = "time"  # argparse names the type in its message: "invalid time value"
 
 
-def _positive_seconds(text: str) -> float:
+def positive_seconds(text: str) -> float:
     """A positive, finite time on the command line."""
     value = _seconds(text)
     if not (value > 0 and value < float("inf")):
@@ -38,7 +38,7 @@ def _positive_seconds(text: str) -> float:
     return value
 
 
-_positive_seconds.__name__ = "time"
+positive_seconds.__name__ = "time"
 
 
 def _run_outputs(args: argparse.Namespace, name: str) -> dict[str, Path]:
@@ -95,7 +95,7 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _announce(line: str) -> None:
+def announce(line: str) -> None:
     print(f"shipsym: {line}", file=sys.stderr, flush=True)
 
 
@@ -151,7 +151,7 @@ def _trim(args: argparse.Namespace) -> int:
     print(f"{model.name}: self-propulsion at {speed:.4f} m/s ({speed * 3600 / 1852:.2f} kn): "
           f"{omega * 30 / np.pi:.3f} rpm ({omega / (2 * np.pi):.4f} rps)")
     for line in self_propulsion_warnings(model, speed, omega, args.propeller):
-        _announce(f"warning: {line}")
+        announce(f"warning: {line}")
     return 0
 
 
@@ -190,7 +190,7 @@ def _equilibrium(args: argparse.Namespace) -> int:
     eq = solve_equilibrium(ShipModel(scenario), solve=solve, speed=speed)
     print(eq.report())
     for line in eq.warnings:
-        _announce(f"warning: {line}")
+        announce(f"warning: {line}")
     return 0
 
 
@@ -346,87 +346,6 @@ def _reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
-def _ocp(args: argparse.Namespace) -> int:
-    from ocp import HeadingOCP, load_ocp_spec
-    from ocp.heading import ocp_dataset
-
-    from .io.results import write_netcdf
-    from .scenario.load import load_scenario
-
-    from .io.files import checked_output
-
-    spec = load_ocp_spec(args.scenario)
-    out = checked_output(args.output or Path("out") / f"{spec.name}.nc", "-o/--output", ".nc")
-    if args.horizon is not None:
-        from dataclasses import replace
-
-        spec = replace(spec, horizon=args.horizon)
-        spec.check()
-    comparison = None
-    if spec.compare:
-        from ocp.compare import compare_with_forcing
-
-        comparison = compare_with_forcing(spec, announce=_announce)
-        res = comparison.ocp
-        i_delta = res.model.state_names.index("rudder_delta")
-    else:
-        problem = HeadingOCP(load_scenario(spec.ship), spec, _announce)
-        res = problem.solve()
-        i_delta = problem.i_delta
-    code = comparison.code if comparison is not None else problem.code
-    print(f"{spec.name}: IPOPT {res.status} after {res.iterations} iterations in {res.solve_time:.2f} s ({code}) "
-          f"({res.solve_time / max(res.iterations, 1):.3f} s/iteration), objective {res.objective:.4g}")
-    if not res.success:
-        print(f"shipsym: error: the OCP failed: {res.message}", file=sys.stderr)
-        return 1
-    import numpy as np
-
-    from ocp.heading import heading_error
-
-    psi_err = np.abs(heading_error(res.psi(), spec.heading)).max()
-
-    print(f"max |psi - psi_ref| = {np.degrees(psi_err):.4f} deg; rudder angle "
-          f"{np.degrees(res.states[:, i_delta].min()):.2f} … {np.degrees(res.states[:, i_delta].max()):.2f} deg")
-    if comparison is not None:
-        print(f"\n{'comparison with the forcing scenarios':<78}{'optimal':>10}{'forcing':>10}{'RMS diff':>10}")
-        for name, a, b, rms in comparison.table:
-            cell = lambda v: f"{v:>10.3g}" if v == v else f"{'':>10}"  # noqa: E731
-            print(f"{name:<78}{cell(a)}{cell(b)}{cell(rms)}")
-    write_netcdf(ocp_dataset(res, spec), out)
-    print(f"wrote {out}")
-    return 0
-
-
-def _rudder_design(args: argparse.Namespace) -> int:
-    from ocp import load_ocp_spec
-    from ocp.design import plot_design, rudder_design, smallest_area
-
-    from .io.files import checked_output
-    from .scenario.load import load_scenario
-
-    try:
-        areas = [float(a) for a in args.areas.split(",")]
-    except ValueError:
-        raise ScenarioError("--areas", f"expected comma-separated areas in m^2; got {args.areas!r}") from None
-    if not areas or any(not (0 < a < float("inf")) for a in areas):
-        raise ScenarioError("--areas", f"areas must be positive and finite (m^2); got {args.areas!r}")
-    fig = checked_output(args.output, "-o/--output", ".png")
-    rudder = next(f for f in load_scenario(load_ocp_spec(args.scenario).ship).forces if f.kind == "rudder")
-    results = rudder_design(args.scenario, areas, dask_address=args.dask)
-    import numpy as np
-
-    print(f"{'area [m^2]':>11}{'(a) forcing max|δ| [deg]':>26}{'(b) OCP max|δ| [deg]':>22}{'OCP max|ψ| [deg]':>18}")
-    for r in results:
-        need = f"{np.degrees(r.forcing_max_delta):.2f}" if np.isfinite(r.forcing_max_delta) else "> limit"
-        print(f"{r.area:>11.1f}{need:>26}{np.degrees(r.ocp_max_delta):>22.2f}"
-              f"{np.degrees(r.ocp_max_heading_error):>18.3f}")
-    best = smallest_area(results)
-    print("smallest area holding |psi| <= 1 deg: " + (f"{best:g} m^2" if best else "none of those given"))
-    plot_design(results, fig, rudder.max_angle)
-    print(f"wrote {fig}")
-    return 0
-
-
 def _hydrodb_convert(args: argparse.Namespace) -> int:
     import numpy as np
 
@@ -500,7 +419,7 @@ def _hydrodb_build(args: argparse.Namespace) -> int:
     form = HullForm.from_particulars(vessel, f"{path.name}: particulars").solved()
     mesh = hull_mesh(form, args.stations, args.levels)
     omegas = np.linspace(args.omega_min, args.omega_max, args.n_omega)
-    _announce(f"{len(mesh.faces)} panels x {len(omegas)} frequencies x {len(headings)} headings: Capytaine runs now")
+    announce(f"{len(mesh.faces)} panels x {len(omegas)} frequencies x {len(headings)} headings: Capytaine runs now")
     ds = build_database(mesh, omegas, headings, water_depth=args.water_depth, lid=not args.no_lid)
     ds.attrs["shipsym_mesh"] = f"parametric {vessel.name}: {args.stations} stations x {args.levels} levels"
     write_database(ds, args.output)
@@ -536,8 +455,8 @@ def build_parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="simulate a scenario; write NetCDF (and CSV, figure)")
     run.add_argument("scenario", help="a scenario file (YAML), e.g. scenarios/towed_box.yaml")
     run.add_argument("-o", "--output", help="results file (.nc); default out/<name>.nc")
-    run.add_argument("--t-end", type=_positive_seconds, help="end time (s, or with a unit: '10 min'), on the output grid")
-    run.add_argument("--dt", type=_positive_seconds,
+    run.add_argument("--t-end", type=positive_seconds, help="end time (s, or with a unit: '10 min'), on the output grid")
+    run.add_argument("--dt", type=positive_seconds,
                      help="RK4 time step (s, or with a unit); must divide the scenario's output step")
     run.add_argument("--solver", choices=SOLVER_NAMES, help="time integrator (default: the scenario's)")
     run.add_argument("--csv", help="also write the time series as CSV")
@@ -599,19 +518,6 @@ def build_parser() -> argparse.ArgumentParser:
     man = sub.add_parser("manoeuvre", help="turning-circle or zig-zag indices of a results file, with IMO criteria")
     man.add_argument("results", help="a results file of a turning circle or zig-zag run (.nc)")
     man.set_defaults(func=_manoeuvre)
-    o = sub.add_parser("ocp", help="optimal rudder for heading keeping (IPOPT); write NetCDF")
-    o.add_argument("scenario", help="an OCP file (YAML), e.g. scenarios/ocp_heading_wind.yaml")
-    o.add_argument("-o", "--output", help="the optimal trajectory (.nc); default out/<name>.nc")
-    o.add_argument("--horizon", type=_positive_seconds,
-                   help="override the OCP horizon (seconds, or with a unit: '10 min'); a multiple of the interval")
-    o.set_defaults(func=_ocp)
-    rd = sub.add_parser("rudder-design", help="required rudder angle versus rudder area, from forcing and from OCPs")
-    rd.add_argument("scenario", help="an OCP scenario (e.g. scenarios/ocp_heading_wind.yaml)")
-    rd.add_argument("--areas", required=True, help="comma-separated rudder areas in m^2")
-    rd.add_argument("--dask", help="address of a Dask scheduler (default: a local process pool)")
-    rd.add_argument("-o", "--output", default="out/rudder_design.png",
-                    help="figure of the required angle against area (default out/rudder_design.png)")
-    rd.set_defaults(func=_rudder_design)
     rep = sub.add_parser("reproduce", help="the paper's cases: figures and paper_reproduction.md")
     rep.add_argument("-o", "--output", default="out/reproduce",
                      help="output folder (default out/reproduce; the committed report: -o reports)")
@@ -641,6 +547,10 @@ def build_parser() -> argparse.ArgumentParser:
     bench = sub.add_parser("bench", help="measure compiled C vs interpreter vs numpy, and RK4 steps/s")
     bench.add_argument("--quick", action="store_true", help="fewer repetitions")
     bench.set_defaults(func=_bench)
+    from .plugins import plugin_entry_points
+
+    for register in plugin_entry_points("shipsym.commands"):
+        register(sub)
     return parser
 
 

@@ -164,3 +164,42 @@ def test_readme_python_api_example_runs():
     res, model = namespace["res"], namespace["model"]
     assert res.t[-1] == 600.0 and res.p[model.parameters.index("rudder.area")] == 120.0
     assert namespace["psi"].shape == res.t.shape and "psi" in namespace["ds"]
+
+
+#: the package-level cycles that remain (module imports are acyclic; these packages import each other's
+#: modules both ways: the scenario loader builds force models, force models read scenario nodes and hydro data,
+#: solvers and hydro write through io): to be broken up, never to grow
+KNOWN_PACKAGE_CYCLES = [["shipsym.core", "shipsym.forces", "shipsym.hydro", "shipsym.io", "shipsym.scenario",
+                         "shipsym.solvers"]]
+
+
+def _package_of(module: str) -> str:
+    parts = module.split(".")
+    if parts[0] == "ocp":
+        return "ocp"
+    if len(parts) >= 2 and (ROOT / "shipsym" / parts[1]).is_dir():
+        return f"shipsym.{parts[1]}"
+    return module  # a top-level module of shipsym
+
+
+def test_packages_import_one_way_and_ocp_only_the_public_api():
+    """Package-level imports, lazy ones included: nothing in shipsym imports ocp (it plugs in through entry
+    points), ocp imports only shipsym's public API (`shipsym` and `shipsym.extend`), and no package-level cycle
+    appears beyond the known one."""
+    edges, _ = _graph()
+    wrong = []
+    packages: dict[str, set[str]] = {}
+    for mod, targets in edges.items():
+        src = _package_of(mod)
+        for target in targets:
+            dst = _package_of(target)
+            if src == "ocp" and dst != "ocp" and target not in ("shipsym", "shipsym.extend"):
+                wrong.append(f"{mod} imports {target}: ocp uses shipsym's public API only")
+            if src != "ocp" and dst == "ocp":
+                wrong.append(f"{mod} imports {target}: shipsym never imports ocp")
+            if src != dst:
+                packages.setdefault(src, set()).add(dst)
+    assert not wrong, "\n".join(sorted(wrong))
+    nodes = set(packages) | {d for ds in packages.values() for d in ds}
+    cycles = _cycles({n: packages.get(n, set()) for n in nodes})
+    assert all(c in KNOWN_PACKAGE_CYCLES for c in cycles), f"new package-level cycles: {cycles}"

@@ -21,7 +21,6 @@ REFERENCE = {
     "waves real time": 1_900.0,  # x
     "turning speed-up 3 DOF": 44.0,  # x over shipmmg 0.0.11
     "sweep s": 2.0,
-    "ocp s": 0.5,
     "polar s": 1.0,  # 16 x 19 balanced steady states, 2 worker processes
     "captive s": 3.5,  # the 100 tests of scenarios/kvlcc2_captive.yaml, 2 worker processes
 }
@@ -98,7 +97,10 @@ def run_benchmarks(quick: bool = False) -> dict[str, float]:
     results.update(run_cold_start_benchmark(quick))
     results.update(run_turning_benchmark())
     results.update(run_sweep_benchmark(200 if quick else 1000))
-    results.update(run_ocp_benchmark())
+    from ..plugins import plugin_entry_points
+
+    for benchmark in plugin_entry_points("shipsym.benchmarks"):  # the OCP's, from its package
+        results.update(benchmark())
     results.update(run_waves_benchmark())
     results.update(run_polar_benchmark())
     results.update(run_captive_benchmark())
@@ -172,23 +174,6 @@ def run_waves_benchmark() -> dict[str, float]:
     print(f"  step convergence against dt = {res.dt / 5:g} s: max |heave| difference {dz * 1e3:.2f} mm, "
           f"roll {dphi:.1e} deg, heading {dpsi:.1e} deg (heading at 1200 s: {psi[0][-1]:.2f} deg)")
     return {"waves_realtime": rt, "waves_dz_convergence": dz}
-
-
-def run_ocp_benchmark() -> dict[str, float]:
-    """The heading OCP, 300 s at 1 s intervals: solve time, iterations, time per iteration."""
-    from ocp import HeadingOCP, load_ocp_spec
-
-    spec = load_ocp_spec(_scenario_path("ocp_heading_wind.yaml"))
-    HeadingOCP(load_scenario(spec.ship), spec)
-    wait_for_background_builds()  # the optimised interval map in the cache
-    problem = HeadingOCP(load_scenario(spec.ship), spec)
-    problem.solve()  # first solve builds CasADi's derivative functions
-    res = problem.solve()
-    per = res.solve_time / max(res.iterations, 1)
-    print(f"\nheading OCP (KVLCC2, 6 DOF, {problem.N} intervals of {problem.h:g} s, {spec.substeps} RK4 steps each, "
-          f"{spec.hessian} Hessian): IPOPT {res.status}, {res.iterations} iterations, {res.solve_time:.2f} s "
-          f"({per:.2f} s/iteration; reference machine: {REFERENCE['ocp s']:g} s)")
-    return {"ocp_s": res.solve_time}
 
 
 def _turning_model(three_dof: bool) -> ShipModel:

@@ -9,7 +9,6 @@ from pathlib import Path
 from ..io.files import atomic_write
 from .captive import captive_section
 from .paper_calm import calm_water_section
-from .paper_ocp import ocp_section
 from .paper_setup import paper_setup_section
 from .paper_waves import waves_section
 from .sensitivity import sensitivity_section, waves_sensitivity_section
@@ -18,17 +17,25 @@ from .validation import validation_section
 
 
 def _sections(out: Path) -> list[tuple[str, Callable[[], list[str]]]]:
-    return [
+    sections = [
         ("§3.2–3.3 in calm water and the KVLCC2 manoeuvres", lambda: calm_water_section(out)),
         ("sensitivity of the calm-water drift", sensitivity_section),
         ("§3.3 as the authors' code most likely ran it", paper_setup_section),
         ("§3.3 in wind and waves", lambda: waves_section(out)),
         ("sensitivity of the wave case", waves_sensitivity_section),
-        ("optimal rudder and rudder design", lambda: ocp_section(out)),
         ("validation against the MMG standard method's manoeuvres", lambda: validation_section(out)),
         ("steady states, course stability and the sailing polar", lambda: steady_section(out)),
         ("virtual towing tank: captive tests and identification", lambda: captive_section(out)),
     ]
+    # sections of installed extension packages (`shipsym.report_sections` entry points: the OCP's), each
+    # placed before the section it names
+    from ..plugins import plugin_entry_points
+
+    for provide in plugin_entry_points("shipsym.report_sections"):
+        for title, before, section in provide():
+            at = next((k for k, (name, _) in enumerate(sections) if name == before), len(sections))
+            sections.insert(at, (title, lambda section=section: section(out)))
+    return sections
 
 
 def reproduce(out: str | Path = "reports", log=sys.stderr) -> Path:

@@ -1,4 +1,5 @@
-"""The optimal rudder against the forcing (300 s and 1200 s horizons) and the rudder design study."""
+"""The report's section on the optimal rudder against the forcing (300 s and 1200 s horizons) and the rudder
+design study: the `shipsym.report_sections` entry point of this package."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -6,8 +7,8 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..io.plotting import save_figure
-from .common import scenario, scenarios_dir
+from shipsym.extend import committed_scenario as scenario
+from shipsym.extend import save_figure, scenarios_dir
 
 
 def _signed(value: float) -> str:
@@ -50,9 +51,9 @@ def _comparison_figure(c, horizon: float) -> Figure:
 
 
 def ocp_section(out: Path) -> list[str]:
-    from ocp import load_ocp_spec
-    from ocp.compare import compare_with_forcing
-    from ocp.design import design_figure, rudder_design, smallest_area
+    from .compare import compare_with_forcing
+    from .design import design_figure, rudder_design, smallest_area
+    from .heading import load_ocp_spec
 
     spec = load_ocp_spec(scenarios_dir() / "ocp_heading_wind.yaml")
     lines = ["", "## Optimal rudder versus forcing (heading 0°, wind on the sails, no waves)", ""]
@@ -107,3 +108,9 @@ def ocp_section(out: Path) -> list[str]:
               "rudder for a while, so it accepts smaller rudders. Where both are within the limits they agree to "
               f"{gap:.2f}° at most: the perfect-rudder forcing force is what the real rudder has to deliver.", ""]
     return lines
+
+
+def sections() -> list[tuple[str, str, object]]:
+    """(title, the title of the section it comes before, section(out) -> lines) of the report's OCP part."""
+    return [("optimal rudder and rudder design", "validation against the MMG standard method's manoeuvres",
+             ocp_section)]
