@@ -5,15 +5,7 @@ plug into shipsym through entry points. Names are imported on first use.
 """
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from shipsym.extend import lazy_exports
 
 __all__ = ["HeadingOCP", "OCPResult", "OCPSpec", "load_ocp_spec", "solve_heading_ocp"]
-
-
-def __getattr__(name: str) -> Any:
-    if name in __all__:
-        value = getattr(importlib.import_module("ocp.heading"), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module 'ocp' has no attribute {name!r}")
+__getattr__ = lazy_exports("ocp", globals(), {name: ("ocp.heading", name) for name in __all__})

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from . import solvers
 from .core.model import ShipModel
+from .lazy import lazy_exports
 from .errors import (AnalysisError, DivergenceError, ForcingError, ParameterError, ScenarioError, ShipsymError,
                      SolverError, VariableError)
 from .scenario.load import load_scenario, parse_scenario
@@ -45,15 +46,7 @@ _STUDIES = {
 }
 
 
-def __getattr__(name: str):
-    if name in _STUDIES:
-        import importlib
-
-        module, attribute = _STUDIES[name]
-        value = getattr(importlib.import_module(module), attribute)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module 'shipsym' has no attribute {name!r}")
+__getattr__ = lazy_exports("shipsym", globals(), _STUDIES)
 
 
 __all__ = [

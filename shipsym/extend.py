@@ -16,8 +16,7 @@ Names are imported on first use, so that registering a command does not load the
 """
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from .lazy import lazy_exports
 
 _NAMES = {
     "LoopBuild": ("shipsym.solvers.compiled", "LoopBuild"),
@@ -39,15 +38,10 @@ _NAMES = {
     "scenarios_dir": ("shipsym.studies.common", "scenarios_dir"),
     "KNOT": ("shipsym.scenario.units", "KNOT"),
     "DEGREE": ("shipsym.scenario.units", "DEGREE"),
+    "lazy_exports": ("shipsym.lazy", "lazy_exports"),
 }
 
 __all__ = sorted(_NAMES)
 
 
-def __getattr__(name: str) -> Any:
-    if name in _NAMES:
-        module, attribute = _NAMES[name]
-        value = getattr(importlib.import_module(module), attribute)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module 'shipsym.extend' has no attribute {name!r}")
+__getattr__ = lazy_exports("shipsym.extend", globals(), _NAMES)

@@ -1,0 +1,20 @@
+"""Names a module exports but imports when first used (PEP 562), so that importing it stays quick."""
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable, Mapping
+from typing import Any
+
+
+def lazy_exports(owner: str, namespace: dict[str, Any], names: Mapping[str, tuple[str, str]]) -> Callable[[str], Any]:
+    """The module `__getattr__` of `owner` for `names` ({exported name: (module, attribute)}): imports the
+    module on first use and keeps the value in `namespace` (the module's globals)."""
+    def __getattr__(name: str) -> Any:
+        if name in names:
+            module, attribute = names[name]
+            value = getattr(importlib.import_module(module), attribute)
+            namespace[name] = value
+            return value
+        raise AttributeError(f"module {owner!r} has no attribute {name!r}")
+
+    return __getattr__
