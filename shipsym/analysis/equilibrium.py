@@ -135,10 +135,10 @@ class SteadyProblem:
             if what not in _CONTROLS:
                 raise AnalysisError(f"cannot solve for {what!r}; expected one of {', '.join(_CONTROLS)}, speed")
             key, kind = _CONTROLS[what]
-            model_name = next((f.name for f in model.forces if f.kind == kind), None)
-            if model_name is None or f"{model_name}.{key}" not in model.parameters:
+            control = model.control(kind, key)
+            if control is None:
                 raise ScenarioError("forces", f"solving for the {what} needs a {kind} model with a constant {key}")
-            controls.append(model.parameters.index(f"{model_name}.{key}"))
+            controls.append(control.index)
         self.controls = tuple(controls)
         #: {index of max_angle: index of command_angle} of the solved rudders
         self.rudder_limits: dict[int, int] = {}
@@ -234,10 +234,11 @@ class SteadyProblem:
         model = self.model
         w = w.copy()
         y = model.outputs(self.t, model.initial_state(p), p).full().ravel()
+        first = model.states.velocity.indices.stop  # the models' states follow the velocities, as in w
         for f in model.forces:
-            if f.kind == "rudder" and f"{f.name}_delta" in model.state_names:
-                k = 9 + model.state_names.index(f"{f.name}_delta") - 13
-                w[k] = y[model.channel_index(f"{f.name}_delta_command")]
+            block = model.states.of(f.name, "delta") if f.kind == "rudder" else None
+            if block is not None:
+                w[9 + block.index - first] = y[model.channel_index(f"{f.name}_delta_command")]
         return w
 
     def _search_parameters(self, p: np.ndarray) -> np.ndarray:

@@ -13,7 +13,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from ..errors import ForcingError, ScenarioError
+from ..errors import ForcingError, ParameterError, ScenarioError
 from ..forces.base import ForceContext, ForceModel, ForceResult, Scope, Validity
 from ..scenario.spec import BODY_VELOCITIES, InitialSpec, Scenario
 from .dynamics import fictitious_force, free_acceleration, generalised_mass, total_mass
@@ -60,6 +60,73 @@ class ValidityRange:
     high: float
     unit: str
     source: str
+
+
+@dataclass(frozen=True)
+class Control:
+    """An input a force model declares (`ForceModel.controls`), held in the parameter of the same name."""
+
+    name: str  #: "<model>.<key>", the parameter's name
+    model: str
+    kind: str  #: the force model's kind (rudder, propeller, wind, …)
+    key: str  #: its key in the force model (command_angle, speed, …)
+    index: int  #: in the parameter vector p
+    unit: str
+    description: str
+
+
+@dataclass(frozen=True)
+class StateBlock:
+    """Consecutive entries of the state vector s: a name, their indices, units and what they are."""
+
+    name: str
+    indices: slice
+    units: tuple[str, ...]
+    description: str
+
+    @property
+    def index(self) -> int:
+        """The index of a one-entry block."""
+        if self.indices.stop - self.indices.start != 1:
+            raise ValueError(f"state block {self.name!r} has {self.indices.stop - self.indices.start} entries")
+        return self.indices.start
+
+
+class StateBlocks(Mapping[str, StateBlock]):
+    """The model's state vector by name: `states.position` (x, y, z of the body origin, NED), `.attitude` (the
+    quaternion), `.velocity` (u, v, w, p, q, r of G, body axes), and each force model's states as
+    `states["rudder.delta"]`."""
+
+    def __init__(self, blocks: tuple[StateBlock, ...]) -> None:
+        self._blocks = {b.name: b for b in blocks}
+
+    def __getitem__(self, name: str) -> StateBlock:
+        try:
+            return self._blocks[name]
+        except KeyError:
+            raise ParameterError(f"the model has no state {name!r}; it has {', '.join(self._blocks)}") from None
+
+    def __iter__(self):
+        return iter(self._blocks)
+
+    def __len__(self) -> int:
+        return len(self._blocks)
+
+    def of(self, model: str, name: str) -> StateBlock | None:
+        """The state `name` of the force model named `model` (None if it has none such)."""
+        return self._blocks.get(f"{model}.{name}")
+
+    @property
+    def position(self) -> StateBlock:
+        return self._blocks["position"]
+
+    @property
+    def attitude(self) -> StateBlock:
+        return self._blocks["attitude"]
+
+    @property
+    def velocity(self) -> StateBlock:
+        return self._blocks["velocity"]
 
 
 @dataclass(frozen=True)
@@ -168,6 +235,14 @@ class ShipModel:
         self.state_names = tuple(STATE_NAMES) + tuple(f"{mo.name}_{n}" for mo in scenario.forces for n in mo.state_names)
         self.state_units = tuple(STATE_UNITS) + tuple(u for mo in scenario.forces for u in mo.state_units)
         self.parameters: ParameterTable = params.table()
+        #: the inputs the force models declare that are parameters of this model (a tabulated or commanded one
+        #: is not), and the state vector by name
+        self.controls = tuple(
+            Control(f"{mo.name}.{key}", mo.name, mo.kind, key, self.parameters.index(f"{mo.name}.{key}"), unit,
+                    description)
+            for mo in scenario.forces for key, (unit, description) in mo.controls().items()
+            if f"{mo.name}.{key}" in self.parameters)
+        self.states = StateBlocks(self._state_blocks(scenario))
         self._functions(params.vector, M_T_inv, M_T_inv_of_p, s_dot, y, W_expr, prescribed, forces, ctx)
         #: p -> M_T, the 6x6 generalised mass at G (rigid body and added mass, Eq. 4), and its rigid-body part M
         self.mass_matrix = _function("mass_matrix", [params.vector], [M_T], ["p"], ["M_T"])
@@ -182,6 +257,18 @@ class ShipModel:
         super().__setattr__(key, value)
 
     # -- stages of the assembly ---------------------------------------------------------------------------
+
+    @staticmethod
+    def _state_blocks(scenario: Scenario) -> tuple[StateBlock, ...]:
+        blocks = [StateBlock("position", slice(0, 3), STATE_UNITS[0:3], "x, y, z of the body origin, NED"),
+                  StateBlock("attitude", slice(3, 7), STATE_UNITS[3:7], "attitude quaternion (qr, qi, qj, qk)"),
+                  StateBlock("velocity", slice(7, 13), STATE_UNITS[7:13], "u, v, w of G and p, q, r, body axes")]
+        k = 13
+        for mo in scenario.forces:
+            for name, unit in zip(mo.state_names, mo.state_units):
+                blocks.append(StateBlock(f"{mo.name}.{name}", slice(k, k + 1), (unit,), f"{mo.name}: {name}"))
+                k += 1
+        return tuple(blocks)
 
     def _vessel_terms(self, p: Parameters, scenario: Scenario) -> tuple[ForceContext, dict]:
         """Stage 1: vessel and environment parameters, and the kinematic context the force models see."""
@@ -333,6 +420,10 @@ class ShipModel:
     @property
     def forced_dofs(self) -> tuple[str, ...]:
         return tuple(DOF_NAMES[d] for d in self.layout.forced) if self.layout else ()
+
+    def control(self, kind: str, key: str) -> Control | None:
+        """The first declared control of a force model of this kind with this key (None if there is none)."""
+        return next((c for c in self.controls if c.kind == kind and c.key == key), None)
 
     def channel_index(self, name: str) -> int:
         for k, ch in enumerate(self.channels):

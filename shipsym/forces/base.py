@@ -196,6 +196,12 @@ class ForceModel(ABC):
     def initial_states(self) -> list[float]:
         return [0.0] * len(self.state_names)
 
+    def controls(self) -> dict[str, tuple[str, str]]:
+        """The inputs an operator or a controller sets, as parameters of this model: {parameter key (the
+        `<name>.<key>` parameter): (unit, description)}; a control given as a table or by logic has no
+        parameter and is left out by the model."""
+        return {}
+
     def dependencies(self) -> dict[str, tuple[str, tuple[str, ...]]]:
         """Other models this one reads outputs of: {YAML key: (model name, accepted kinds)}; checked when the
         scenario is loaded, and the model assembly builds them first, whatever the listing order."""

@@ -92,6 +92,9 @@ class Propeller(ForceModel):
         node.finish()
         return inputs
 
+    def controls(self) -> dict[str, tuple[str, str]]:
+        return {"speed": ("rad/s", "propeller speed")}
+
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
         L = scope.scalar("lpp", self.L, "m")
         D = scope.scalar("diameter", self.D, "m")

@@ -257,6 +257,10 @@ class Rudder(ForceModel):
     def state_units(self) -> tuple[str, ...]:
         return ("rad",) + tuple(u for _, u in self.command.extra_states)
 
+    def controls(self) -> dict[str, tuple[str, str]]:
+        return {"command_angle": ("rad", "rudder command angle (positive to starboard)"),
+                "command_rate": ("rad/s", "rudder rate, the input of the rate actuator")}
+
     def with_command(self, command: RudderCommand, servo_time_constant: float | None = None) -> "Rudder":
         """This rudder with another command (and servo time constant); the original is left as it is."""
         T = self.T_servo if servo_time_constant is None else servo_time_constant

@@ -55,6 +55,9 @@ class Wind(ForceModel):
         node.finish()
         return inputs
 
+    def controls(self) -> dict[str, tuple[str, str]]:
+        return {"speed": ("m/s", "true wind speed"), "direction": ("rad", "direction the true wind blows towards, from north")}
+
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
         V = scope.scalar("speed", self.speed, "m/s")
         beta = scope.scalar("direction", self.direction, "rad")
