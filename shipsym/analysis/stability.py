@@ -190,8 +190,8 @@ class LinearModel:
         self.states = RIGID_STATES + model.state_names[13:]
         #: model state -> the force model it belongs to (modes of a model's states are named by the model)
         self.owners = {f"{f.name}_{n}": f.name for f in model.forces for n in f.state_names}
-        self.inputs = tuple(name for name in (_control(model, "rudder", "command_angle"),
-                                               _control(model, "propeller", "speed")) if name)
+        self.inputs = tuple(c.name for c in (model.control("rudder", "command_angle"),
+                                             model.control("propeller", "speed")) if c is not None)
         n_int = model.n_states - 13
         e, p = ca.SX.sym("e", 10 + n_int), ca.SX.sym("p", model.parameters.size)
         s, rates = attitude_state(model, e[0], e[1], e[2], e[3], e[4:10], e[10:], p)
@@ -226,11 +226,6 @@ def with_fixed_rudder(scenario: Scenario, angle: float | None = None) -> Scenari
     if angle is None:
         angle = float(getattr(rudder.command, "value", 0.0))
     return scenario.with_force(rudder.with_command(ConstantCommand(angle)))
-
-
-def _control(model: ShipModel, kind: str, key: str) -> str | None:
-    name = next((f.name for f in model.forces if f.kind == kind), None)
-    return f"{name}.{key}" if name is not None and f"{name}.{key}" in model.parameters else None
 
 
 def _length(model: ShipModel) -> float:
