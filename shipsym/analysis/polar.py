@@ -178,10 +178,10 @@ class PolarShip:
 
     def parameters(self, sails: bool, condition: tuple[str, float], tws: float = 0.0, twa: float = 0.0) -> np.ndarray:
         model = self.sailing if sails else self.bare
-        w, prop = self.names["wind"], self.names["propeller"]
-        values = {f"{w}.speed": tws, f"{w}.direction": twa + np.pi}
+        # the wind blows towards TWA + 180 deg from the bow of a ship heading north
+        values = {model.control("wind", "speed").name: tws, model.control("wind", "direction").name: twa + np.pi}
         if condition[0] == "rpm":
-            values[f"{prop}.speed"] = condition[1]
+            values[model.control("propeller", "speed").name] = condition[1]
         return model.parameter_values(values)
 
     def solve(self, sails: bool, condition: tuple[str, float], tws: float, twa: float,

@@ -74,10 +74,11 @@ class CaptiveRig:
         m = self.model
         values = {f"captive.{k}": v for k, v in test.carriage(self.spec.length).items()}
         values["numerics.quaternion_gain"] = 1.0
-        if self.rudder is not None:
-            values[f"{self.rudder.name}.command_angle"] = test.rudder_angle
-        if self.propeller is not None:
-            values[f"{self.propeller.name}.speed"] = test.propeller_speed
+        rudder, propeller = m.control("rudder", "command_angle"), m.control("propeller", "speed")
+        if rudder is not None:
+            values[rudder.name] = test.rudder_angle
+        if propeller is not None:
+            values[propeller.name] = test.propeller_speed
         return m.parameter_values(values)
 
     def start(self, test: CaptiveTest) -> tuple[np.ndarray, np.ndarray]:
@@ -85,8 +86,9 @@ class CaptiveRig:
         m = self.model
         p = self.parameters(test)
         s0 = m.initial_state(p)
-        if self.rudder is not None and f"{self.rudder.name}_delta" in m.state_names:
-            s0[m.state_names.index(f"{self.rudder.name}_delta")] = test.rudder_angle
+        delta = m.states.of(self.rudder.name, "delta") if self.rudder is not None else None
+        if delta is not None:
+            s0[delta.index] = test.rudder_angle
         m.check_forcing(0.0, s0, p)
         return p, s0
 
