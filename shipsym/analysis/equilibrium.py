@@ -108,7 +108,7 @@ def attitude_state(model: ShipModel, z: ca.SX, phi: ca.SX, theta: ca.SX, psi: ca
     """The model state s of a ship at the origin (calm water does not depend on x, y) with heave z, Euler
     angles, velocities V and model states, and the DOF rates (Eqs. 5, 12) of that state with parameters p."""
     q = normalised(quaternion_from_euler(phi, theta, psi))
-    r_G = ca.vertcat(*[p[model.parameters.index(f"vessel.cog[{i}]")] for i in range(3)])
+    r_G = ca.vertcat(*[p[k] for k in model.cog_indices])
     return ca.vertcat(ca.SX.zeros(2), z, q, V, internal), dof_rates(q, V, r_G)
 
 
@@ -391,7 +391,7 @@ def _worst_equation(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float) ->
 
 def course_rate_of(model: ShipModel, s: np.ndarray, p: np.ndarray) -> float:
     """The course rate psi_dot of state s."""
-    r_G = p[[model.parameters.index(f"vessel.cog[{i}]") for i in range(3)]]
+    r_G = p[list(model.cog_indices)]
     return float(ca.DM(dof_rates(ca.DM(s[3:7]) / np.linalg.norm(s[3:7]), ca.DM(s[7:13]), ca.DM(r_G))[5]))
 
 

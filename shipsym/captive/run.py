@@ -50,7 +50,7 @@ class CaptiveRig:
         #: carries on top of the hydrodynamic force
         self.rigid_inertia = ca.Function("rigid_inertia", [V, V_dot], [
             ca.mtimes(ca.DM(M), V_dot) - fictitious_force(self.mass, ca.DM(M[3:, 3:]), V)])
-        self.cog = np.array([p[m.parameters.index(f"vessel.cog[{i}]")] for i in range(3)])
+        self.cog = np.array([p[k] for k in m.cog_indices])
         self.rudder = next((f for f in spec.ship.forces if f.kind == "rudder"), None)
         self.propeller = next((f for f in spec.ship.forces if f.kind == "propeller"), None)
         tests = spec.tests

@@ -243,6 +243,8 @@ class ShipModel:
             for mo in scenario.forces for key, (unit, description) in mo.controls().items()
             if f"{mo.name}.{key}" in self.parameters)
         self.states = StateBlocks(self._state_blocks(scenario))
+        #: where the centre of gravity r_G (body axes, from the body origin) is in the parameter vector
+        self.cog_indices = tuple(self.parameters.index(f"vessel.cog[{i}]") for i in range(3))
         self._functions(params.vector, M_T_inv, M_T_inv_of_p, s_dot, y, W_expr, prescribed, forces, ctx)
         #: p -> M_T, the 6x6 generalised mass at G (rigid body and added mass, Eq. 4), and its rigid-body part M
         self.mass_matrix = _function("mass_matrix", [params.vector], [M_T], ["p"], ["M_T"])
