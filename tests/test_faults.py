@@ -173,14 +173,14 @@ def _handles_sigterm(pid: int) -> bool:
     return False
 
 
-@pytest.mark.parametrize("delay", [0.5, 3.0, 7.0])
+@pytest.mark.parametrize("delay", [0.5, 4.0, 12.0])
 def test_sigterm_at_any_phase_of_an_ocp_is_a_stop_not_a_failed_solve(tmp_path, delay):
-    """SIGTERM while the OCP builds, compiles, runs the forcing comparisons or sits in IPOPT (`delay` after the
-    command is up): exit 143 and 'shipsym: terminated' (IPOPT used to report the signal as
-    NonIpopt_Exception_Thrown, exit 1), no file."""
+    """SIGTERM while the 1200 s OCP builds, compiles, runs the forcing comparisons or sits in IPOPT (`delay` after
+    the command is up; IPOPT takes the last 6 s of about 17 here): exit 143 and 'shipsym: terminated' (IPOPT used
+    to report the signal as NonIpopt_Exception_Thrown, exit 1), no file."""
     proc = subprocess.Popen([sys.executable, "-m", "shipsym.cli", "ocp", str(SCENARIOS / "ocp_heading_wind.yaml"),
-                             "-o", str(tmp_path / "o.nc")], cwd=tmp_path, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                             "--horizon", "1200", "-o", str(tmp_path / "o.nc")], cwd=tmp_path,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and proc.poll() is None and not _handles_sigterm(proc.pid):
         time.sleep(0.05)
