@@ -65,7 +65,7 @@ def _run(args: argparse.Namespace) -> int:
 
     scenario = load_scenario(args.scenario)
     if args.three_dof:
-        from .scenario.load import horizontal_only
+        from .scenario.transforms import horizontal_only
 
         scenario = horizontal_only(scenario)
     outputs = _run_outputs(args, scenario.name)
@@ -314,7 +314,7 @@ def _identify(args: argparse.Namespace) -> int:
         vessel = Path(args.vessel)
         if not vessel.is_file():
             raise ScenarioError("--vessel", f"no such vessel file: {vessel}")
-        from .scenario.load import read_text, read_yaml
+        from .scenario.yamlfile import read_text, read_yaml
 
         vessel_text = read_text(vessel, "--vessel")
         if not isinstance(read_yaml(vessel_text, f"--vessel: {vessel.name}"), dict):

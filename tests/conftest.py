@@ -35,7 +35,7 @@ def study_file(tmp: Path, name: str, *, replace: dict | None = None, update: dic
     replaced (`replace`) or merged into (`update`), `ship_add` the ship's `add:` edits."""
     import yaml
 
-    from shipsym.scenario.load import read_yaml
+    from shipsym.scenario.yamlfile import read_yaml
 
     data = read_yaml((SCENARIOS / name).read_text())
     data["ship"]["file"] = str(SCENARIOS / data["ship"]["file"])

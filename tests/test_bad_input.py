@@ -10,7 +10,7 @@ import yaml
 
 from shipsym.cli import main
 from shipsym.scenario.edit import edit_mapping
-from shipsym.scenario.load import read_yaml
+from shipsym.scenario.yamlfile import read_yaml
 
 from .conftest import DATA, SCENARIOS, study_file
 

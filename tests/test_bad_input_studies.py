@@ -327,7 +327,7 @@ def _study_with_ship_edit(tmp, name: str, kind: str, edit: dict) -> str:
     """A committed study file whose ship block gets an edit of one kind (set or add)."""
     import yaml
 
-    from shipsym.scenario.load import read_yaml
+    from shipsym.scenario.yamlfile import read_yaml
 
     data = read_yaml((SCENARIOS / name).read_text())
     data["ship"]["file"] = str(SCENARIOS / data["ship"]["file"])

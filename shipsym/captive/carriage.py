@@ -23,6 +23,7 @@ from ..core.parameters import Parameters
 from ..forces.rudder import ConstantCommand
 from ..scenario.motions import Constant, Motion
 from ..scenario.spec import ForcingSpec, InitialSpec, Scenario
+from ..scenario.transforms import FORCE_SHORTHANDS
 
 #: the carriage's parameters (SI): name -> unit
 CARRIAGE_PARAMETERS = {
@@ -31,9 +32,8 @@ CARRIAGE_PARAMETERS = {
 }
 #: below this |r| (rad/s) the base path is a straight line (its closed form divides by r)
 STRAIGHT = 1e-12
-RIG_COLUMNS = {0: ("force_x", [1, 0, 0, 0, 0, 0]), 1: ("force_y", [0, 1, 0, 0, 0, 0]),
-               2: ("force_z", [0, 0, 1, 0, 0, 0]), 3: ("moment_k", [0, 0, 0, 1, 0, 0]),
-               4: ("moment_m", [0, 0, 0, 0, 1, 0]), 5: ("moment_n", [0, 0, 0, 0, 0, 1])}
+#: the carriage's default force for each DOF it holds: along or about that DOF's body axis, at G
+RIG_SHORTHANDS = {0: "force_x", 1: "force_y", 2: "force_z", 3: "moment_k", 4: "moment_m", 5: "moment_n"}
 
 
 def carriage_symbols(params: Parameters) -> dict[str, ca.SX]:
@@ -85,7 +85,7 @@ def captive_scenario(ship: Scenario, free: tuple[str, ...], rig: tuple[tuple[lis
         if DOF_NAMES[dof] not in free:
             motions[dof] = Constant(0.0)
     dofs = sorted(motions)
-    columns = {d: (RIG_COLUMNS[d][1], RIG_COLUMNS[d][0]) for d in dofs}
+    columns = {d: (FORCE_SHORTHANDS[RIG_SHORTHANDS[d]], RIG_SHORTHANDS[d]) for d in dofs}
     if rig is not None:
         columns.update({0: rig[0], 1: rig[1], 5: rig[2]})
     T = np.column_stack([columns[d][0] for d in dofs]).astype(float)

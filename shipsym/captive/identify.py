@@ -89,7 +89,7 @@ class Identification:
         mapping edited, every other entry kept; the original's comments are not carried over)."""
         import yaml
 
-        from ..scenario.load import read_yaml
+        from ..scenario.yamlfile import read_yaml
 
         data = read_yaml(vessel_text)
         models = data.setdefault("models", {})

@@ -15,7 +15,9 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ScenarioError
-from ..scenario.load import extra_force_column, load_ship, open_study_file, path_argument
+from ..scenario.study import load_ship, open_study_file
+from ..scenario.transforms import extra_force_column
+from ..scenario.yamlfile import path_argument
 from ..scenario.schema import Node
 from ..scenario.spec import Scenario
 

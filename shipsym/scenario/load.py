@@ -18,6 +18,8 @@ from ..forces.registry import REGISTRY
 from ..forces.damping import read_matrix_6x6
 from ..solvers.registry import SOLVER_NAMES
 from .edit import edit_mapping
+from .transforms import extra_force_column
+from .yamlfile import key_lines, path_argument, read_text, read_yaml
 from .motions import Motion, parse_motion
 from .schema import Node
 from ..core.forcing import DOF_NAMES
@@ -27,10 +29,7 @@ from .units import FroudeScaling
 
 DOF_DIMENSION = {"x": "length", "y": "length", "z": "length", "phi": "angle", "theta": "angle", "psi": "angle"}
 _VELOCITY_DIMENSION = ("speed",) * 3 + ("angular_speed",) * 3
-_FORCE_SHORTHANDS = {
-    "force_x": [1, 0, 0, 0, 0, 0], "force_y": [0, 1, 0, 0, 0, 0], "force_z": [0, 0, 1, 0, 0, 0],
-    "moment_k": [0, 0, 0, 1, 0, 0], "moment_m": [0, 0, 0, 0, 1, 0], "moment_n": [0, 0, 0, 0, 0, 1],
-}
+
 
 
 _NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*")
@@ -58,28 +57,6 @@ def read_vessel_file(node: Node, env: EnvironmentSpec) -> VesselSpec:
         line = lines.get(exc.path) or lines.get(exc.path.rsplit(".", 1)[0])
         raise ScenarioError(f"{path.name}:{line}: {exc.path}" if line else f"{path.name}: {exc.path}",
                             exc.message) from None
-
-
-def key_lines(text: str) -> dict[str, int]:
-    """{dotted YAML path: line number} of every mapping key of a YAML text (list items as [k])."""
-    out: dict[str, int] = {}
-
-    def walk(node, path: str) -> None:
-        if isinstance(node, yaml.MappingNode):
-            for key_node, value_node in node.value:
-                sub = f"{path}.{key_node.value}" if path else str(key_node.value)
-                out.setdefault(sub, key_node.start_mark.line + 1)
-                walk(value_node, sub)
-        elif isinstance(node, yaml.SequenceNode):
-            for k, item in enumerate(node.value):
-                out.setdefault(f"{path}[{k}]", item.start_mark.line + 1)
-                walk(item, f"{path}[{k}]")
-
-    try:
-        walk(yaml.compose(text, Loader=yaml.SafeLoader), "")
-    except yaml.YAMLError:
-        pass
-    return out
 
 
 def _vessel_file_spec(data: Any, path: Path, lines: dict[str, int], env: EnvironmentSpec, scale: float) -> VesselSpec:
@@ -234,31 +211,6 @@ def _check_dependencies(models: list[ForceModel], path: str) -> None:
                                     f"{' or '.join(kinds)}")
 
 
-def extra_force_column(item, path: str) -> tuple[list[float], str]:
-    """A column of T_tau_mu from its YAML item (a shorthand, {side_force_at: x} or {vector: […]}) and its label."""
-    if isinstance(item, str):
-        if item not in _FORCE_SHORTHANDS:
-            raise ScenarioError(path, f"unknown shorthand {item!r}; expected one of {', '.join(_FORCE_SHORTHANDS)}, "
-                                "{side_force_at: <x>} or {vector: [6 numbers]}")
-        return list(_FORCE_SHORTHANDS[item]), item
-    node = Node(item, path, Path("."))
-    if node.has("side_force_at"):
-        x = node.quantity("side_force_at", "length")
-        node.finish()
-        return [0, 1, 0, 0, 0, x], f"side force at x={x:g} m"
-    vec = node.list("vector")
-    node.finish()
-    if len(vec) != 6:
-        raise ScenarioError(f"{path}.vector", f"expected a 6-vector [X, Y, Z, K, M, N]; got {len(vec)} components")
-    try:
-        v = [float(c) for c in vec]
-    except (TypeError, ValueError):
-        raise ScenarioError(f"{path}.vector", "expected 6 numbers") from None
-    if not any(v):
-        raise ScenarioError(f"{path}.vector", "a zero column cannot force anything")
-    return v, "vector [" + ", ".join(f"{c:g}" for c in v) + "]"
-
-
 def _forcing(node: Node) -> ForcingSpec:
     dofs = node.node("dofs")
     motions: dict[int, Motion] = {}
@@ -349,81 +301,6 @@ def _simulation(node: Node) -> SimulationSpec:
     return spec
 
 
-#: the most values a scenario may expand to (YAML aliases repeat whole subtrees: nine nested ones make 10^9)
-MAX_YAML_VALUES = 200_000
-#: the deepest nesting a scenario may have
-MAX_YAML_DEPTH = 50
-
-
-def _refuse_duplicate_keys(node: yaml.Node, path: str, seen_nodes: set[int] | None = None, depth: int = 0) -> None:
-    """YAML silently keeps the last of two equal keys; a scenario must not (e.g. a DOF forced twice).
-    A node shared through an alias is checked once; nesting deeper than MAX_YAML_DEPTH is refused."""
-    seen_nodes = set() if seen_nodes is None else seen_nodes
-    if id(node) in seen_nodes:
-        return
-    seen_nodes.add(id(node))
-    if depth > MAX_YAML_DEPTH:
-        raise ScenarioError(path or "<top>", f"nested more than {MAX_YAML_DEPTH} levels deep")
-    if isinstance(node, yaml.MappingNode):
-        seen: set[str] = set()
-        for key_node, value_node in node.value:
-            key = str(key_node.value)
-            sub = f"{path}.{key}" if path else key
-            if key in seen:
-                raise ScenarioError(sub, f"given twice (line {key_node.start_mark.line + 1})")
-            seen.add(key)
-            _refuse_duplicate_keys(value_node, sub, seen_nodes, depth + 1)
-    elif isinstance(node, yaml.SequenceNode):
-        for k, item in enumerate(node.value):
-            _refuse_duplicate_keys(item, f"{path}[{k}]", seen_nodes, depth + 1)
-
-
-def _expanded_size(node: yaml.Node, memo: dict[int, int]) -> int:
-    """How many values the node becomes once its aliases are expanded (each shared node counted by memo)."""
-    if id(node) in memo:
-        return memo[id(node)]
-    memo[id(node)] = 1  # a recursive alias counts once
-    if isinstance(node, yaml.MappingNode):
-        size = 1 + sum(_expanded_size(k, memo) + _expanded_size(v, memo) for k, v in node.value)
-    elif isinstance(node, yaml.SequenceNode):
-        size = 1 + sum(_expanded_size(v, memo) for v in node.value)
-    else:
-        size = 1
-    memo[id(node)] = size
-    return size
-
-
-def read_text(path: Path, where: str = "") -> str:
-    """A text file's contents; one that is not UTF-8 text is a one-line error naming the file."""
-    try:
-        return path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as exc:
-        raise ScenarioError(where, f"{path}: not a UTF-8 text file (byte {exc.start}: {exc.reason})") from None
-    except OSError as exc:
-        raise ScenarioError(where, f"{path}: cannot be read ({exc.strerror})") from None
-
-
-def read_yaml(text: str, where: str = "") -> Any:
-    """Parsed YAML, refusing duplicate keys, deep nesting and alias bombs; a syntax error is a one-line
-    ScenarioError."""
-    try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
-        if root is not None:
-            _refuse_duplicate_keys(root, "")
-            size = _expanded_size(root, {})
-            if size > MAX_YAML_VALUES:
-                raise ScenarioError(where or "<top>", f"expands to {size:,} values (aliases repeating whole "
-                                    f"subtrees?); a scenario has at most {MAX_YAML_VALUES:,}")
-        return yaml.safe_load(text)
-    except RecursionError:
-        raise ScenarioError(where or "<top>", f"nested too deeply (at most {MAX_YAML_DEPTH} levels)") from None
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        line = f"line {mark.line + 1}" if mark else "<yaml>"
-        raise ScenarioError(f"{where}: {line}" if where else line,
-                            f"not valid YAML ({getattr(exc, 'problem', exc)})") from None
-
-
 def parse_scenario(text: str, path: Path | None = None, overrides: Mapping[str, Any] | None = None) -> Scenario:
     """A scenario from its YAML text (`path` locates files it names).
 
@@ -471,15 +348,6 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None) 
     return parse_scenario(read_text(path), path, overrides)
 
 
-def path_argument(path: Any, what: str) -> Path:
-    """A file path given to a public function (text or os.PathLike), else a one-line error."""
-    import os
-
-    if isinstance(path, bool) or not isinstance(path, (str, os.PathLike)):
-        raise ScenarioError("", f"{what}: expected a file path; got {path!r}")
-    return Path(path)
-
-
 def _checked_overrides(overrides: Any) -> Mapping[str, Any]:
     """Overrides given to a public function: a mapping of YAML paths (text) to values."""
     if not isinstance(overrides, Mapping):
@@ -501,91 +369,3 @@ def load_edited(path: str | Path, set: Mapping[str, Any] | None = None, add: Map
     data = edit_mapping(data, add or {}, add=True)
     edits = [f"{k} = {v}" for k, v in {**(set or {}), **(add or {})}.items()] + [f"{k} removed" for k in remove]
     return scenario_from_mapping(data, f"# {path.name} edited: {'; '.join(edits)}\n" + text, path)
-
-
-def open_study_file(path: str | Path, what: str) -> tuple[str, Node, str]:
-    """(text, top node, name) of a study file (OCP, polar, captive tests) that names a ship scenario: read with
-    the guards of scenario files, its `name` (default the file's stem) and `description` taken."""
-    path = path_argument(path, f"a {what} file")
-    if not path.is_file():
-        raise ScenarioError("", f"no such {what} file: {path}")
-    text = read_text(path)
-    top = Node(read_yaml(text), "", path.parent)
-    name = top.string("name", path.stem)
-    top.string("description", "")
-    return text, top, name
-
-
-def load_ship(top: Node, key: str = "ship", overridden: Mapping[str, str] | None = None) -> Scenario:
-    """The ship scenario a study file names: `ship: {file: …, set: {…}, add: {…}}` (edits by YAML path, as
-    `load_edited`), the file relative to the study file.
-
-    `overridden`: {pattern of YAML paths (fnmatch, e.g. 'forces.*.command*'): what the study sets there
-    instead}: an edit there would change nothing and is refused with that reason; so is a key both set and
-    added."""
-    import fnmatch
-
-    node = top.node(key)
-    ship_file = node.path_to("file")
-    if not ship_file.is_file():
-        raise ScenarioError(node.sub("file"), f"no such scenario file: {ship_file}")
-    edits = {k: node.raw(k, {}) or {} for k in ("set", "add")}
-    for k, v in edits.items():
-        if not isinstance(v, dict):
-            raise ScenarioError(node.sub(k), "expected a mapping of YAML paths to values")
-        for path in v:
-            if not isinstance(path, str):
-                raise ScenarioError(node.sub(k), f"expected YAML paths (text) as keys; got {path!r}")
-            for pattern, reason in (overridden or {}).items():
-                if fnmatch.fnmatchcase(path, pattern):
-                    raise ScenarioError(f"{node.sub(k)}.{path}", f"this edit would change nothing: {reason}")
-    both = sorted(set(edits["set"]) & set(edits["add"]))
-    if both:
-        raise ScenarioError(node.sub("add"), f"{', '.join(both)}: both set and added; give each key once")
-    node.finish()
-    try:
-        return load_edited(ship_file, edits["set"], edits["add"])
-    except ScenarioError as exc:
-        raise _edit_error(exc, node, edits, ship_file) from None
-
-
-def _edit_error(exc: ScenarioError, node: Node, edits: dict[str, dict], ship_file: Path) -> ScenarioError:
-    """An error of an edited ship scenario, named at the study file's edit that caused it (`ship.add.forces.
-    rudder.area`) when one did, else in the ship's file."""
-    if exc.path.startswith(("ship", ship_file.name)):
-        return exc
-    for kind, paths in edits.items():
-        for path in paths:
-            first, last = re.split(r"[.\[]", path, maxsplit=1)[0], path.rsplit(".", 1)[-1]
-            if exc.path.split(".")[0].split("[")[0] == first and (exc.path.endswith(f".{last}") or exc.path == path):
-                return ScenarioError(f"{node.sub(kind)}.{path}", exc.message)
-    return ScenarioError(f"{ship_file.name}: {exc.path}", exc.message)
-
-
-def hold_at_initial(scenario: Scenario, columns: Mapping[int, str]) -> Scenario:
-    """The scenario with the DOFs of `columns` forced to their initial values, each by the T_tau_mu column of
-    its shorthand (force_z, moment_n, …); DOFs the scenario already forces keep their motion and column."""
-    from .motions import Constant
-
-    given = scenario.forcing
-    motions = dict(given.motions) if given else {}
-    by_dof = {d: (given.T_tau_mu[:, j], given.column_labels[j]) for j, d in enumerate(given.forced)} if given else {}
-    for dof, shorthand in columns.items():
-        if dof not in motions:
-            motions[dof] = Constant(scenario.initial.dofs.get(DOF_NAMES[dof], 0.0))
-            by_dof[dof] = (np.array(_FORCE_SHORTHANDS[shorthand], dtype=float), shorthand)
-    dofs = sorted(motions)  # columns pair with forced DOFs in DOF order
-    forcing = ForcingSpec(motions, np.column_stack([by_dof[d][0] for d in dofs]), [by_dof[d][1] for d in dofs],
-                          given.derivation if given else "closed_form", given.stabilisation if given else None)
-    held = {DOF_NAMES[d] for d in columns}
-    initial = scenario.initial.replace(dofs={k: v for k, v in scenario.initial.dofs.items() if k not in held})
-    return scenario.replace(forcing=forcing, initial=initial)
-
-
-def horizontal_only(scenario: Scenario) -> Scenario:
-    """The scenario with heave, roll and pitch forced to their initial values (the 3-DOF MMG by forcing).
-
-    T_tau_mu gets a vertical force, a roll and a pitch moment for them; other forced DOFs are kept.
-    """
-    held = hold_at_initial(scenario, {2: "force_z", 3: "moment_k", 4: "moment_m"})
-    return held.replace(name=scenario.name + "_3dof")

@@ -177,7 +177,7 @@ def run_waves_benchmark() -> dict[str, float]:
 
 
 def _turning_model(three_dof: bool) -> ShipModel:
-    from ..scenario.load import horizontal_only
+    from ..scenario.transforms import horizontal_only
 
     sc = load_scenario(_scenario_path("kvlcc2_turning_35_stbd.yaml"))
     return ShipModel(horizontal_only(sc) if three_dof else sc)
@@ -351,7 +351,7 @@ def run_cold_start_benchmark(quick: bool = False) -> dict[str, float]:
     cached: whole commands (interpreter start, model build, compilation, run, files), goal cold <= 2 warm + 3 s."""
     import tempfile
 
-    from ..scenario.load import read_yaml
+    from ..scenario.yamlfile import read_yaml
 
     root = scenarios_dir()
     files = sorted(root.glob("*.yaml"))

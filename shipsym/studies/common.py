@@ -10,7 +10,8 @@ import xarray as xr
 
 from ..core.model import ShipModel
 from ..io.results import write_netcdf
-from ..scenario.load import horizontal_only, load_edited, load_scenario
+from ..scenario.load import load_edited, load_scenario
+from ..scenario.transforms import horizontal_only
 from ..scenario.spec import Scenario
 from ..solvers.simulate import simulate
 

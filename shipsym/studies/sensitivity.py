@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.model import ShipModel
-from ..scenario.load import read_yaml
+from ..scenario.yamlfile import read_yaml
 from ..scenario.units import KNOT
 from .common import (PAPER_PSI_1200, PAPER_PSI_300, degrees_text, drift, scenario, scenarios_dir,
                      with_mmg_resistance)

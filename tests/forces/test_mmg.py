@@ -4,7 +4,8 @@ import pytest
 import yaml
 
 from shipsym.core.model import ShipModel
-from shipsym.scenario.load import horizontal_only, load_scenario, parse_scenario
+from shipsym.scenario.load import load_scenario, parse_scenario
+from shipsym.scenario.transforms import horizontal_only
 from shipsym.solvers.simulate import simulate
 
 from ..conftest import SCENARIOS

@@ -4,7 +4,7 @@ import yaml
 
 from ocp.design import rudder_design, smallest_area
 from shipsym.scenario.edit import edit_mapping
-from shipsym.scenario.load import read_yaml
+from shipsym.scenario.yamlfile import read_yaml
 
 from ..conftest import SCENARIOS
 

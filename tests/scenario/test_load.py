@@ -63,7 +63,7 @@ def test_models_may_be_listed_before_the_models_they_read():
     """The rudder reads the propeller: listed first, it gives the same run."""
     text = TURN.read_text()
     sc = shipsym.load_scenario(TURN, overrides={"simulation.t_end": "60 s"})
-    forces = shipsym.scenario.load.read_yaml(text)["forces"]
+    forces = shipsym.scenario.yamlfile.read_yaml(text)["forces"]
     reordered = [f for f in forces if f.get("model") == "rudder"] + [f for f in forces if f.get("model") != "rudder"]
     sc2 = shipsym.load_scenario(TURN, overrides={"simulation.t_end": "60 s", "forces": reordered})
     assert [f.kind for f in sc2.forces][0] == "rudder"
@@ -74,7 +74,7 @@ def test_models_may_be_listed_before_the_models_they_read():
 
 
 def test_a_missing_dependency_is_a_one_line_error_at_load():
-    forces = shipsym.scenario.load.read_yaml(TURN.read_text())["forces"]
+    forces = shipsym.scenario.yamlfile.read_yaml(TURN.read_text())["forces"]
     without = [f for f in forces if f.get("model") != "propeller"]
     with pytest.raises(ScenarioError, match=r"rudder needs a force model named 'propeller'") as err:
         shipsym.load_scenario(TURN, overrides={"forces": without})
@@ -85,7 +85,7 @@ def test_radiation_replaces_the_vessel_added_mass_whatever_the_order():
     """The database's A(inf) replaces the vessel's heave/pitch added mass; critical damping (which reads the
     vessel's own added mass) is the same with radiation listed before or after it."""
     path = SCENARIOS / "oblique_towing.yaml"
-    forces = shipsym.scenario.load.read_yaml(path.read_text())["forces"]
+    forces = shipsym.scenario.yamlfile.read_yaml(path.read_text())["forces"]
     rad = [f for f in forces if f.get("model") == "radiation"]
     rest = [f for f in forces if f.get("model") != "radiation"]
     a = shipsym.ShipModel(shipsym.load_scenario(path))
