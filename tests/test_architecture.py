@@ -203,3 +203,57 @@ def test_packages_import_one_way_and_ocp_only_the_public_api():
     nodes = set(packages) | {d for ds in packages.values() for d in ds}
     cycles = _cycles({n: packages.get(n, set()) for n in nodes})
     assert all(c in KNOWN_PACKAGE_CYCLES for c in cycles), f"new package-level cycles: {cycles}"
+
+
+#: code that uses the model addresses it through `model.states`, `model.controls` and `model.parameters`,
+#: not by literal state slices (s[7:13]) or names built by formatting (f"{name}.speed", f"{name}_delta"); these
+#: are the counts that remain per module (a ratchet: a module may only go down, a new one must be clean)
+HAND_BUILT_BASELINE = {
+    "shipsym/analysis/equilibrium.py": 20, "shipsym/analysis/manoeuvres.py": 2, "shipsym/analysis/polar.py": 7,
+    "shipsym/analysis/stability.py": 8, "shipsym/analysis/trim.py": 5, "shipsym/captive/carriage.py": 1,
+    "shipsym/captive/identify.py": 2, "shipsym/captive/run.py": 8, "shipsym/studies/bench.py": 2,
+    "shipsym/studies/captive.py": 4, "shipsym/studies/common.py": 3, "shipsym/studies/figures.py": 2,
+    "shipsym/studies/paper_calm.py": 3, "shipsym/studies/sensitivity.py": 2, "shipsym/studies/steady.py": 1,
+    "shipsym/studies/validation.py": 2, "shipsym/io/plotting.py": 5, "ocp/cli.py": 1, "ocp/heading.py": 2,
+}
+#: the packages that use the model (core/ and forces/ build it and may address it directly)
+MODEL_USERS = ("shipsym/analysis", "shipsym/captive", "shipsym/studies", "shipsym/io", "ocp")
+
+
+def _hand_built(tree: ast.AST) -> list[tuple[int, str]]:
+    """Literal slices touching the state layout's boundaries (3, 7, 13) and names built by formatting
+    (a formatted value followed by '.name' or '_name')."""
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Subscript) and isinstance(node.slice, ast.Slice):
+            bounds = [b for b in (node.slice.lower, node.slice.upper) if b is not None]
+            if bounds and all(isinstance(b, ast.Constant) and isinstance(b.value, int) for b in bounds) \
+                    and any(b.value in (3, 7, 13) for b in bounds):
+                out.append((node.lineno, "a literal state slice"))
+        if isinstance(node, ast.JoinedStr):
+            for a, b in zip(node.values, node.values[1:]):
+                if isinstance(a, ast.FormattedValue) and isinstance(b, ast.Constant) and isinstance(b.value, str) \
+                        and len(b.value) > 1 and b.value[0] in "._" and b.value[1].isalpha() and " " not in b.value:
+                    out.append((node.lineno, f"a name built by formatting (…{b.value!r})"))
+                    break
+    return out
+
+
+def test_the_model_is_addressed_by_name_and_hand_built_lookups_only_decrease():
+    found = {}
+    for pkg in MODEL_USERS:
+        for path in sorted(ROOT.glob(f"{pkg}/**/*.py")):
+            hits = _hand_built(ast.parse(path.read_text()))
+            if hits:
+                found[str(path.relative_to(ROOT))] = hits
+    grown = [f"{name}: {len(hits)} (baseline {HAND_BUILT_BASELINE.get(name, 0)}): "
+             + ", ".join(f"line {line} {what}" for line, what in hits[:5])
+             for name, hits in found.items() if len(hits) > HAND_BUILT_BASELINE.get(name, 0)]
+    assert not grown, "use model.states / model.controls instead:\n" + "\n".join(grown)
+    assert sum(len(h) for h in found.values()) > 0  # the finder finds (lower the baseline as lookups go)
+
+
+def test_the_hand_built_finder_finds_both_kinds():
+    tree = ast.parse('v = s[7:13]\nname = f"{prop}.speed"\nok = f"{a} and {b}"\nw = x[0:2]\n')
+    assert [what.split(" (")[0] for _, what in _hand_built(tree)] == ["a literal state slice",
+                                                                       "a name built by formatting"]
