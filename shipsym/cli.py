@@ -585,6 +585,7 @@ def main(argv: list[str] | None = None) -> int:
 
     args = build_parser().parse_args(argv)
     warnings.showwarning = _plain_warning
+    stopping.clear()  # a stop belongs to one command (main may run several in one process)
     previous = signal.signal(signal.SIGTERM, _on_sigterm) if _main_thread() else None
     previous_int = signal.signal(signal.SIGINT, _on_sigint) if _main_thread() else None
     try:
@@ -594,23 +595,20 @@ def main(argv: list[str] | None = None) -> int:
             return _stopped()
         print(f"shipsym: error: {exc}", file=sys.stderr)
         return 2
-    except Exception:
-        if stopping.requested():  # a native call (CasADi, IPOPT) turned the signal into its own error
-            return _stopped()
-        raise
     except BrokenPipeError:  # the reader went away (`| head`): stop quietly, as other command-line tools do
         import os
 
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 141
     except KeyboardInterrupt:
-        _quiet_threads()
-        _stop_children()
-        print("\nshipsym: interrupted" if sys.stderr.isatty() else "shipsym: interrupted", file=sys.stderr)
-        return 130
+        stopping.request(stopping.requested() or "interrupted")
+        return _stopped()
     except Terminated:
-        print("shipsym: terminated", file=sys.stderr)
-        return 143
+        return _stopped()
+    except Exception:
+        if stopping.requested():  # a native call (CasADi, IPOPT) turned the signal into its own error
+            return _stopped()
+        raise
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
@@ -625,7 +623,7 @@ def _stopped() -> int:
     if stopping.requested() == "terminated":
         print("shipsym: terminated", file=sys.stderr)
         return 143
-    print("shipsym: interrupted", file=sys.stderr)
+    print("\nshipsym: interrupted" if sys.stderr.isatty() else "shipsym: interrupted", file=sys.stderr)
     return 130
 
 

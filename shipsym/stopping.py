@@ -21,6 +21,12 @@ def request(kind: str) -> None:
     _requested = kind
 
 
+def clear() -> None:
+    """Forget a stop (a new command begins)."""
+    global _requested
+    _requested = None
+
+
 def requested() -> str | None:
     """What stop was asked for, if any."""
     return _requested

@@ -304,3 +304,25 @@ def test_a_full_disk_reported_as_an_hdf_error_is_no_space_left(tmp_path, capsys,
     err = capsys.readouterr().err
     assert code == 2 and "r.nc: no space left on the device" in err and "Traceback" not in err
     assert not list(tmp_path.iterdir())
+
+
+def test_a_closed_pipe_is_a_quiet_exit_141(monkeypatch, capfd):
+    """The reader went away (`shipsym … | head`): exit 141, no traceback."""
+    from shipsym import cli
+
+    def closed(args):
+        raise BrokenPipeError(32, "Broken pipe")
+
+    monkeypatch.setattr(cli, "_trim", closed)
+    assert cli.main(["trim", str(SCENARIOS / "kvlcc2_turning_35_stbd.yaml")]) == 141
+    assert "Traceback" not in capfd.readouterr().err
+
+
+def test_a_stop_belongs_to_its_command(capsys):
+    """A stop recorded by an earlier command in the same process does not turn a later error into 'terminated'."""
+    from shipsym import stopping
+    from shipsym.cli import main
+
+    stopping.request("terminated")
+    assert main(["trim", str(SCENARIOS / "kvlcc2_turning_35_stbd.yaml"), "--speed", "0 kn"]) == 2
+    assert "shipsym: error: --speed" in capsys.readouterr().err and stopping.requested() is None

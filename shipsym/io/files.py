@@ -115,7 +115,7 @@ def _write_error(target: Path, exc: BaseException) -> OutputError:
             pass
     if full:
         return OutputError(f"{target}: no space left on the device (nothing written)")
-    reason = getattr(exc, "strerror", None) or str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    reason = getattr(exc, "strerror", None) or (str(exc).splitlines()[0] if str(exc) else type(exc).__name__)
     return OutputError(f"{target}: could not write it ({reason}; nothing written)")
 
 
