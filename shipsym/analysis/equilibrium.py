@@ -354,39 +354,36 @@ CONTINUATION_FIRST_STEP = np.radians(5.0)  # rad
 CONTINUATION_SMALLEST_STEP = np.radians(0.01)  # rad
 
 
-def _internal_residual(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float) -> float:
-    """The internal states' rates, each times the ship's time scale L/U and relative to its size (>= 1 in its
-    unit): a rudder still moving at its rate limit is not steady."""
+def _internal_imbalance(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float) -> np.ndarray:
+    """Each internal state's rate (and steady equation), times the ship's time scale L/U and relative to its
+    size (>= 1 in its unit): a rudder still moving at its rate limit is not steady."""
     if model.n_states == 13:
-        return 0.0
+        return np.zeros(0)
     rates = model.rhs(t, s, p).full().ravel()[13:]
     steady = model.steady_rates(t, s, p).full().ravel()
     speed = max(float(np.hypot(s[7], s[8])), 1e-3 * np.sqrt(9.81 * _length_scale(model)))
     time_scale = _length_scale(model) / speed
     size = np.maximum(np.abs(s[13:]), 1.0)
-    return float(np.max(np.maximum(np.abs(rates), np.abs(steady)) * time_scale / size))
+    return np.maximum(np.abs(rates), np.abs(steady)) * time_scale / size
+
+
+def _internal_residual(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float) -> float:
+    """The largest internal-state imbalance (0 without internal states)."""
+    return float(np.max(_internal_imbalance(model, s, p, t), initial=0.0))
 
 
 def _worst_equation(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float) -> str:
-    """The name of the equation farthest from balance at (s, p): a DOF's acceleration or an internal state."""
-    s_dot = model.rhs(t, s, p).full().ravel()
-    if not np.all(np.isfinite(s_dot)):
+    """The name of the equation farthest from balance at (s, p), measured as the residual measures it: a DOF's
+    force balance or an internal state's rate."""
+    if not np.all(np.isfinite(model.rhs(t, s, p).full())):
         return "a non-finite right-hand side"
     y = model.outputs(t, s, p).full().ravel()
-    outputs = {ch.name: float(y[i]) for i, ch in enumerate(model.channels)}
-    tau = np.array([[outputs[f"{f.name}_{c}"] for c in FORCE_COMPONENTS] for f in model.forces])
-    scale = np.maximum(np.max(np.abs(tau), axis=0), 1e-300)
-    mass = p[model.parameters.index("vessel.mass")]
-    inertia = np.array([mass] * 3 + [p[model.parameters.index(f"vessel.I{a}{a}")] for a in "xyz"])
-    relative = np.abs(s_dot[7:13]) * inertia / scale
-    k = int(np.argmax(relative))
-    names = ("surge", "sway", "heave", "roll", "pitch", "yaw")
-    if model.n_states > 13:
-        internal = np.abs(s_dot[13:]) * _length_scale(model) / max(float(np.hypot(s[7], s[8])), 1e-3)
-        j = int(np.argmax(internal))
-        if internal[j] > relative[k]:
-            return f"the rate of {model.state_names[13 + j]}"
-    return f"the {names[k]} balance"
+    dofs = _dof_imbalance(model, s, p, t, {ch.name: float(y[i]) for i, ch in enumerate(model.channels)})
+    internal = _internal_imbalance(model, s, p, t)
+    k = int(np.argmax(dofs))
+    if len(internal) and internal.max() > dofs[k]:
+        return f"the rate of {model.state_names[13 + int(np.argmax(internal))]}"
+    return f"the {('surge', 'sway', 'heave', 'roll', 'pitch', 'yaw')[k]} balance"
 
 
 def course_rate_of(model: ShipModel, s: np.ndarray, p: np.ndarray) -> float:
@@ -420,7 +417,7 @@ def solve_equilibrium(model: ShipModel, *, solve: tuple[str, ...] = (), speed: f
     return problem.solve(p, speed=speed, course_rate=course_rate, tol=tol)
 
 
-def _relative_residual(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float, outputs: dict[str, float]) -> float:
+def _dof_imbalance(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float, outputs: dict[str, float]) -> np.ndarray:
     """The force imbalance on each DOF relative to the largest force acting on it (V_dot times the inertia)."""
     s_dot = model.rhs(t, s, p).full().ravel()
     tau = np.array([[outputs[f"{f.name}_{c}"] for c in FORCE_COMPONENTS] for f in model.forces])
@@ -432,4 +429,9 @@ def _relative_residual(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float,
     force = per_dof[:3].max()
     floor = 1e-6 * np.array([force] * 3 + [force * np.sqrt(inertia[3:].max() / mass)] * 3)
     scale = np.maximum(np.maximum(per_dof, floor), 1e-300)
-    return float(np.max(np.abs(s_dot[7:13]) * inertia / scale))
+    return np.abs(s_dot[7:13]) * inertia / scale
+
+
+def _relative_residual(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float, outputs: dict[str, float]) -> float:
+    """The largest DOF imbalance (`_dof_imbalance`)."""
+    return float(np.max(_dof_imbalance(model, s, p, t, outputs)))
