@@ -103,6 +103,15 @@ def test_files_get_the_users_umask(tmp_path, monkeypatch):
         assert (tmp_path / name).stat().st_mode & 0o777 == 0o644, name
 
 
+def _rudder_design_on_a_pool(tmp_path) -> tuple[subprocess.Popen, list[int]]:
+    """`shipsym rudder-design` with two areas started in tmp_path, once its two pool workers run."""
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    proc = subprocess.Popen([sys.executable, "-m", "shipsym.cli", "rudder-design", str(SCENARIOS / "ocp_heading_wind.yaml"),
+                             "--areas", "10,112.5", "-o", str(tmp_path / "f.png")], env=env, cwd=tmp_path,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return proc, _pool_workers(proc)
+
+
 def _pool_workers(proc: subprocess.Popen) -> list[int]:
     """The pids of a command's two process-pool workers, once both have started (forked workers carry the
     parent's command line)."""
@@ -118,11 +127,7 @@ def _pool_workers(proc: subprocess.Popen) -> list[int]:
 
 def test_sigterm_stops_a_pool_run_in_one_line_with_no_orphan_and_no_temporary_file(tmp_path):
     """The rudder design study runs on a process pool: SIGTERM terminates the workers too."""
-    env = dict(os.environ, PYTHONUNBUFFERED="1")
-    proc = subprocess.Popen([sys.executable, "-m", "shipsym.cli", "rudder-design", str(SCENARIOS / "ocp_heading_wind.yaml"),
-                             "--areas", "10,112.5", "-o", str(tmp_path / "f.png")], env=env, cwd=tmp_path,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    workers = _pool_workers(proc)
+    proc, workers = _rudder_design_on_a_pool(tmp_path)
     time.sleep(1.0)
     proc.send_signal(signal.SIGTERM)
     out, err = proc.communicate(timeout=60)
@@ -196,11 +201,7 @@ def test_sigterm_at_any_phase_of_an_ocp_is_a_stop_not_a_failed_solve(tmp_path, d
 
 def test_a_killed_pool_command_leaves_no_worker(tmp_path):
     """SIGKILL of the command (no handler runs): its pool workers die with it (parent-death signal)."""
-    env = dict(os.environ, PYTHONUNBUFFERED="1")
-    proc = subprocess.Popen([sys.executable, "-m", "shipsym.cli", "rudder-design", str(SCENARIOS / "ocp_heading_wind.yaml"),
-                             "--areas", "10,112.5", "-o", str(tmp_path / "f.png")], env=env, cwd=tmp_path,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    workers = _pool_workers(proc)
+    proc, workers = _rudder_design_on_a_pool(tmp_path)
     proc.kill()
     proc.communicate(timeout=30)
     deadline = time.monotonic() + 10
@@ -209,19 +210,28 @@ def test_a_killed_pool_command_leaves_no_worker(tmp_path):
     assert not [w for w in workers if _alive(w)], "pool workers outlived the killed command"
 
 
-def test_a_full_disk_is_one_line_naming_the_file(tmp_path, capsys, monkeypatch):
-    """A write that fails for lack of space (netCDF4 reports it as 'NetCDF: HDF error') is one line naming the
-    file and 'no space left', exit 2, nothing left."""
+@pytest.mark.parametrize("report", ["ENOSPC", "HDF error"])
+def test_a_full_disk_is_one_line_naming_the_file(report, tmp_path, capsys, monkeypatch):
+    """A write that fails for lack of space is one line naming the file and 'no space left', exit 2, nothing
+    left: as OSError ENOSPC, or as netCDF4 reports it (RuntimeError 'NetCDF: HDF error', the free space then
+    deciding the message)."""
     import errno
+    import shutil
+    from collections import namedtuple
 
     import xarray as xr
 
     from shipsym.cli import main
 
     def full(self, *args, **kwargs):
-        raise OSError(errno.ENOSPC, "No space left on device")
+        if report == "ENOSPC":
+            raise OSError(errno.ENOSPC, "No space left on device")
+        raise RuntimeError("NetCDF: HDF error")
 
     monkeypatch.setattr(xr.Dataset, "to_netcdf", full)
+    if report == "HDF error":
+        usage = namedtuple("usage", "total used free")
+        monkeypatch.setattr(shutil, "disk_usage", lambda path: usage(10**9, 10**9, 0))
     code = main(["run", str(SCENARIOS / "towed_box.yaml"), "--no-plot", "-o", str(tmp_path / "r.nc")])
     err = capsys.readouterr().err
     assert code == 2 and "r.nc: no space left on the device" in err and "Traceback" not in err
@@ -283,27 +293,6 @@ def test_a_stopped_command_ends_its_background_compilers(towed_box, monkeypatch,
     time.sleep(0.5)
     assert not list(tmp_path.glob("*.building")) and not [p for p in tmp_path.iterdir() if p.is_dir()]
     assert len(list(tmp_path.glob("rhs_stop_*.so"))) == 1  # the quick -O0 build only
-
-
-def test_a_full_disk_reported_as_an_hdf_error_is_no_space_left(tmp_path, capsys, monkeypatch):
-    """netCDF4 reports ENOSPC as RuntimeError('NetCDF: HDF error'): the free space decides the message."""
-    import shutil
-    from collections import namedtuple
-
-    import xarray as xr
-
-    from shipsym.cli import main
-
-    def hdf_error(self, *args, **kwargs):
-        raise RuntimeError("NetCDF: HDF error")
-
-    usage = namedtuple("usage", "total used free")
-    monkeypatch.setattr(xr.Dataset, "to_netcdf", hdf_error)
-    monkeypatch.setattr(shutil, "disk_usage", lambda path: usage(10**9, 10**9, 0))
-    code = main(["run", str(SCENARIOS / "towed_box.yaml"), "--no-plot", "-o", str(tmp_path / "r.nc")])
-    err = capsys.readouterr().err
-    assert code == 2 and "r.nc: no space left on the device" in err and "Traceback" not in err
-    assert not list(tmp_path.iterdir())
 
 
 def test_a_closed_pipe_is_a_quiet_exit_141(monkeypatch, capfd):

@@ -20,8 +20,7 @@ def self_propulsion_speed(model: ShipModel, speed: float, propeller: str = "prop
         raise ScenarioError(f"forces.{propeller}.speed", "trim needs a propeller with a constant speed parameter")
     p = model.parameter_values() if p is None else np.asarray(p, float)
     k = model.parameters.index(name)
-    s = model.initial_state(p)
-    s[7:13] = [speed, 0, 0, 0, 0, 0]
+    s = straight_run_state(model, speed, p)
     n = ca.SX.sym("n")
     P = ca.vertcat(ca.DM(p[:k]), n, ca.DM(p[k + 1:]))
     X = model.force_sum(model.simulation.t_start, ca.DM(s), P)[0]
@@ -39,6 +38,11 @@ def self_propulsion_warnings(model: ShipModel, speed: float, omega: float, prope
     """The force models' quantities outside their validity at the self-propulsion point (one line each)."""
     p = model.parameter_values() if p is None else np.array(p, float)
     p[model.parameters.index(f"{propeller}.speed")] = omega
+    return model.validity_warnings(model.simulation.t_start, straight_run_state(model, speed, p), p)
+
+
+def straight_run_state(model: ShipModel, speed: float, p: np.ndarray) -> np.ndarray:
+    """The trim's state: the scenario's initial position and attitude, u = speed, every other velocity zero."""
     s = model.initial_state(p)
-    s[7:13] = [speed, 0, 0, 0, 0, 0]
-    return model.validity_warnings(model.simulation.t_start, s, p)
+    s[model.states.velocity.indices] = [speed, 0, 0, 0, 0, 0]
+    return s
