@@ -178,17 +178,15 @@ def integrate(model: ShipModel, x0: np.ndarray, p: np.ndarray, t0: float, t_out:
             acc = rec[:, 0] > 0.5
             stats.steps += int(acc.sum())
             stats.rejected += int(np.count_nonzero(rec[:, 0] < -0.5))
-            if not np.all(np.isfinite(c)) or c[1] <= 0:
+            failed = not np.all(np.isfinite(c)) or c[1] <= 0
+            if failed or not acc.any():  # a non-finite right-hand side never passes the error test: name it
                 cause = first_non_finite(model, t, x, p)
                 if cause is not None:
                     raise DivergenceError(f"the right-hand side is not finite at t = {t:g} s: {cause}")
+            if failed:
                 raise DivergenceError(f"the adaptive integration failed at t = {c[0]:g} s (step size {c[1]:g} s)")
             if acc.any():
                 chunks.append(rec[acc])  # a copy: the buffer is overwritten by the next call
-            else:  # every attempt rejected: a non-finite right-hand side never passes the error test
-                cause = first_non_finite(model, t, x, p)
-                if cause is not None:
-                    raise DivergenceError(f"the right-hand side is not finite at t = {t:g} s: {cause}")
             if stats.steps + stats.rejected > max_steps:
                 raise DivergenceError(f"the adaptive integration took more than {max_steps:,} steps by t = "
                                       f"{float(c[0]):g} s (of {t_end:g} s): the problem is stiff or the "

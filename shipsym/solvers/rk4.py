@@ -83,7 +83,7 @@ def rk4_chunk_function(model: ShipModel, output_every: int, chunk_size: int) -> 
 _LOOPS = LoopCache()
 
 
-def check_loop_memory(model: ShipModel, every: int, output_step: float, dt: float) -> None:
+def check_steps_per_output(every: int, output_step: float, dt: float) -> None:
     """Refuse a loop of more than MAX_STEPS_PER_OUTPUT RK4 steps between two outputs."""
     if every > MAX_STEPS_PER_OUTPUT:
         raise SolverError(f"{every:,} RK4 steps of {dt:g} s between two outputs {output_step:g} s apart: more than "
@@ -121,7 +121,7 @@ class RK4(Solver):
 
     def prepare(self, model: ShipModel, grid: TimeGrid, compiled: bool, announce=None):
         every = int(round(grid.output_step / self.dt))
-        check_loop_memory(model, every, grid.output_step, self.dt)
+        check_steps_per_output(every, grid.output_step, self.dt)
         n_chunks = -(-grid.n // MAX_CHUNK)
         K = -(-grid.n // n_chunks)  # equal chunks: the last one computes no waste
         build = _LOOPS.get(model, (every, K, compiled),
