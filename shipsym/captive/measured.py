@@ -36,13 +36,11 @@ import numpy as np
 import xarray as xr
 
 from ..errors import ScenarioError
-from ..scenario.units import parse_quantity
+from ..scenario.units import LARGEST_SI, parse_quantity
 from .programme import TEST_TYPES
 
 #: the longest line a measured file may have (a row of numbers is far shorter)
 MAX_LINE = 1 << 20  # characters
-#: values beyond this magnitude are not measurements (in SI)
-LARGEST = 1e18
 #: plausible water densities, fresh to salt water
 WATER_DENSITY_RANGE = (950.0, 1100.0)  # kg/m^3
 #: a captive test of a displacement ship runs below this Froude number
@@ -274,11 +272,11 @@ def check_captive_data(ds: xr.Dataset, source: str, angles_in_degrees: dict[str,
 
 
 def _check_value(value: float, column: Column, where: str) -> None:
-    """One value: finite, below LARGEST, within the column's admissible range (SI)."""
+    """One value: finite, below LARGEST_SI (the scenario files' bound), within the column's admissible range (SI)."""
     if not np.isfinite(value):
         raise ScenarioError(where, f"expected a finite number; got {value}")
-    if abs(value) > LARGEST:
-        raise ScenarioError(where, f"{value:g} is beyond {LARGEST:g} in SI: not a measurement")
+    if abs(value) > LARGEST_SI:
+        raise ScenarioError(where, f"{value:g} is beyond {LARGEST_SI:g} in SI: not a measurement")
     if column.positive and not value > 0:
         raise ScenarioError(where, f"expected a positive value; got {value:g}")
     if column.between is not None and not column.between[0] <= value <= column.between[1]:
