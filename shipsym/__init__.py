@@ -25,7 +25,7 @@ from .core.model import ShipModel
 from .lazy import lazy_exports
 from .errors import (AnalysisError, DivergenceError, ForcingError, ParameterError, ScenarioError, ShipsymError,
                      SolverError, VariableError)
-from .scenario.load import load_scenario, parse_scenario
+from .loading.scenario_file import load_scenario, parse_scenario
 from .scenario.spec import Scenario
 from .solvers.base import SimulationResult
 from .solvers.simulate import PreparedRun, prepare, simulate

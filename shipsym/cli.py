@@ -60,12 +60,12 @@ def _run(args: argparse.Namespace) -> int:
     from .core.model import ShipModel
     from .io.files import write_all
     from .io.results import csv_writer, netcdf_writer
-    from .scenario.load import load_scenario
+    from .loading.scenario_file import load_scenario
     from .solvers.simulate import simulate
 
     scenario = load_scenario(args.scenario)
     if args.three_dof:
-        from .scenario.transforms import horizontal_only
+        from .loading.transforms import horizontal_only
 
         scenario = horizontal_only(scenario)
     outputs = _run_outputs(args, scenario.name)
@@ -120,7 +120,7 @@ def _plot(args: argparse.Namespace) -> int:
 def _codegen(args: argparse.Namespace) -> int:
     from .solvers.codegen import write_standalone
     from .core.model import ShipModel
-    from .scenario.load import load_scenario
+    from .loading.scenario_file import load_scenario
 
     from .io.files import OutputError
 
@@ -137,7 +137,7 @@ def _trim(args: argparse.Namespace) -> int:
     import numpy as np
 
     from .core.model import ShipModel
-    from .scenario.load import load_scenario
+    from .loading.scenario_file import load_scenario
     from .analysis.trim import self_propulsion_speed, self_propulsion_warnings
 
     model = ShipModel(load_scenario(args.scenario))
@@ -180,7 +180,7 @@ def _solve_option(text: str | None, allowed: tuple[str, ...]) -> tuple[str, ...]
 def _equilibrium(args: argparse.Namespace) -> int:
     from .analysis.equilibrium import solve_equilibrium, with_heading_forced
     from .core.model import ShipModel
-    from .scenario.load import load_scenario
+    from .loading.scenario_file import load_scenario
 
     solve = _solve_option(args.solve, ("rudder", "rpm", "speed"))
     speed = _target_speed(args.speed) if args.speed else None
@@ -200,7 +200,7 @@ def _stability(args: argparse.Namespace) -> int:
     from .analysis.stability import analyse_stability
     from .io.files import checked_output
     from .io.plotting import save_figure, spiral_figure
-    from .scenario.load import load_scenario
+    from .loading.scenario_file import load_scenario
     from .scenario.units import parse_quantity
 
     solve = tuple(s for s in _solve_option(args.solve or "rudder", ("rudder", "rpm", "none")) if s != "none")
@@ -384,7 +384,7 @@ def _hydrodb_build(args: argparse.Namespace) -> int:
         raise ScenarioError("", "Capytaine is needed: pip install -e '.[bem]'") from None
     from .hydro.hull import HullForm, hull_mesh
     from .hydro.hydrodb import build_database, write_database
-    from .scenario.load import EnvironmentSpec, read_vessel_file
+    from .loading.scenario_file import EnvironmentSpec, read_vessel_file
     from .scenario.schema import Node
 
     from .io.files import checked_output

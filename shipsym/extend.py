@@ -25,7 +25,7 @@ _NAMES = {
     "Rudder": ("shipsym.forces.rudder", "Rudder"),
     "RateCommand": ("shipsym.forces.rudder", "RateCommand"),
     "AutopilotCommand": ("shipsym.forces.rudder", "AutopilotCommand"),
-    "open_study_file": ("shipsym.scenario.study", "open_study_file"),
+    "open_study_file": ("shipsym.loading.study_file", "open_study_file"),
     "result_attributes": ("shipsym.io.results", "result_attributes"),
     "write_netcdf": ("shipsym.io.results", "write_netcdf"),
     "checked_output": ("shipsym.io.files", "checked_output"),

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from shipsym.core.model import ShipModel
-from shipsym.scenario.load import load_edited, load_scenario
+from shipsym.loading.scenario_file import load_edited, load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"

@@ -166,11 +166,13 @@ def test_readme_python_api_example_runs():
     assert namespace["psi"].shape == res.t.shape and "psi" in namespace["ds"]
 
 
-#: the package-level cycles that remain (module imports are acyclic; these packages import each other's
-#: modules both ways: the scenario loader builds force models, force models read scenario nodes and hydro data,
-#: solvers and hydro write through io): to be broken up, never to grow
-KNOWN_PACKAGE_CYCLES = [["shipsym.core", "shipsym.forces", "shipsym.hydro", "shipsym.io", "shipsym.scenario",
-                         "shipsym.solvers"]]
+#: shipsym's domain packages, lowest first: each imports only packages before it (lazy imports included), along
+#: the data path scenario records → the equations and the force-model contract → files and results → hydrodynamic
+#: data → force models → solvers → the scenario loader → analyses → the towing tank → the studies (the independent
+#: numpy ship of `verification/` reads the records and the quaternion gain); the top-level modules (errors,
+#: parallel work, plug-ins, the CLI) sit beside them and may not close a cycle either
+LAYERS = ("shipsym.scenario", "shipsym.core", "shipsym.verification", "shipsym.io", "shipsym.hydro", "shipsym.forces", "shipsym.solvers",
+          "shipsym.loading", "shipsym.analysis", "shipsym.captive", "shipsym.studies")
 
 
 def _package_of(module: str) -> str:
@@ -184,8 +186,8 @@ def _package_of(module: str) -> str:
 
 def test_packages_import_one_way_and_ocp_only_the_public_api():
     """Package-level imports, lazy ones included: nothing in shipsym imports ocp (it plugs in through entry
-    points), ocp imports only shipsym's public API (`shipsym` and `shipsym.extend`), and no package-level cycle
-    appears beyond the known one."""
+    points), ocp imports only shipsym's public API (`shipsym` and `shipsym.extend`), the domain packages import
+    only the layers below them, and the packages form a DAG."""
     edges, _ = _graph()
     wrong = []
     packages: dict[str, set[str]] = {}
@@ -197,12 +199,15 @@ def test_packages_import_one_way_and_ocp_only_the_public_api():
                 wrong.append(f"{mod} imports {target}: ocp uses shipsym's public API only")
             if src != "ocp" and dst == "ocp":
                 wrong.append(f"{mod} imports {target}: shipsym never imports ocp")
+            if src in LAYERS and dst in LAYERS and LAYERS.index(dst) > LAYERS.index(src):
+                wrong.append(f"{mod} imports {target}: {src} sits below {dst}")
             if src != dst:
                 packages.setdefault(src, set()).add(dst)
     assert not wrong, "\n".join(sorted(wrong))
     nodes = set(packages) | {d for ds in packages.values() for d in ds}
-    cycles = _cycles({n: packages.get(n, set()) for n in nodes})
-    assert all(c in KNOWN_PACKAGE_CYCLES for c in cycles), f"new package-level cycles: {cycles}"
+    subpackages = {f"shipsym.{p.parent.name}" for p in (ROOT / "shipsym").glob("*/__init__.py")}
+    assert subpackages == set(LAYERS), f"LAYERS does not list: {sorted(subpackages - set(LAYERS))}"
+    assert _cycles({n: packages.get(n, set()) for n in nodes}) == []
 
 
 #: code that uses the model addresses it through `model.states`, `model.controls` and `model.parameters`,

@@ -8,7 +8,7 @@ import xarray as xr
 from shipsym import __version__
 from shipsym.cli import main
 from shipsym.core.model import ShipModel
-from shipsym.scenario.load import load_scenario
+from shipsym.loading.scenario_file import load_scenario
 
 from .conftest import DATA, SCENARIOS
 

@@ -21,7 +21,7 @@ from scipy.optimize import least_squares
 from ..core.forcing import FORCE_COMPONENTS, dof_rates
 from ..core.kinematics import normalised, quaternion_from_euler
 from ..core.model import ShipModel
-from ..scenario.transforms import hold_at_initial
+from ..loading.transforms import hold_at_initial
 from ..scenario.spec import Scenario
 from ..errors import AnalysisError, ScenarioError
 

@@ -29,7 +29,7 @@ import xarray as xr
 from ..core.model import ShipModel
 from ..errors import AnalysisError, ScenarioError
 from ..parallel import parallel_map
-from ..scenario.study import load_ship, open_study_file
+from ..loading.study_file import load_ship, open_study_file
 from ..scenario.yamlfile import path_argument
 from ..scenario.schema import Node
 from ..scenario.spec import Scenario

@@ -23,7 +23,7 @@ from ..core.parameters import Parameters
 from ..forces.rudder import ConstantCommand
 from ..scenario.motions import Constant, Motion
 from ..scenario.spec import ForcingSpec, InitialSpec, Scenario
-from ..scenario.transforms import FORCE_SHORTHANDS
+from ..loading.transforms import FORCE_SHORTHANDS
 
 #: the carriage's parameters (SI): name -> unit
 CARRIAGE_PARAMETERS = {

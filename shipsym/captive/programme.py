@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ScenarioError
-from ..scenario.study import load_ship, open_study_file
-from ..scenario.transforms import extra_force_column
+from ..loading.study_file import load_ship, open_study_file
+from ..loading.transforms import extra_force_column
 from ..scenario.yamlfile import path_argument
 from ..scenario.schema import Node
 from ..scenario.spec import Scenario

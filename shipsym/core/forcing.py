@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from ..scenario.spec import DOF_NAMES
 from .kinematics import (
     EulerTrig,
     Sym,
@@ -29,7 +30,6 @@ from .kinematics import (
     rotation_body_to_ned_rate,
 )
 
-DOF_NAMES: tuple[str, ...] = ("x", "y", "z", "phi", "theta", "psi")
 FORCE_COMPONENTS: tuple[str, ...] = ("X", "Y", "Z", "K", "M", "N")
 
 

@@ -14,7 +14,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ForcingError, ParameterError, ScenarioError
-from ..forces.base import ForceContext, ForceModel, ForceResult, Scope, Validity
+from .force_model import ForceContext, ForceModel, ForceResult, Scope, Validity
 from ..scenario.spec import BODY_VELOCITIES, InitialSpec, Scenario
 from .dynamics import fictitious_force, free_acceleration, generalised_mass, total_mass
 from .forcing import (

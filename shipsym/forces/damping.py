@@ -10,7 +10,7 @@ import numpy as np
 
 from ..errors import ScenarioError
 from ..scenario.schema import Node
-from .base import ForceContext, ForceModel, ForceResult, Scope
+from ..core.force_model import ForceContext, ForceModel, ForceResult, Scope
 
 _DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 

@@ -20,7 +20,7 @@ import numpy as np
 from ..errors import ScenarioError
 from ..hydro.waves import Waves
 from ..hydro.hydrodb import load_for_vessel
-from .base import ForceContext, ForceModel, ForceResult, Scope
+from ..core.force_model import ForceContext, ForceModel, ForceResult, Scope
 from ..core.forcing import FORCE_COMPONENTS
 
 MIRROR = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])

@@ -24,7 +24,7 @@ import numpy as np
 from ..errors import ScenarioError
 from ..hydro.hull import HullForm, Mesh, hull_mesh
 from ..hydro.waves import Waves
-from .base import ForceContext, ForceModel, ForceResult, Scope
+from ..core.force_model import ForceContext, ForceModel, ForceResult, Scope
 
 
 def _sub_triangle(a, b, c, pa, pb, pc, n):

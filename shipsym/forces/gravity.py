@@ -5,7 +5,7 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from .base import ForceContext, ForceModel, ForceResult, Scope
+from ..core.force_model import ForceContext, ForceModel, ForceResult, Scope
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .base import ForceContext, ForceModel, ForceResult, Scope, Validity
+from ..core.force_model import ForceContext, ForceModel, ForceResult, Scope, Validity
 
 
 @dataclass(frozen=True)

@@ -24,7 +24,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ScenarioError
-from .base import ForceContext, ForceModel, ForceResult, Scope
+from ..core.force_model import ForceContext, ForceModel, ForceResult, Scope
 
 
 

@@ -31,7 +31,7 @@ import dataclasses
 import casadi as ca
 
 from ..errors import ScenarioError
-from .base import ForceContext, ForceModel, ForceResult, Scope, Validity
+from ..core.force_model import ForceContext, ForceModel, ForceResult, Scope, Validity
 
 X_TERMS = ("X_vv", "X_vr", "X_rr", "X_vvvv")
 Y_TERMS = ("Y_v", "Y_r", "Y_vvv", "Y_vvr", "Y_vrr", "Y_rrr")

@@ -22,7 +22,7 @@ import numpy as np
 
 from ..errors import ScenarioError
 from ..scenario.signals import Signal, read_signal
-from .base import ForceContext, ForceModel, ForceResult, Scope, Validity
+from ..core.force_model import ForceContext, ForceModel, ForceResult, Scope, Validity
 from .mmg_hull import midship_kinematics
 
 

@@ -1,7 +1,7 @@
 """The force models a scenario's `forces:` list chooses by `model:` — one line per model."""
 from __future__ import annotations
 
-from .base import ForceModel
+from ..core.force_model import ForceModel
 from .constant import ConstantForce
 from .damping import LinearDamping, QuadraticDamping
 from .diffraction import Diffraction

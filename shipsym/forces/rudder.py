@@ -29,7 +29,7 @@ import numpy as np
 from ..errors import ScenarioError
 from ..scenario.schema import Node
 from ..scenario.signals import Signal, read_signal
-from .base import ForceContext, ForceModel, ForceResult, Scope
+from ..core.force_model import ForceContext, ForceModel, ForceResult, Scope
 from .mmg_hull import midship_kinematics
 
 def _wrap(angle: ca.SX) -> ca.SX:

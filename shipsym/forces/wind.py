@@ -28,7 +28,7 @@ import numpy as np
 
 from ..errors import ScenarioError
 from ..scenario.schema import Node
-from .base import ForceContext, ForceModel, ForceResult, Scope
+from ..core.force_model import ForceContext, ForceModel, ForceResult, Scope
 
 
 def orc_soft_sail_table() -> tuple[np.ndarray, np.ndarray, np.ndarray]:

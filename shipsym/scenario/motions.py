@@ -8,14 +8,16 @@ from __future__ import annotations
 import csv
 from dataclasses import dataclass
 from pathlib import Path
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import casadi as ca
 import numpy as np
 
 from ..errors import ScenarioError
-from ..core.parameters import Parameters
 from .schema import Node
+
+if TYPE_CHECKING:  # a motion becomes an expression of the model's parameters when the model is built
+    from ..core.parameters import Parameters
 
 
 class Motion:

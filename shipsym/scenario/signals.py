@@ -5,13 +5,17 @@ prescribed motions, which need a C² spline for their second derivative.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import casadi as ca
 import numpy as np
 
 from ..errors import ScenarioError
-from ..forces.base import Scope
 from .motions import read_table
 from .schema import Node
+
+if TYPE_CHECKING:  # a signal becomes an expression in the scope of the force model that reads it
+    from ..core.force_model import Scope
 
 
 class Signal:

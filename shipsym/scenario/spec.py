@@ -14,9 +14,11 @@ from .motions import Motion
 from .units import FroudeScaling
 
 if TYPE_CHECKING:
-    from ..forces.base import ForceModel
+    from ..core.force_model import ForceModel
     from ..hydro.waves import Waves
 
+#: the DOFs as scenario files name them, in the order of the position state (x, y, z, then the Euler angles)
+DOF_NAMES: tuple[str, ...] = ("x", "y", "z", "phi", "theta", "psi")
 BODY_VELOCITIES = ("u", "v", "w", "p", "q", "r")
 
 

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..core.model import ShipModel, quaternion_gain
 from ..errors import SolverError
-from ..scenario.load import parse_initial
+from ..scenario.initial import parse_initial
 from ..scenario.spec import InitialSpec
 from .base import SimulationResult, Solver, TimeGrid, check_finite_start, memory_budget, solver_option, warn_on_envelopes
 from .registry import SOLVER_NAMES, SOLVERS

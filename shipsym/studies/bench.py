@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from ..core.model import ShipModel
-from ..scenario.load import load_scenario
+from ..loading.scenario_file import load_scenario
 from ..solvers.compiled import compile_functions, wait_for_background_builds
 from ..solvers.simulate import simulate
 from ..verification.reference import NumpyShip
@@ -177,7 +177,7 @@ def run_waves_benchmark() -> dict[str, float]:
 
 
 def _turning_model(three_dof: bool) -> ShipModel:
-    from ..scenario.transforms import horizontal_only
+    from ..loading.transforms import horizontal_only
 
     sc = load_scenario(_scenario_path("kvlcc2_turning_35_stbd.yaml"))
     return ShipModel(horizontal_only(sc) if three_dof else sc)

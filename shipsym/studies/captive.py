@@ -16,7 +16,7 @@ from ..core.model import ShipModel
 from ..forces.mmg_hull import U_REGULARISATION
 from ..io.plotting import captive_figure, save_figure
 from ..io.results import write_netcdf
-from ..scenario.load import load_edited, load_scenario
+from ..loading.scenario_file import load_edited, load_scenario
 from ..solvers.simulate import simulate
 from .common import scenarios_dir
 

@@ -10,8 +10,8 @@ import xarray as xr
 
 from ..core.model import ShipModel
 from ..io.results import write_netcdf
-from ..scenario.load import load_edited, load_scenario
-from ..scenario.transforms import horizontal_only
+from ..loading.scenario_file import load_edited, load_scenario
+from ..loading.transforms import horizontal_only
 from ..scenario.spec import Scenario
 from ..solvers.simulate import simulate
 

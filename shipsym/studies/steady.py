@@ -21,7 +21,7 @@ from ..analysis.stability import (
 from ..core.model import ShipModel
 from ..io.plotting import polar_figure, save_figure, spiral_figure
 from ..io.results import write_netcdf
-from ..scenario.load import load_scenario
+from ..loading.scenario_file import load_scenario
 from ..solvers.base import TimeGrid
 from ..solvers.rk4 import RK4
 from ..solvers.simulate import prepare, simulate

@@ -7,8 +7,8 @@ from pathlib import Path
 from ..analysis.manoeuvres import LABELS, indices
 from ..core.model import ShipModel
 from ..io.results import write_netcdf
-from ..scenario.load import load_scenario
-from ..scenario.transforms import horizontal_only
+from ..loading.scenario_file import load_scenario
+from ..loading.transforms import horizontal_only
 from ..solvers.simulate import simulate
 from .common import scenarios_dir
 

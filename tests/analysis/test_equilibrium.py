@@ -84,7 +84,7 @@ def test_heading_forced_by_option_is_the_yaw_moment_scenario():
 def _servo_turn_3dof(angle: str):
     """The full-scale KVLCC2 with the default 0.5 s servo, heave, roll and pitch forced (3 DOF), a constant
     rudder command and the 15.5 kn self-propulsion speed."""
-    from shipsym.scenario.transforms import horizontal_only
+    from shipsym.loading.transforms import horizontal_only
 
     sc = shipsym.load_scenario(SCENARIOS / "kvlcc2_turning_35_stbd.yaml", overrides={
         "forces.rudder.servo_time_constant": "0.5 s", "forces.rudder.command": {"type": "constant", "angle": angle}})

@@ -17,7 +17,7 @@ from shipsym.analysis.polar import (
     without_sails,
 )
 from shipsym.errors import ScenarioError
-from shipsym.scenario.load import load_edited
+from shipsym.loading.scenario_file import load_edited
 
 from ..conftest import SCENARIOS, study_file
 

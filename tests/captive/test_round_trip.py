@@ -14,7 +14,7 @@ from shipsym.captive.measured import read_measured
 from shipsym.captive.programme import load_captive_spec
 from shipsym.captive.run import CaptiveRig, run_programme
 from shipsym.errors import AnalysisError, ScenarioError
-from shipsym.scenario.load import load_edited
+from shipsym.loading.scenario_file import load_edited
 
 from ..conftest import SCENARIOS, study_file
 

@@ -6,7 +6,7 @@ import pytest
 
 from shipsym.core.kinematics import rotation_body_to_ned
 from shipsym.core.model import ShipModel
-from shipsym.scenario.load import load_scenario
+from shipsym.loading.scenario_file import load_scenario
 from shipsym.solvers.simulate import simulate
 
 from ..conftest import SCENARIOS, damped_oscillator, scenario_with

@@ -8,7 +8,7 @@ import numpy as np
 
 from shipsym.core.kinematics import euler_angles, euler_trig, normalised, quaternion_from_euler, rotation_body_to_ned
 from shipsym.core.parameters import Parameters
-from shipsym.forces.base import ForceContext, ForceModel, Scope
+from shipsym.core.force_model import ForceContext, ForceModel, Scope
 from shipsym.forces.registry import REGISTRY
 from shipsym.scenario.schema import Node
 from shipsym.scenario.spec import VesselSpec

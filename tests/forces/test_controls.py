@@ -3,7 +3,7 @@ import numpy as np
 
 from shipsym.core.model import ShipModel
 from shipsym.io.results import simulation_dataset
-from shipsym.scenario.load import load_scenario
+from shipsym.loading.scenario_file import load_scenario
 from shipsym.solvers.simulate import simulate
 
 from ..conftest import SCENARIOS, scenario_with

@@ -4,7 +4,7 @@ import pytest
 
 from shipsym.hydro.hydrodb import read_database
 from shipsym.core.model import ShipModel
-from shipsym.scenario.load import parse_scenario
+from shipsym.loading.scenario_file import parse_scenario
 
 from ..conftest import SCENARIOS
 

@@ -6,7 +6,7 @@ import pytest
 from shipsym.hydro.hull import HullForm, Mesh, box_mesh, hull_mesh, mesh_hydrostatics
 from shipsym.core.kinematics import quaternion_from_euler
 from shipsym.core.model import ShipModel
-from shipsym.scenario.load import parse_scenario
+from shipsym.loading.scenario_file import parse_scenario
 
 L, B, D, FREEBOARD = 100.0, 20.0, 8.0, 8.0
 

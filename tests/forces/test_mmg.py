@@ -4,8 +4,8 @@ import pytest
 import yaml
 
 from shipsym.core.model import ShipModel
-from shipsym.scenario.load import load_scenario, parse_scenario
-from shipsym.scenario.transforms import horizontal_only
+from shipsym.loading.scenario_file import load_scenario, parse_scenario
+from shipsym.loading.transforms import horizontal_only
 from shipsym.solvers.simulate import simulate
 
 from ..conftest import SCENARIOS

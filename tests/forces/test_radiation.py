@@ -5,7 +5,7 @@ import pytest
 from shipsym.hydro.hydrodb import read_database
 from shipsym.core.model import ShipModel
 from shipsym.hydro.state_space import convolution_force, retardation_function
-from shipsym.scenario.load import parse_scenario
+from shipsym.loading.scenario_file import parse_scenario
 from shipsym.solvers.simulate import simulate
 
 from ..conftest import SCENARIOS

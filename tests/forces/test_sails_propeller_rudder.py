@@ -4,7 +4,7 @@ import pytest
 
 from shipsym.forces.propeller import wageningen_kt_kq
 from shipsym.core.model import ShipModel
-from shipsym.scenario.load import parse_scenario
+from shipsym.loading.scenario_file import parse_scenario
 
 from ..conftest import SCENARIOS
 

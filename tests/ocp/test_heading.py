@@ -10,7 +10,7 @@ from ocp.compare import compare_with_forcing
 from shipsym.cli import main
 from shipsym.scenario.edit import edit_mapping
 from shipsym.solvers.compiled import wait_for_background_builds
-from shipsym.scenario.load import load_scenario
+from shipsym.loading.scenario_file import load_scenario
 from shipsym.scenario.yamlfile import read_yaml
 from shipsym.solvers.simulate import simulate
 

@@ -4,7 +4,7 @@ import pytest
 
 from shipsym.core.model import ShipModel
 from shipsym.io.results import simulation_dataset
-from shipsym.scenario.load import parse_scenario
+from shipsym.loading.scenario_file import parse_scenario
 from shipsym.solvers.simulate import simulate
 
 from ..conftest import SCENARIOS

@@ -8,7 +8,7 @@ import pytest
 from shipsym.cli import main
 from shipsym.solvers.codegen import expected_output
 from shipsym.core.model import ShipModel
-from shipsym.scenario.load import load_scenario
+from shipsym.loading.scenario_file import load_scenario
 
 from ..conftest import SCENARIOS
 

@@ -7,8 +7,8 @@ from shipsym.solvers.dopri5 import dense_output
 from shipsym.errors import ScenarioError
 from shipsym.core.kinematics import rotation_body_to_ned
 from shipsym.core.model import ShipModel
-from shipsym.scenario.load import load_scenario
-from shipsym.scenario.transforms import horizontal_only
+from shipsym.loading.scenario_file import load_scenario
+from shipsym.loading.transforms import horizontal_only
 from shipsym.solvers.simulate import simulate
 
 from ..conftest import SCENARIOS, damped_oscillator, scenario_with

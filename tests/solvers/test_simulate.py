@@ -31,7 +31,7 @@ def test_wave_case_time_step_is_converged():
     # the paper's §3.3 in waves with the heading forced by the perfect rudder: the scenario's RK4 step
     # (0.25 s, 32 steps per wave period) against a 5x smaller one
     from shipsym.core.model import ShipModel
-    from shipsym.scenario.load import load_scenario
+    from shipsym.loading.scenario_file import load_scenario
 
     from ..conftest import SCENARIOS
 

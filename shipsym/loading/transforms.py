@@ -7,10 +7,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..core.forcing import DOF_NAMES
 from ..errors import ScenarioError
-from .schema import Node
-from .spec import ForcingSpec, Scenario
+from ..scenario.schema import Node
+from ..scenario.spec import DOF_NAMES, ForcingSpec, Scenario
 
 #: the T_tau_mu column of each shorthand: a force along or a moment about one body axis at G
 FORCE_SHORTHANDS = {
@@ -47,7 +46,7 @@ def extra_force_column(item, path: str) -> tuple[list[float], str]:
 def hold_at_initial(scenario: Scenario, columns: Mapping[int, str]) -> Scenario:
     """The scenario with the DOFs of `columns` forced to their initial values, each by the T_tau_mu column of
     its shorthand (force_z, moment_n, …); DOFs the scenario already forces keep their motion and column."""
-    from .motions import Constant
+    from ..scenario.motions import Constant
 
     given = scenario.forcing
     motions = dict(given.motions) if given else {}

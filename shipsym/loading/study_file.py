@@ -6,10 +6,10 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from ..errors import ScenarioError
-from .load import load_edited
-from .schema import Node
-from .spec import Scenario
-from .yamlfile import path_argument, read_text, read_yaml
+from ..scenario.schema import Node
+from ..scenario.spec import Scenario
+from ..scenario.yamlfile import path_argument, read_text, read_yaml
+from .scenario_file import load_edited
 
 
 def open_study_file(path: str | Path, what: str) -> tuple[str, Node, str]:

@@ -12,23 +12,21 @@ from typing import Any
 import numpy as np
 import yaml
 
+from ..core.force_model import ForceModel
 from ..errors import ScenarioError
-from ..forces.base import ForceModel
-from ..forces.registry import REGISTRY
 from ..forces.damping import read_matrix_6x6
+from ..forces.registry import REGISTRY
+from ..scenario.edit import edit_mapping
+from ..scenario.initial import DOF_DIMENSION, read_initial
+from ..scenario.motions import Motion, parse_motion
+from ..scenario.schema import Node
+from ..scenario.spec import (DOF_NAMES, EnvironmentSpec, ForcingSpec, Scenario, SimulationSpec, VesselSpec,
+                             nearest_grid_ends)
+from ..scenario.units import FroudeScaling
+from ..scenario.yamlfile import key_lines, path_argument, read_text, read_yaml
 from ..solvers.registry import SOLVER_NAMES
-from .edit import edit_mapping
 from .transforms import extra_force_column
-from .yamlfile import key_lines, path_argument, read_text, read_yaml
-from .motions import Motion, parse_motion
-from .schema import Node
-from ..core.forcing import DOF_NAMES
-from .spec import (BODY_VELOCITIES, EnvironmentSpec, ForcingSpec, InitialSpec, Scenario, SimulationSpec, VesselSpec,
-                   nearest_grid_ends)
-from .units import FroudeScaling
 
-DOF_DIMENSION = {"x": "length", "y": "length", "z": "length", "phi": "angle", "theta": "angle", "psi": "angle"}
-_VELOCITY_DIMENSION = ("speed",) * 3 + ("angular_speed",) * 3
 
 
 
@@ -242,35 +240,6 @@ def _forcing(node: Node) -> ForcingSpec:
     return ForcingSpec(motions, T, [label for _, label in parsed], derivation, stabilisation)
 
 
-def _initial(node: Node, forced: tuple[int, ...]) -> InitialSpec:
-    dofs = {}
-    for i, k in enumerate(DOF_NAMES):
-        if node.has(k):
-            if i in forced:
-                raise ScenarioError(node.sub(k), f"{k} is forced: its initial value comes from the prescribed motion")
-            dofs[k] = node.quantity(k, DOF_DIMENSION[k])
-    velocity = rates = None
-    if any(node.has(k) for k in BODY_VELOCITIES):
-        velocity = {k: node.quantity(k, d, 0.0) for k, d in zip(BODY_VELOCITIES, _VELOCITY_DIMENSION)}
-    rate_keys = [f"{k}_dot" for k in DOF_NAMES]
-    if any(node.has(k) for k in rate_keys):
-        if velocity is not None:
-            raise ScenarioError(node.path, "give body velocities (u … r) or DOF rates (x_dot … psi_dot), not both")
-        rates = {}
-        for i, k in enumerate(rate_keys):
-            if node.has(k):
-                if i in forced:
-                    raise ScenarioError(node.sub(k), f"{DOF_NAMES[i]} is forced: its initial rate comes from the prescribed motion")
-                rates[k] = node.quantity(k, "speed" if i < 3 else "angular_speed")
-    node.finish()
-    return InitialSpec(dofs, velocity, rates)
-
-
-def parse_initial(data: Mapping[str, Any], forced: tuple[int, ...] = (), path: str = "initial") -> InitialSpec:
-    """An initial state from a mapping like the YAML `initial:` section (values with units)."""
-    return _initial(Node(dict(data), path, Path(".")), forced)
-
-
 def _simulation(node: Node) -> SimulationSpec:
     t_end = node.quantity("t_end", "time")
     dt = node.quantity("dt", "time", positive=True)
@@ -334,7 +303,7 @@ def scenario_from_mapping(data: Any, text: str, path: Path | None = None) -> Sce
         rho=environment.rho, g=environment.g, waves=environment.waves)
     forces = _forces(top.list("forces", []), "forces", base, vessel)
     forcing = _forcing(top.node("forcing")) if top.has("forcing") else None
-    initial = _initial(top.node("initial", {}), forcing.forced if forcing else ())
+    initial = read_initial(top.node("initial", {}), forcing.forced if forcing else ())
     simulation = _simulation(top.node("simulation"))
     top.finish()
     return Scenario(name, description, text, path, vessel, environment, forces, forcing, initial, simulation)

@@ -16,8 +16,8 @@ from types import MappingProxyType
 
 import casadi as ca
 
-from ..core.kinematics import EulerTrig, skew
-from ..core.parameters import Parameters
+from .kinematics import EulerTrig, skew
+from .parameters import Parameters
 from ..scenario.schema import Node
 
 if TYPE_CHECKING:
