@@ -142,7 +142,7 @@ class OCPResult:
                 f"max |rudder rate| {np.degrees(np.max(np.abs(self.rate))):.3g} deg/s")
 
     def psi(self) -> np.ndarray:
-        q = self.states[:, 3:7]
+        q = self.states[:, self.model.states.attitude.indices]
         return np.arctan2(2 * (q[:, 1] * q[:, 2] + q[:, 0] * q[:, 3]), 1 - 2 * (q[:, 2] ** 2 + q[:, 3] ** 2))
 
 
@@ -155,8 +155,8 @@ class HeadingOCP:
         self.model = model = ShipModel(sc)
         self.N = N = int(round(spec.horizon / spec.interval))
         self.h = h = spec.horizon / N
-        self.k_rate = model.parameters.index(f"{self.rudder.name}.command_rate")
-        self.i_delta = model.state_names.index(f"{self.rudder.name}_delta")
+        self.k_rate = model.parameters.index(self.rudder.parameter("command_rate"))
+        self.i_delta = model.states[self.rudder.state("delta")].index
         ns, n_p = model.n_states, model.parameters.size
         # the interval map: `substeps` RK4 steps with the control in the rudder-rate parameter
         step = rk4_step(model)
@@ -196,7 +196,7 @@ class HeadingOCP:
         opti.subject_to(ca.diag(1 / self.scale) @ (self.X[:, 1:] - nxt) == 0)
         opti.subject_to(opti.bounded(-self.rate_max, self.U, self.rate_max))
         opti.subject_to(opti.bounded(-self.angle_max, self.X[self.i_delta, :], self.angle_max))
-        q = self.X[3:7, 1:]
+        q = self.X[model.states.attitude.indices, 1:]
         psi = ca.atan2(2 * (q[1, :] * q[2, :] + q[0, :] * q[3, :]), 1 - 2 * (q[2, :] ** 2 + q[3, :] ** 2))
         if spec.heading_tolerance is not None:
             opti.subject_to(opti.bounded(-spec.heading_tolerance, heading_error(psi, spec.heading),

@@ -6,6 +6,7 @@ it); imports under `if TYPE_CHECKING:` are type annotations only and are left ou
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -210,55 +211,74 @@ def test_packages_import_one_way_and_ocp_only_the_public_api():
     assert _cycles({n: packages.get(n, set()) for n in nodes}) == []
 
 
-#: code that uses the model addresses it through `model.states`, `model.controls` and `model.parameters`,
-#: not by literal state slices (s[7:13]) or names built by formatting (f"{name}.speed", f"{name}_delta"); these
-#: are the counts that remain per module (a ratchet: a module may only go down, a new one must be clean)
-HAND_BUILT_BASELINE = {
-    "shipsym/analysis/equilibrium.py": 20, "shipsym/analysis/manoeuvres.py": 2, "shipsym/analysis/polar.py": 7,
-    "shipsym/analysis/stability.py": 8, "shipsym/analysis/trim.py": 5, "shipsym/captive/carriage.py": 1,
-    "shipsym/captive/identify.py": 2, "shipsym/captive/run.py": 8, "shipsym/studies/bench.py": 2,
-    "shipsym/studies/captive.py": 4, "shipsym/studies/common.py": 3, "shipsym/studies/figures.py": 2,
-    "shipsym/studies/paper_calm.py": 3, "shipsym/studies/sensitivity.py": 2, "shipsym/studies/steady.py": 1,
-    "shipsym/studies/validation.py": 2, "shipsym/io/plotting.py": 5, "ocp/cli.py": 1, "ocp/heading.py": 2,
-}
 #: the packages that use the model (core/ and forces/ build it and may address it directly)
+#: (verification/ is left out on purpose: the independent numpy ship lays out its state on its own)
 MODEL_USERS = ("shipsym/analysis", "shipsym/captive", "shipsym/studies", "shipsym/io", "ocp")
+#: variables that hold a state vector (or its rate) in the code that uses the model
+STATE_VECTORS = {"s", "s0", "s_dot", "state", "states_0"}
 
 
-def _hand_built(tree: ast.AST) -> list[tuple[int, str]]:
-    """Literal slices touching the state layout's boundaries (3, 7, 13) and names built by formatting
-    (a formatted value followed by '.name' or '_name')."""
+def _model_names() -> set[str]:
+    """Every parameter, output and state name of two committed ships (between them: the vessel, the MMG hull,
+    Holtrop-Mennen, propeller, rudder, wind and sails, damping, hydrostatics)."""
+    import shipsym
+
+    names: set[str] = set()
+    for stem in ("forced_heading_perfect_rudder", "kvlcc2_turning_35_stbd"):
+        model = shipsym.ShipModel(shipsym.load_scenario(ROOT / "scenarios" / f"{stem}.yaml"))
+        names |= set(model.parameters.names) | {c.name for c in model.channels} | set(model.states)
+        names |= set(model.state_names)
+    return names
+
+
+def _hand_built(tree: ast.AST, model_names: set[str]) -> list[tuple[int, str]]:
+    """Literal indices of a state vector (s[7:13], s[2]; any slice bound at the layout's 7 or 13) and strings
+    built by formatting that spell a model's parameter, output or state name (f"{prop}.speed", f"{f.name}_delta",
+    f"vessel.cog[{i}]")."""
     out = []
     for node in ast.walk(tree):
-        if isinstance(node, ast.Subscript) and isinstance(node.slice, ast.Slice):
-            bounds = [b for b in (node.slice.lower, node.slice.upper) if b is not None]
-            if bounds and all(isinstance(b, ast.Constant) and isinstance(b.value, int) for b in bounds) \
-                    and any(b.value in (3, 7, 13) for b in bounds):
-                out.append((node.lineno, "a literal state slice"))
-        if isinstance(node, ast.JoinedStr):
-            for a, b in zip(node.values, node.values[1:]):
-                if isinstance(a, ast.FormattedValue) and isinstance(b, ast.Constant) and isinstance(b.value, str) \
-                        and len(b.value) > 1 and b.value[0] in "._" and b.value[1].isalpha() and " " not in b.value:
-                    out.append((node.lineno, f"a name built by formatting (…{b.value!r})"))
-                    break
+        if isinstance(node, ast.Subscript):
+            parts = node.slice.elts if isinstance(node.slice, ast.Tuple) else [node.slice]
+            literal = [p for p in parts if _literal_index(p)]
+            held = node.value.id if isinstance(node.value, ast.Name) else getattr(node.value, "attr", "")
+            layout = any(isinstance(p, ast.Slice) and any(isinstance(b, ast.Constant) and b.value in (7, 13)
+                                                          for b in (p.lower, p.upper)) for p in parts)
+            if literal and (held in STATE_VECTORS or layout):
+                out.append((node.lineno, "a literal state index"))
+        if isinstance(node, ast.JoinedStr) and any(isinstance(v, ast.FormattedValue) for v in node.values) \
+                and any(isinstance(v, ast.Constant) for v in node.values):
+            # a placeholder stands for one segment of a name (a model's name, a key, an index)
+            pattern = re.compile("".join(re.escape(v.value) if isinstance(v, ast.Constant) else r"[\w-]+"
+                                         for v in node.values) + r"\Z")
+            spelled = next((name for name in model_names if pattern.match(name)), None)
+            if spelled:
+                out.append((node.lineno, f"a name built by formatting ({spelled!r})"))
     return out
 
 
-def test_the_model_is_addressed_by_name_and_hand_built_lookups_only_decrease():
-    found = {}
+def _literal_index(part: ast.AST) -> bool:
+    if isinstance(part, ast.Slice):
+        bounds = [b for b in (part.lower, part.upper) if b is not None]
+        return bool(bounds) and all(isinstance(b, ast.Constant) and isinstance(b.value, int) for b in bounds)
+    return isinstance(part, ast.Constant) and isinstance(part.value, int)
+
+
+def test_the_model_is_addressed_by_name():
+    """Code that uses the model addresses it through `model.states`, `model.controls`, `model.parameters` and
+    the force models' own names (`rudder.parameter("area")`), never by literal state indices or by names built
+    by formatting: renaming a force model or adding a state cannot break a study."""
+    names = _model_names()
+    found = []
     for pkg in MODEL_USERS:
         for path in sorted(ROOT.glob(f"{pkg}/**/*.py")):
-            hits = _hand_built(ast.parse(path.read_text()))
-            if hits:
-                found[str(path.relative_to(ROOT))] = hits
-    grown = [f"{name}: {len(hits)} (baseline {HAND_BUILT_BASELINE.get(name, 0)}): "
-             + ", ".join(f"line {line} {what}" for line, what in hits[:5])
-             for name, hits in found.items() if len(hits) > HAND_BUILT_BASELINE.get(name, 0)]
-    assert not grown, "use model.states / model.controls instead:\n" + "\n".join(grown)
-    assert sum(len(h) for h in found.values()) > 0  # the finder finds (lower the baseline as lookups go)
+            found += [f"{path.relative_to(ROOT)}:{line}: {what}" for line, what in _hand_built(ast.parse(path.read_text()), names)]
+    assert not found, "use model.states / model.controls / the force model's names instead:\n" + "\n".join(found)
 
 
 def test_the_hand_built_finder_finds_both_kinds():
-    tree = ast.parse('v = s[7:13]\nname = f"{prop}.speed"\nok = f"{a} and {b}"\nw = x[0:2]\n')
-    assert [what.split(" (")[0] for _, what in _hand_built(tree)] == ["a literal state slice",
-                                                                       "a name built by formatting"]
+    tree = ast.parse('v = s[7:13]\nz = s[2]\nr = y[13:]\nname = f"{prop}.speed"\nok = f"{a} and {b}"\n'
+                     'w = x[0:2]\nfile = f"{name}.nc"\ncog = f"vessel.cog[{i}]"\n')
+    names = {"propeller.speed", "vessel.cog[0]", "rudder_delta"}
+    assert [(line, what.split(" (")[0]) for line, what in _hand_built(tree, names)] == [
+        (1, "a literal state index"), (2, "a literal state index"), (3, "a literal state index"),
+        (4, "a name built by formatting"), (8, "a name built by formatting")]

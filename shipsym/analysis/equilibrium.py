@@ -95,7 +95,7 @@ class Equilibrium:
 
     def force_table(self) -> dict[str, np.ndarray]:
         """Each force model's 6-vector at G (body axes) in the steady state."""
-        return {f.name: np.array([self.outputs[f"{f.name}_{c}"] for c in FORCE_COMPONENTS]) for f in self.model.forces}
+        return {f.name: np.array([self.outputs[f.output(c)] for c in FORCE_COMPONENTS]) for f in self.model.forces}
 
 
 #: the rudder angle limit while a rudder angle is solved for (the real limit is checked afterwards)
@@ -150,7 +150,7 @@ class SteadyProblem:
         #: the course rate psi_dot is prescribed (a straight course or a given turn) unless the turn is free
         self.course_given = forced or "rudder" in solve
         self.speed_given = speed
-        self.n_internal = model.n_states - 13
+        self.n_internal = model.states.internal.size
         n_unknowns = 9 + self.n_internal + len(controls)
         w, p, psi = ca.SX.sym("w", n_unknowns), ca.SX.sym("p", model.parameters.size), ca.SX.sym("psi")
         targets = ca.SX.sym("targets", 3)  # speed, course rate, delivered power
@@ -161,7 +161,8 @@ class SteadyProblem:
         s_dot = model.rhs(self.t, s, P)
         # the internal states' steady equations, not their rates: a saturated actuator's rate is flat in its
         # state, and Newton would stop where the rudder still moves at its rate limit
-        eqs = [s_dot[7:13], s_dot[2], rates[3], rates[4], model.steady_rates(self.t, s, P)]
+        eqs = [s_dot[model.states.velocity.indices], s_dot[model.states.index_of("z")], rates[3], rates[4],
+               model.steady_rates(self.t, s, P)]
         if model.layout is not None:  # forced heave, heel, trim sit at their prescription (else mu takes any)
             Xi_hat = model.prescribed(self.t, P)[0]
             eqs += [unknown - Xi_hat[dof] for dof, unknown in zip((2, 3, 4), (w[0], w[1], w[2]))
@@ -173,10 +174,10 @@ class SteadyProblem:
         self.power_given = power
         if power:  # the delivered power 2 pi n Q = omega Q of the propeller (its torque: B-series K_Q)
             prop = next(f for f in model.forces if f.kind == "propeller")
-            if f"{prop.name}_torque" not in [ch.name for ch in model.channels]:
+            if prop.output("torque") not in [ch.name for ch in model.channels]:
                 raise ScenarioError(prop.name, "a power target needs the propeller's torque: kt_model: wageningen")
-            torque = model.outputs(self.t, s, P)[model.channel_index(f"{prop.name}_torque")]
-            eqs.append((P[model.parameters.index(f"{prop.name}.speed")] * torque - targets[2]) / ca.fmax(targets[2], 1.0))
+            torque = model.outputs(self.t, s, P)[model.channel_index(prop.output("torque"))]
+            eqs.append((P[model.parameters.index(prop.parameter("speed"))] * torque - targets[2]) / ca.fmax(targets[2], 1.0))
         F = ca.vertcat(*eqs)
         self.function = ca.Function("steady", [w, p, psi, targets], [F, ca.jacobian(F, w), ca.jacobian(F, psi)])
 
@@ -184,7 +185,9 @@ class SteadyProblem:
         """The unknowns of state s with parameters p (a starting point)."""
         y = self.model.outputs(self.t if t is None else t, s, p).full().ravel()
         ch = self.model.channel_index
-        return np.concatenate([[s[2], y[ch("phi")], y[ch("theta")]], s[7:13], s[13:], [p[k] for k in self.controls]])
+        states = self.model.states
+        return np.concatenate([[s[states.index_of("z")], y[ch("phi")], y[ch("theta")]], s[states.velocity.indices],
+                               s[states.internal.indices], [p[k] for k in self.controls]])
 
     def solve(self, p: np.ndarray | None = None, *, psi: float | None = None, speed: float | None = None,
               course_rate: float = 0.0, guess: "Equilibrium | None" = None, tol: float = 1e-9,
@@ -238,7 +241,7 @@ class SteadyProblem:
         for f in model.forces:
             block = model.states.of(f.name, "delta") if f.kind == "rudder" else None
             if block is not None:
-                w[9 + block.index - first] = y[model.channel_index(f"{f.name}_delta_command")]
+                w[9 + block.index - first] = y[model.channel_index(f.output("delta_command"))]
         return w
 
     def _search_parameters(self, p: np.ndarray) -> np.ndarray:
@@ -357,13 +360,15 @@ CONTINUATION_SMALLEST_STEP = np.radians(0.01)  # rad
 def _internal_imbalance(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float) -> np.ndarray:
     """Each internal state's rate (and steady equation), times the ship's time scale L/U and relative to its
     size (>= 1 in its unit): a rudder still moving at its rate limit is not steady."""
-    if model.n_states == 13:
+    internal = model.states.internal.indices
+    if model.states.internal.size == 0:
         return np.zeros(0)
-    rates = model.rhs(t, s, p).full().ravel()[13:]
+    rates = model.rhs(t, s, p).full().ravel()[internal]
     steady = model.steady_rates(t, s, p).full().ravel()
-    speed = max(float(np.hypot(s[7], s[8])), 1e-3 * np.sqrt(9.81 * _length_scale(model)))
+    u, v = (s[model.states.index_of(k)] for k in ("u", "v"))
+    speed = max(float(np.hypot(u, v)), 1e-3 * np.sqrt(9.81 * _length_scale(model)))
     time_scale = _length_scale(model) / speed
-    size = np.maximum(np.abs(s[13:]), 1.0)
+    size = np.maximum(np.abs(s[internal]), 1.0)
     return np.maximum(np.abs(rates), np.abs(steady)) * time_scale / size
 
 
@@ -382,14 +387,15 @@ def _worst_equation(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float) ->
     internal = _internal_imbalance(model, s, p, t)
     k = int(np.argmax(dofs))
     if len(internal) and internal.max() > dofs[k]:
-        return f"the rate of {model.state_names[13 + int(np.argmax(internal))]}"
+        return f"the rate of {model.state_names[model.states.internal.indices][int(np.argmax(internal))]}"
     return f"the {('surge', 'sway', 'heave', 'roll', 'pitch', 'yaw')[k]} balance"
 
 
 def course_rate_of(model: ShipModel, s: np.ndarray, p: np.ndarray) -> float:
     """The course rate psi_dot of state s."""
     r_G = p[list(model.cog_indices)]
-    return float(ca.DM(dof_rates(ca.DM(s[3:7]) / np.linalg.norm(s[3:7]), ca.DM(s[7:13]), ca.DM(r_G))[5]))
+    q, V = s[model.states.attitude.indices], s[model.states.velocity.indices]
+    return float(ca.DM(dof_rates(ca.DM(q) / np.linalg.norm(q), ca.DM(V), ca.DM(r_G))[5]))
 
 
 def _length_scale(model: ShipModel) -> float:
@@ -420,16 +426,16 @@ def solve_equilibrium(model: ShipModel, *, solve: tuple[str, ...] = (), speed: f
 def _dof_imbalance(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float, outputs: dict[str, float]) -> np.ndarray:
     """The force imbalance on each DOF relative to the largest force acting on it (V_dot times the inertia)."""
     s_dot = model.rhs(t, s, p).full().ravel()
-    tau = np.array([[outputs[f"{f.name}_{c}"] for c in FORCE_COMPONENTS] for f in model.forces])
+    tau = np.array([[outputs[f.output(c)] for c in FORCE_COMPONENTS] for f in model.forces])
     # a DOF that no model loads (sway in a straight run) is measured against the largest force on the ship
     # (for moments, times the largest radius of gyration)
     per_dof = np.max(np.abs(tau), axis=0)
-    mass = p[model.parameters.index("vessel.mass")]
-    inertia = np.array([mass] * 3 + [p[model.parameters.index(f"vessel.I{a}{a}")] for a in "xyz"])
+    mass = p[model.vessel_parameter("mass")]
+    inertia = np.array([mass] * 3 + [p[model.vessel_parameter(k)] for k in ("Ixx", "Iyy", "Izz")])
     force = per_dof[:3].max()
     floor = 1e-6 * np.array([force] * 3 + [force * np.sqrt(inertia[3:].max() / mass)] * 3)
     scale = np.maximum(np.maximum(per_dof, floor), 1e-300)
-    return np.abs(s_dot[7:13]) * inertia / scale
+    return np.abs(s_dot[model.states.velocity.indices]) * inertia / scale
 
 
 def _relative_residual(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float, outputs: dict[str, float]) -> float:

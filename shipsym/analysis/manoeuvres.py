@@ -13,6 +13,7 @@ import numpy as np
 import xarray as xr
 
 from ..errors import AnalysisError
+from ..core.names import output_name
 
 
 #: the indices by identifier, with the label a report prints; lengths in Lpp, times in s, angles in deg
@@ -65,7 +66,7 @@ def _crossing(t: np.ndarray, f: np.ndarray, level: float) -> float | None:
 
 def turning_indices(ds: xr.Dataset, lpp: float, rudder: str = "rudder") -> Indices:
     t = ds["time"].values
-    cmd = ds[f"{rudder}_delta_command"].values
+    cmd = ds[output_name(rudder, "delta_command")].values
     i0 = int(np.argmax(np.abs(cmd) > 1e-9))
     sign = np.sign(cmd[i0]) or 1.0
     psi = np.unwrap(ds["psi"].values)
@@ -94,7 +95,7 @@ def turning_indices(ds: xr.Dataset, lpp: float, rudder: str = "rudder") -> Indic
 
 
 def zigzag_indices(ds: xr.Dataset, lpp: float, rudder: str = "rudder") -> Indices:
-    cmd = ds[f"{rudder}_delta_command"].values
+    cmd = ds[output_name(rudder, "delta_command")].values
     psi = np.degrees(np.unwrap(ds["psi"].values))
     i0 = int(np.argmax(np.abs(cmd) > 1e-9))
     psi = psi - psi[i0]

@@ -165,8 +165,8 @@ class PolarShip:
     def __init__(self, ship: Scenario) -> None:
         self.sailing = ShipModel(ship)
         self.bare = ShipModel(without_sails(ship))
-        names = {f.kind: f.name for f in ship.forces}
-        self.names = names
+        #: the ship's force models by kind (the first of each)
+        self.by_kind = {f.kind: f for f in reversed(ship.forces)}
         self.rudder = next(f for f in ship.forces if f.kind == "rudder")
         self.problems = {
             (True, "rpm"): SteadyProblem(self.sailing, ("rudder",)),
@@ -206,17 +206,16 @@ def _polar_ship(path: str, mtime: float) -> PolarShip:
 
 def point_values(ship: PolarShip, eq: Equilibrium) -> dict[str, float]:
     """The reported variables of a steady state (without the power comparison)."""
-    prop, rudder = ship.names["propeller"], ship.names["rudder"]
+    prop, rudder, sails = (ship.by_kind[kind] for kind in ("propeller", "rudder", "sails"))
     model = eq.model
-    n = eq.p[model.parameters.index(f"{prop}.speed")] / (2 * np.pi)
-    sails = ship.names["sails"]
+    n = eq.p[model.parameters.index(prop.parameter("speed"))] / (2 * np.pi)
     out = {
         "speed": float(np.hypot(eq["u"], eq["v"])), "drift_angle": float(np.arctan2(-eq["v"], eq["u"])),
         "heel": eq["phi"], "trim": eq["theta"], "sinkage": eq["z"],
-        "rudder_angle": eq.p[model.parameters.index(f"{rudder}.command_angle")], "propeller_speed": float(n),
-        "thrust": eq[f"{prop}_thrust"], "torque": eq[f"{prop}_torque"],
-        "delivered_power": float(2 * np.pi * n * eq[f"{prop}_torque"]),
-        "sail_thrust": eq.outputs.get(f"{sails}_X", 0.0), "sail_side_force": eq.outputs.get(f"{sails}_Y", 0.0),
+        "rudder_angle": eq.p[model.parameters.index(rudder.parameter("command_angle"))], "propeller_speed": float(n),
+        "thrust": eq[prop.output("thrust")], "torque": eq[prop.output("torque")],
+        "delivered_power": float(2 * np.pi * n * eq[prop.output("torque")]),
+        "sail_thrust": eq.outputs.get(sails.output("X"), 0.0), "sail_side_force": eq.outputs.get(sails.output("Y"), 0.0),
         "residual": eq.residual,
     }
     return out

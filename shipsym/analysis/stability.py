@@ -27,6 +27,7 @@ from ..core.model import ShipModel
 from ..errors import AnalysisError
 from ..forces.rudder import ConstantCommand
 from ..scenario.spec import Scenario
+from ..core.names import state_variable_name
 from .equilibrium import Equilibrium, SteadyProblem, attitude_state, course_rate_of
 
 RIGID_STATES = ("z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r")
@@ -187,16 +188,18 @@ class LinearModel:
                                 f"{', '.join(model.forced_dofs)} (remove the forcing)")
         self.model = model
         self.t = model.simulation.t_end if t is None else t
-        self.states = RIGID_STATES + model.state_names[13:]
+        states = model.states
+        self.states = RIGID_STATES + model.state_names[states.internal.indices]
         #: model state -> the force model it belongs to (modes of a model's states are named by the model)
-        self.owners = {f"{f.name}_{n}": f.name for f in model.forces for n in f.state_names}
+        self.owners = {state_variable_name(f.name, n): f.name for f in model.forces for n in f.state_names}
         self.inputs = tuple(c.name for c in (model.control("rudder", "command_angle"),
                                              model.control("propeller", "speed")) if c is not None)
-        n_int = model.n_states - 13
+        n_int = states.internal.size
         e, p = ca.SX.sym("e", 10 + n_int), ca.SX.sym("p", model.parameters.size)
         s, rates = attitude_state(model, e[0], e[1], e[2], e[3], e[4:10], e[10:], p)
         s_dot = model.rhs(self.t, s, p)
-        e_dot = ca.vertcat(s_dot[2], rates[3:6], s_dot[7:13], s_dot[13:])
+        e_dot = ca.vertcat(s_dot[states.index_of("z")], rates[3:6], s_dot[states.velocity.indices],
+                           s_dot[states.internal.indices])
         u_index = [model.parameters.index(n) for n in self.inputs]
         B = ca.jacobian(e_dot, p)[:, u_index] if u_index else ca.SX(e_dot.numel(), 0)
         self.function = ca.Function("linear", [e, p], [e_dot, ca.jacobian(e_dot, e), B], ["e", "p"],
@@ -204,12 +207,15 @@ class LinearModel:
 
     def state_of(self, eq: Equilibrium) -> np.ndarray:
         """The linear state e of a steady state."""
-        return np.concatenate([[eq.s[2], eq["phi"], eq["theta"], eq["psi"]], eq.s[7:]])
+        states = self.model.states
+        return np.concatenate([[eq.s[states.index_of("z")], eq["phi"], eq["theta"], eq["psi"]],
+                               eq.s[states.velocity.indices], eq.s[states.internal.indices]])
 
     def states_of(self, S: np.ndarray, Y: np.ndarray) -> np.ndarray:
         """The linear states e of a run's states S and outputs Y (rows: samples)."""
-        ch = self.model.channel_index
-        return np.column_stack([S[:, 2], Y[:, ch("phi")], Y[:, ch("theta")], Y[:, ch("psi")], S[:, 7:]])
+        ch, states = self.model.channel_index, self.model.states
+        return np.column_stack([S[:, states.index_of("z")], Y[:, ch("phi")], Y[:, ch("theta")], Y[:, ch("psi")],
+                                S[:, states.velocity.indices], S[:, states.internal.indices]])
 
     def jacobians(self, e: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         _, A, B = self.function(e, p)
@@ -312,12 +318,12 @@ def course_stability(eq: Equilibrium, linear: LinearModel, e: np.ndarray) -> Cou
     D = M[np.ix_([1, 5], range(6))] @ A[np.ix_([4, 5, 6, 7, 8, 9], sy)]
     M_sy = M[np.ix_([1, 5], [1, 5])]
     # the rudder angle itself as the input: its actuator state, or (ideal actuator) its command
-    delta_state = f"{rudder.name}_delta"
+    delta_state = state_variable_name(rudder.name, "delta")
     if rudder.T_servo > 0 and delta_state in linear.states:
         b = M[[1, 5], :] @ A[4:10, linear.states.index(delta_state)]
     else:
         _, B = linear.jacobians(e, eq.p)
-        b = M[[1, 5], :] @ B[4:10, linear.inputs.index(f"{rudder.name}.command_angle")]
+        b = M[[1, 5], :] @ B[4:10, linear.inputs.index(rudder.parameter("command_angle"))]
     L = _length(model)
     draught = model.scenario.vessel.particulars.get("draught")
     if draught is None:
@@ -421,7 +427,7 @@ def dieudonne_spiral(model: ShipModel, angles: np.ndarray, *, hold: float, dt: f
     p = model.parameter_values() if p is None else np.array(p, float)
     p[model.parameters.index("numerics.quaternion_gain")] = 1.0  # fixed-step RK4 (as `simulate` does)
     rudder = next(f for f in model.forces if f.kind == "rudder")
-    k_angle = model.parameters.index(f"{rudder.name}.command_angle")
+    k_angle = model.parameters.index(rudder.parameter("command_angle"))
     L = _length(model)
     run = prepare(model, solver=RK4(dt=dt), grid=TimeGrid.between(0.0, hold, hold))
     p[k_angle] = angles[0]

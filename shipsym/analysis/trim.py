@@ -6,6 +6,7 @@ import numpy as np
 
 from ..errors import AnalysisError, ScenarioError
 from ..core.model import ShipModel
+from ..core.names import parameter_name
 
 
 def self_propulsion_speed(model: ShipModel, speed: float, propeller: str = "propeller",
@@ -15,9 +16,9 @@ def self_propulsion_speed(model: ShipModel, speed: float, propeller: str = "prop
     Straight, upright run at the calm-water equilibrium: u = speed, every other velocity zero; the
     unknown is the propeller-speed parameter, solved by Newton's method on the symbolic surge force.
     """
-    name = f"{propeller}.speed"
+    name = parameter_name(propeller, "speed")
     if name not in model.parameters.names:
-        raise ScenarioError(f"forces.{propeller}.speed", "trim needs a propeller with a constant speed parameter")
+        raise ScenarioError(f"forces.{name}", "trim needs a propeller with a constant speed parameter")
     p = model.parameter_values() if p is None else np.asarray(p, float)
     k = model.parameters.index(name)
     s = straight_run_state(model, speed, p)
@@ -37,7 +38,7 @@ def self_propulsion_warnings(model: ShipModel, speed: float, omega: float, prope
                              p: np.ndarray | None = None) -> list[str]:
     """The force models' quantities outside their validity at the self-propulsion point (one line each)."""
     p = model.parameter_values() if p is None else np.array(p, float)
-    p[model.parameters.index(f"{propeller}.speed")] = omega
+    p[model.parameters.index(parameter_name(propeller, "speed"))] = omega
     return model.validity_warnings(model.simulation.t_start, straight_run_state(model, speed, p), p)
 
 

@@ -28,7 +28,7 @@ from ..solvers.simulate import PreparedRun, prepare
 from ..io.results import result_attributes
 from .carriage import captive_scenario
 from .programme import MEAN_FRACTION, CaptiveSpec, CaptiveTest, load_captive_spec
-from ..core.forcing import FORCE_COMPONENTS
+from ..core.names import EXTRA_FORCE, force_output_names, output_name
 
 #: the time series kept for every test (model outputs and states), beside the hydrodynamic force
 SERIES = ("x", "y", "psi", "u", "v", "r", "z", "theta", "phi")
@@ -105,15 +105,15 @@ class CaptiveRig:
         p, s0 = self.start(test)
         res = self.loop(test).run(p=p, s0=s0)
         S, Y, t = res.states, res.outputs, res.t
-        V_dot = m.rhs.map(len(t))(t[None, :], S.T, p).full().T[:, 7:13]
+        V_dot = m.rhs.map(len(t))(t[None, :], S.T, p).full().T[:, m.states.velocity.indices]
         return {"t": t, "S": S, "Y": Y, "V_dot": V_dot, "p": p,
                 "F": self.at_midship(self.hydrodynamic_force(S, Y, V_dot))}
 
     def hydrodynamic_force(self, S: np.ndarray, Y: np.ndarray, V_dot: np.ndarray) -> np.ndarray:
         """F = M V_dot - C(V) V - tau_hat at G (rows: samples, columns X … N)."""
         m = self.model
-        tau_hat = np.column_stack([Y[:, m.channel_index(f"extra_force_{c}")] for c in FORCE_COMPONENTS])
-        inertial = self.rigid_inertia.map(len(S))(S[:, 7:13].T, V_dot.T).full().T
+        tau_hat = np.column_stack([Y[:, m.channel_index(name)] for name in force_output_names(EXTRA_FORCE)])
+        inertial = self.rigid_inertia.map(len(S))(S[:, m.states.velocity.indices].T, V_dot.T).full().T
         return inertial - tau_hat
 
     def at_midship(self, F: np.ndarray) -> np.ndarray:
@@ -154,11 +154,11 @@ def reduce_test(rig: CaptiveRig, test: CaptiveTest, series: dict[str, np.ndarray
 
     extras = {"sinkage": "z", "trim": "theta", "heel": "phi"}
     if rig.rudder is not None:
-        extras.update({"rudder_normal_force": f"{rig.rudder.name}_normal_force",
-                       "rudder_inflow_speed": f"{rig.rudder.name}_inflow_speed"})
+        extras.update({"rudder_normal_force": rig.rudder.output("normal_force"),
+                       "rudder_inflow_speed": rig.rudder.output("inflow_speed")})
     if rig.propeller is not None:
-        extras.update({"propeller_thrust": f"{rig.propeller.name}_thrust",
-                       "propeller_surge_force": f"{rig.propeller.name}_X_P"})
+        extras.update({"propeller_thrust": rig.propeller.output("thrust"),
+                       "propeller_surge_force": rig.propeller.output("X_P")})
     else:  # a towed model: no propeller force to take off the hull's
         out["propeller_surge_force"] = 0.0
     if test.pmm:
@@ -167,7 +167,7 @@ def reduce_test(rig: CaptiveRig, test: CaptiveTest, series: dict[str, np.ndarray
         tw = t[window]
         e_v, e_a = reference_signals(test, tw, L)
         k = {"pure_sway": 1, "pure_surge": 0, "pure_yaw": 5}[test.kind]
-        V = S[window, 7:13].copy()
+        V = S[window][:, m.states.velocity.indices].copy()
         V[:, 1] -= rig.cog[0] * V[:, 5]  # sway at midship
         out["velocity_amplitude"] = harmonic(tw, V[:, k], e_v)
         out["acceleration_amplitude"] = harmonic(tw, series["V_dot"][window, k] -
@@ -186,7 +186,7 @@ def reduce_test(rig: CaptiveRig, test: CaptiveTest, series: dict[str, np.ndarray
         out[f"{c}'"] = out[c] / scale[j]
         # how steady the test was: the spread of the averaged part against the mean force's scale
         out[f"{c}_spread"] = float(np.ptp(F[window, j]) / scale[j])
-    tau_hat = np.column_stack([Y[:, channel[f"extra_force_{c}"]] for c in "XYN"])
+    tau_hat = np.column_stack([Y[:, channel[output_name(EXTRA_FORCE, c)]] for c in FORCES])
     for j, c in enumerate(FORCES):
         out[f"rig_{c}"] = float(np.mean(tau_hat[window, j]))
     for key, name in extras.items():

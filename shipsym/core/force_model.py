@@ -19,6 +19,7 @@ import casadi as ca
 from .kinematics import EulerTrig, skew
 from .parameters import Parameters
 from ..scenario.schema import Node
+from .names import output_name, parameter_name, state_block_name
 
 if TYPE_CHECKING:
     from ..scenario.spec import VesselSpec
@@ -110,14 +111,14 @@ class Scope:
         self.admissible = admissible or {}
 
     def scalar(self, name: str, value: float, unit: str = "") -> ca.SX:
-        return self.params.add(f"{self.prefix}.{name}", value, unit, self.admissible.get(name))
+        return self.params.add(parameter_name(self.prefix, name), value, unit, self.admissible.get(name))
 
     def symbol(self, name: str) -> ca.SX:
         """The symbol of a parameter this scope already defined."""
-        return self.params.symbol(f"{self.prefix}.{name}")
+        return self.params.symbol(parameter_name(self.prefix, name))
 
     def vector(self, name: str, values, unit: str = "") -> ca.SX:
-        return self.params.add_vector(f"{self.prefix}.{name}", values, unit)
+        return self.params.add_vector(parameter_name(self.prefix, name), values, unit)
 
     def matrix(self, name: str, values, unit: str = "") -> ca.SX:
         """Non-zero entries become parameters; zeros stay structural zeros (sparser, faster code)."""
@@ -128,7 +129,7 @@ class Scope:
         for i in range(values.shape[0]):
             for j in range(values.shape[1]):
                 if values[i, j] != 0.0:
-                    out[i, j] = self.params.add(f"{self.prefix}.{name}[{i},{j}]", values[i, j], unit)
+                    out[i, j] = self.params.add(parameter_name(self.prefix, name, (i, j)), values[i, j], unit)
         return out
 
 
@@ -195,6 +196,19 @@ class ForceModel(ABC):
 
     def initial_states(self) -> list[float]:
         return [0.0] * len(self.state_names)
+
+    def parameter(self, key: str, index: int | tuple[int, ...] | None = None) -> str:
+        """The name of this model's parameter `key` in `model.parameters` ('rudder.area')."""
+        return parameter_name(self.name, key, index)
+
+    def output(self, key: str) -> str:
+        """The name of this model's output `key` among the model's outputs ('propeller_thrust'); the force's
+        components are the keys X … N."""
+        return output_name(self.name, key)
+
+    def state(self, key: str) -> str:
+        """The name of this model's internal state `key` in `model.states` ('rudder.delta')."""
+        return state_block_name(self.name, key)
 
     def controls(self) -> dict[str, tuple[str, str]]:
         """The inputs an operator or a controller sets, as parameters of this model: {parameter key (the

@@ -31,6 +31,8 @@ from .forcing import (
     hadamard_ratio,
     solve_forcing_reduced,
 )
+from .names import (EXTRA_FORCE, VESSEL, forcing_force_name, output_name, parameter_name, prescribed_name,
+                    state_block_name, state_variable_name)
 from .kinematics import T_qw, euler_angles, euler_trig, normalised, position_rate, quaternion_from_euler, rotation_body_to_ned
 from .parameters import ParameterTable, Parameters
 
@@ -85,6 +87,10 @@ class StateBlock:
     description: str
 
     @property
+    def size(self) -> int:
+        return self.indices.stop - self.indices.start
+
+    @property
     def index(self) -> int:
         """The index of a one-entry block."""
         if self.indices.stop - self.indices.start != 1:
@@ -114,7 +120,7 @@ class StateBlocks(Mapping[str, StateBlock]):
 
     def of(self, model: str, name: str) -> StateBlock | None:
         """The state `name` of the force model named `model` (None if it has none such)."""
-        return self._blocks.get(f"{model}.{name}")
+        return self._blocks.get(state_block_name(model, name))
 
     @property
     def position(self) -> StateBlock:
@@ -127,6 +133,25 @@ class StateBlocks(Mapping[str, StateBlock]):
     @property
     def velocity(self) -> StateBlock:
         return self._blocks["velocity"]
+
+    @property
+    def rigid(self) -> StateBlock:
+        """Position, attitude and velocity together (the 13 states every model has)."""
+        return StateBlock("rigid", slice(0, len(STATE_NAMES)), STATE_UNITS, "position, attitude quaternion, velocity")
+
+    @property
+    def internal(self) -> StateBlock:
+        """The force models' states together, after the rigid body's (an empty block if there are none)."""
+        own = [b for name, b in self._blocks.items() if name not in ("position", "attitude", "velocity")]
+        stop = own[-1].indices.stop if own else len(STATE_NAMES)
+        return StateBlock("internal", slice(len(STATE_NAMES), stop), tuple(u for b in own for u in b.units),
+                          "the force models' states (actuators, radiation memory)")
+
+    def index_of(self, component: str) -> int:
+        """The index of one rigid-body state by name: x, y, z, qr … qk, u, v, w, p, q, r."""
+        if component not in STATE_NAMES:
+            raise ParameterError(f"no rigid-body state {component!r}; they are {', '.join(STATE_NAMES)}")
+        return STATE_NAMES.index(component)
 
 
 @dataclass(frozen=True)
@@ -145,7 +170,7 @@ def _symmetric_inertia(params: Parameters, I: np.ndarray) -> ca.SX:
     for i in range(3):
         for j in range(i, 3):
             if i == j or I[i, j] != 0.0:
-                out[i, j] = params.add(f"vessel.I{labels[i]}{labels[j]}", I[i, j], "kg*m^2",
+                out[i, j] = params.add(parameter_name(VESSEL, f"I{labels[i]}{labels[j]}"), I[i, j], "kg*m^2",
                                        {"positive": True} if i == j else None)
                 out[j, i] = out[i, j]
     return out
@@ -232,19 +257,19 @@ class ShipModel:
         s_dot = ca.vertcat(position_rate(ctx.q, V, ctx.r_G), q_dot, V_dot, *forces.state_rates)
         y = ca.vertcat(*forces.outputs)
         self.channels = tuple(forces.channels)
-        self.state_names = tuple(STATE_NAMES) + tuple(f"{mo.name}_{n}" for mo in scenario.forces for n in mo.state_names)
+        self.state_names = tuple(STATE_NAMES) + tuple(state_variable_name(mo.name, n) for mo in scenario.forces for n in mo.state_names)
         self.state_units = tuple(STATE_UNITS) + tuple(u for mo in scenario.forces for u in mo.state_units)
         self.parameters: ParameterTable = params.table()
         #: the inputs the force models declare that are parameters of this model (a tabulated or commanded one
         #: is not), and the state vector by name
         self.controls = tuple(
-            Control(f"{mo.name}.{key}", mo.name, mo.kind, key, self.parameters.index(f"{mo.name}.{key}"), unit,
+            Control(mo.parameter(key), mo.name, mo.kind, key, self.parameters.index(mo.parameter(key)), unit,
                     description)
             for mo in scenario.forces for key, (unit, description) in mo.controls().items()
-            if f"{mo.name}.{key}" in self.parameters)
+            if mo.parameter(key) in self.parameters)
         self.states = StateBlocks(self._state_blocks(scenario))
         #: where the centre of gravity r_G (body axes, from the body origin) is in the parameter vector
-        self.cog_indices = tuple(self.parameters.index(f"vessel.cog[{i}]") for i in range(3))
+        self.cog_indices = tuple(self.vessel_parameter("cog", i) for i in range(3))
         self._functions(params.vector, M_T_inv, M_T_inv_of_p, s_dot, y, W_expr, prescribed, forces, ctx)
         #: p -> M_T, the 6x6 generalised mass at G (rigid body and added mass, Eq. 4), and its rigid-body part M
         self.mass_matrix = _function("mass_matrix", [params.vector], [M_T], ["p"], ["M_T"])
@@ -268,7 +293,7 @@ class ShipModel:
         k = 13
         for mo in scenario.forces:
             for name, unit in zip(mo.state_names, mo.state_units):
-                blocks.append(StateBlock(f"{mo.name}.{name}", slice(k, k + 1), (unit,), f"{mo.name}: {name}"))
+                blocks.append(StateBlock(state_block_name(mo.name, name), slice(k, k + 1), (unit,), f"{mo.name}: {name}"))
                 k += 1
         return tuple(blocks)
 
@@ -276,13 +301,13 @@ class ShipModel:
         """Stage 1: vessel and environment parameters, and the kinematic context the force models see."""
         vessel, env = scenario.vessel, scenario.environment
         X, V = self.s[0:7], self.s[7:13]
-        m = p.add("vessel.mass", vessel.mass, "kg", {"positive": True})
-        r_G = p.add_vector("vessel.cog", vessel.cog, "m")
+        m = p.add(parameter_name(VESSEL, "mass"), vessel.mass, "kg", {"positive": True})
+        r_G = p.add_vector(parameter_name(VESSEL, "cog"), vessel.cog, "m")
         I_G = _symmetric_inertia(p, vessel.inertia)
         replaced = sorted({d for f in scenario.forces for d in f.replaced_added_mass_dofs()})
         A_vessel = np.array(vessel.added_mass)
         A_vessel[np.ix_(replaced, replaced)] = 0.0  # e.g. a radiation database's A(inf) replaces them
-        A = Scope(p, "vessel").matrix("added_mass", A_vessel)
+        A = Scope(p, VESSEL).matrix("added_mass", A_vessel)
         rho = p.add("environment.water_density", env.rho, "kg/m^3", {"positive": True})
         g = p.add("environment.gravity", env.g, "m/s^2", {"positive": True})
         sim = scenario.simulation
@@ -316,10 +341,10 @@ class ShipModel:
             terms.breakpoints.extend(res.breakpoints)
             terms.tau += res.tau
             for c, unit, i in zip(FORCE_COMPONENTS, FORCE_UNITS, range(6)):
-                terms.channels.append(Channel(f"{model.name}_{c}", unit, f"{model.name} force, component {c} at G, body axes"))
+                terms.channels.append(Channel(output_name(model.name, c), unit, f"{model.name} force, component {c} at G, body axes"))
                 terms.outputs.append(res.tau[i])
             for key, (expr, unit) in res.outputs.items():
-                terms.channels.append(Channel(f"{model.name}_{key}", unit, f"{model.name}: {key}"))
+                terms.channels.append(Channel(output_name(model.name, key), unit, f"{model.name}: {key}"))
                 terms.outputs.append(expr)
             if model.state_names:
                 terms.state_rates.append(res.state_rates)
@@ -335,7 +360,7 @@ class ShipModel:
         if forcing is None:
             self.layout = None
             for k, c in enumerate(FORCE_COMPONENTS):
-                terms.channels.append(Channel(f"extra_force_{c}", FORCE_UNITS[k], f"forcing extra force, {c} (no forcing: zero)"))
+                terms.channels.append(Channel(output_name(EXTRA_FORCE, c), FORCE_UNITS[k], f"forcing extra force, {c} (no forcing: zero)"))
                 terms.outputs.append(tau_hat[k])
             return V_dot, None, None
         t, X, V, q, r_G = self.t, ctx.X, ctx.V, ctx.q, ctx.r_G
@@ -366,15 +391,15 @@ class ShipModel:
         tau_hat = ca.mtimes(T_tau_mu, mu)
         V_dot = V_dot + ca.mtimes(M_T_inv, tau_hat)
         for k, c in enumerate(FORCE_COMPONENTS):
-            terms.channels.append(Channel(f"extra_force_{c}", FORCE_UNITS[k], f"forcing extra force tau_hat, {c} at G, body axes"))
+            terms.channels.append(Channel(output_name(EXTRA_FORCE, c), FORCE_UNITS[k], f"forcing extra force tau_hat, {c} at G, body axes"))
             terms.outputs.append(tau_hat[k])
         for j, dof in enumerate(layout.forced):
             col = forcing.T_tau_mu[:, j]
             unit = "N" if np.any(col[:3]) else "N*m"
-            terms.channels.append(Channel(f"mu_{DOF_NAMES[dof]}", unit, f"forcing force mu_{j + 1}: {forcing.column_labels[j]}"))
+            terms.channels.append(Channel(forcing_force_name(DOF_NAMES[dof]), unit, f"forcing force mu_{j + 1}: {forcing.column_labels[j]}"))
             terms.outputs.append(mu[j])
         for dof in layout.forced:
-            terms.channels.append(Channel(f"{DOF_NAMES[dof]}_prescribed", DOF_UNITS[dof], f"prescribed {DOF_NAMES[dof]}"))
+            terms.channels.append(Channel(prescribed_name(DOF_NAMES[dof]), DOF_UNITS[dof], f"prescribed {DOF_NAMES[dof]}"))
             terms.outputs.append(Xi_hat[dof])
         return V_dot, W, (Xi_hat, Xi_hat_dot)
 
@@ -426,6 +451,10 @@ class ShipModel:
     def control(self, kind: str, key: str) -> Control | None:
         """The first declared control of a force model of this kind with this key (None if there is none)."""
         return next((c for c in self.controls if c.kind == kind and c.key == key), None)
+
+    def vessel_parameter(self, key: str, index: int | tuple[int, ...] | None = None) -> int:
+        """The index in p of a vessel parameter: `vessel_parameter("mass")`, `vessel_parameter("cog", 2)`."""
+        return self.parameters.index(parameter_name(VESSEL, key, index))
 
     def channel_index(self, name: str) -> int:
         for k, ch in enumerate(self.channels):

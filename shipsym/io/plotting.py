@@ -17,6 +17,7 @@ from matplotlib.figure import Figure
 from .files import atomic_write
 from ..scenario.units import KNOT
 from ..core.forcing import FORCE_COMPONENTS
+from ..core.names import EXTRA_FORCE, output_name, prescribed_name
 
 #: below these a motion is round-off, shown as zero (m, rad)
 ROUND_OFF = {"m": 1e-9, "rad": 1e-9}
@@ -92,8 +93,8 @@ def run_figure(ds: xr.Dataset) -> Figure:
         panels.append("propeller")
     extra = []
     if forced:
-        extra = [c for c in FORCE_COMPONENTS if np.nanmax(np.abs(ds[f"extra_force_{c}"].values)) > 0]
-        panels += [f"extra_{c}" for c in extra]
+        extra = [c for c in FORCE_COMPONENTS if np.nanmax(np.abs(ds[output_name(EXTRA_FORCE, c)].values)) > 0]
+        panels += [f"tau_hat {c}" for c in extra]
     rows = -(-len(panels) // 2)
     fig = Figure(figsize=(11, 2.3 * rows + 0.8))
     axes = np.atleast_2d(fig.subplots(rows, 2, squeeze=False)).ravel()
@@ -109,8 +110,8 @@ def run_figure(ds: xr.Dataset) -> Figure:
         if panel in ("z", "phi", "theta", "psi"):
             values, unit = _motion(ds, panel)
             ax.plot(t, values, label="simulated")
-            if f"{panel}_prescribed" in ds:
-                presc, _ = _motion(ds, f"{panel}_prescribed")
+            if prescribed_name(panel) in ds:
+                presc, _ = _motion(ds, prescribed_name(panel))
                 ax.plot(t, presc, "k--", lw=0.9, label="prescribed")
                 ax.legend(loc="best", fontsize=7)
             ax.set_ylabel(f"{ {'z': 'z', 'phi': 'φ', 'theta': 'θ', 'psi': 'ψ'}[panel]} [{unit}]")
@@ -127,8 +128,9 @@ def run_figure(ds: xr.Dataset) -> Figure:
             ax.plot(t, ds["propeller_rps"].values * 60)
             ax.set_ylabel("propeller [rpm]")
         else:
-            c = panel.split("_")[1]
-            values, unit = engineering(ds[f"extra_force_{c}"].values, ds[f"extra_force_{c}"].attrs.get("units", "N"))
+            c = panel.split(" ")[1]
+            tau_hat = ds[output_name(EXTRA_FORCE, c)]
+            values, unit = engineering(tau_hat.values, tau_hat.attrs.get("units", "N"))
             ax.plot(t, values, color="C3")
             ax.set_ylabel(f"τ̂ {c} [{unit}]")
         ax.set_xlabel("time [s]")

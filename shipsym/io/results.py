@@ -40,7 +40,8 @@ def simulation_dataset(result: SimulationResult) -> xr.Dataset:
     """The dataset of a run: coordinate `time`, states, Euler angles, forces, extra force and mu."""
     model = result.model
     states = result.states.copy()
-    states[:, 3:7] /= np.linalg.norm(states[:, 3:7], axis=1, keepdims=True)
+    q = model.states.attitude.indices
+    states[:, q] /= np.linalg.norm(states[:, q], axis=1, keepdims=True)
     data = {}
     for k, (name, unit) in enumerate(zip(model.state_names, model.state_units)):
         data[name] = ("time", states[:, k], {"units": unit, "long_name": _LONG_NAMES.get(name, name)})

@@ -42,9 +42,10 @@ def _best(fn, repeat: int) -> float:
 def _states(model: ShipModel, n: int, seed: int = 0) -> np.ndarray:
     rng = np.random.default_rng(seed)
     s = np.tile(model.initial_state(), (n, 1))
-    s[:, 7:13] += 0.1 * rng.normal(size=(n, 6))
-    q = s[:, 3:7] + 0.02 * rng.normal(size=(n, 4))
-    s[:, 3:7] = q / np.linalg.norm(q, axis=1, keepdims=True)
+    velocity, attitude = model.states.velocity.indices, model.states.attitude.indices
+    s[:, velocity] += 0.1 * rng.normal(size=(n, 6))
+    q = s[:, attitude] + 0.02 * rng.normal(size=(n, 4))
+    s[:, attitude] = q / np.linalg.norm(q, axis=1, keepdims=True)
     return s
 
 

@@ -5,6 +5,7 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 from ..scenario.units import DEGREE
+from ..core.names import EXTRA_FORCE, output_name, prescribed_name
 
 PER_DEGREE = 1 / DEGREE  # deg per rad
 
@@ -32,8 +33,8 @@ def motions_figure(runs: dict[str, xr.Dataset], title: str, prescribed: bool = F
         for lab, ds in runs.items():
             val = np.degrees(np.unwrap(ds[var].values)) if var == "psi" else ds[var].values * scale
             ax.plot(ds.time, val, label=lab)
-            if prescribed and f"{var}_prescribed" in ds:
-                ax.plot(ds.time, ds[f"{var}_prescribed"].values * scale, "k--", lw=0.8, label=f"{lab}: prescribed")
+            if prescribed and prescribed_name(var) in ds:
+                ax.plot(ds.time, ds[prescribed_name(var)].values * scale, "k--", lw=0.8, label=f"{lab}: prescribed")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
     _finish(axes)
@@ -45,7 +46,7 @@ def forces_figure(runs: dict[str, xr.Dataset], title: str) -> Figure:
     fig, axes = _grid(title)
     for ax, (c, unit) in zip(axes.T.ravel(), FORCES):
         for lab, ds in runs.items():
-            ax.plot(ds.time, ds[f"extra_force_{c}"], label=lab)
+            ax.plot(ds.time, ds[output_name(EXTRA_FORCE, c)], label=lab)
         ax.set_ylabel(f"τ̂ {c} [{unit}]")
         ax.grid(alpha=0.3)
     _finish(axes)

@@ -14,6 +14,7 @@ from .common import (PAPER_PSI_1200, PAPER_PSI_300, PAPER_RUDDER_AREA_RATIO, deg
 from .figures import forces_figure, motions_figure, trajectory_figure, zigzag_figure
 from ..scenario.units import KNOT
 from ..core.forcing import FORCE_COMPONENTS
+from ..core.names import EXTRA_FORCE, output_name
 
 MANOEUVRES = ("kvlcc2_turning_35_stbd", "kvlcc2_turning_35_port", "kvlcc2_zigzag_10_stbd", "kvlcc2_zigzag_20_stbd")
 
@@ -24,8 +25,8 @@ def _rpm(sc) -> float:
 
 def _bare_hull_check(bare: xr.Dataset) -> float:
     """Largest relative difference between the steady extra force and minus the MMG hull force (X, Y, N)."""
-    return max(abs(float(bare[f"extra_force_{c}"][-1]) + float(bare[f"mmg_hull_{c}"][-1]))
-               / abs(float(bare[f"mmg_hull_{c}"][-1])) for c in "XYN")
+    return max(abs(float(bare[output_name(EXTRA_FORCE, c)][-1]) + float(bare[output_name("mmg_hull", c)][-1]))
+               / abs(float(bare[output_name("mmg_hull", c)][-1])) for c in "XYN")
 
 
 def calm_water_section(out: Path) -> list[str]:
@@ -58,8 +59,8 @@ def calm_water_section(out: Path) -> list[str]:
         else:
             save_figure(zigzag_figure({"6 DOF": six, "3 DOF (z, φ, θ forced)": three}, name.replace("_", " ")),
                         out / f"{name}.png")
-    ot_end = {c: float(ot[f"extra_force_{c}"][-1]) for c in FORCE_COMPONENTS}
-    bare_end = {c: float(bare[f"extra_force_{c}"][-1]) for c in FORCE_COMPONENTS}
+    ot_end = {c: float(ot[output_name(EXTRA_FORCE, c)][-1]) for c in FORCE_COMPONENTS}
+    bare_end = {c: float(bare[output_name(EXTRA_FORCE, c)][-1]) for c in FORCE_COMPONENTS}
     psi_free = heading_deg(free).to_dataset(name="psi")
     paper = {k: run_case(f"forced_heading_{k}_paper_setup", out) for k in ("free", "yaw_moment", "perfect_rudder")}
     psi_paper = heading_deg(paper["free"]).to_dataset(name="psi")

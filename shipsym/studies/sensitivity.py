@@ -21,7 +21,8 @@ def resistance_ratio(name: str) -> float:
     R_hm = y[hm.channel_index("holtrop_mennen_R_T")]
     mmg = ShipModel(with_mmg_resistance(name))
     pm = mmg.parameter_values()
-    L, d, R0 = (pm[mmg.parameters.index(f"mmg_hull.{k}")] for k in ("lpp", "draught", "R_0"))
+    hull = mmg.scenario.force("mmg_hull")
+    L, d, R0 = (pm[mmg.parameters.index(hull.parameter(k))] for k in ("lpp", "draught", "R_0"))
     rho = pm[mmg.parameters.index("environment.water_density")]
     U = hm.initial.velocity["u"]
     return float(0.5 * rho * L * d * U**2 * R0 / R_hm)

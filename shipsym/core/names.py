@@ -1,0 +1,47 @@
+"""How the model names what it exposes: parameters, outputs and states of the vessel, the force models and the
+forcing. One place for the convention: the model assembly, the force models, the analyses and the result files
+ask these functions (or a force model's `parameter`/`output`/`state`), never format a name of their own."""
+from __future__ import annotations
+
+from .forcing import FORCE_COMPONENTS
+
+VESSEL = "vessel"  #: the prefix of the vessel's parameters (mass, cog, inertia, added mass)
+EXTRA_FORCE = "extra_force"  #: the prefix of the forcing's extra force tau_hat = T_tau_mu mu, as outputs
+
+
+def parameter_name(owner: str, key: str, index: int | tuple[int, ...] | None = None) -> str:
+    """'rudder.area', 'vessel.cog[0]', 'linear_damping.B[1,1]': a parameter of a force model or of the vessel."""
+    if index is None:
+        return f"{owner}.{key}"
+    at = ",".join(str(i) for i in index) if isinstance(index, tuple) else str(index)
+    return f"{owner}.{key}[{at}]"
+
+
+def output_name(owner: str, key: str) -> str:
+    """'propeller_thrust', 'rudder_delta_command': an output of a force model (or of the forcing)."""
+    return f"{owner}_{key}"
+
+
+def force_output_names(owner: str) -> tuple[str, ...]:
+    """The six outputs X … N of a force model's force at G, body axes (or of the forcing's extra force)."""
+    return tuple(output_name(owner, c) for c in FORCE_COMPONENTS)
+
+
+def state_block_name(owner: str, key: str) -> str:
+    """'rudder.delta': a force model's internal state in `model.states`."""
+    return f"{owner}.{key}"
+
+
+def state_variable_name(owner: str, key: str) -> str:
+    """'rudder_delta': a force model's internal state as a variable of `model.state_names` and result files."""
+    return f"{owner}_{key}"
+
+
+def prescribed_name(dof: str) -> str:
+    """'psi_prescribed': the prescribed motion of a forced DOF, as an output."""
+    return f"{dof}_prescribed"
+
+
+def forcing_force_name(dof: str) -> str:
+    """'mu_psi': the forcing force of the column that drives `dof`, as an output."""
+    return f"mu_{dof}"
