@@ -53,8 +53,14 @@ def compare_with_forcing(spec: OCPSpec, horizon: float | None = None, announce=N
         if "perfect_rudder" in name:
             opt, frc = out["rudder_N"] - run["rudder_N"], run["extra_force_N"]
             d = (opt - frc)[window]
-            rows.append((f"yaw moment at G [MN m]: optimal rudder vs {name} (chi_rd mu)", float(np.mean(opt[window]) / 1e6),
-                         float(np.mean(frc[window]) / 1e6), float(np.sqrt(np.mean(d**2)) / 1e6)))
+            rows.append(
+                (
+                    f"yaw moment at G [MN m]: optimal rudder vs {name} (chi_rd mu)",
+                    float(np.mean(opt[window]) / 1e6),
+                    float(np.mean(frc[window]) / 1e6),
+                    float(np.sqrt(np.mean(d**2)) / 1e6),
+                )
+            )
             opt, frc, what = out["rudder_Y"] - run["rudder_Y"], run["mu_psi"], "side force [kN]"
             scale = 1e-3
         else:

@@ -202,7 +202,9 @@ class HeadingOCP:
             opti.subject_to(opti.bounded(-spec.heading_tolerance, heading_error(psi, spec.heading),
                                          spec.heading_tolerance))
         err = heading_error(psi, spec.heading) / DEGREE
-        residual = ca.vertcat(ca.vec(np.sqrt(h * spec.w_heading) * err), ca.vec(np.sqrt(h * spec.w_rate) * self.U / self.rate_max))
+        residual = ca.vertcat(
+            ca.vec(np.sqrt(h * spec.w_heading) * err), ca.vec(np.sqrt(h * spec.w_rate) * self.U / self.rate_max)
+        )
         J = ca.sumsqr(residual)
         opti.minimize(J)
         self.J = J
@@ -262,9 +264,16 @@ class HeadingOCP:
         X = np.array(value(self.X)).T
         U = np.atleast_1d(np.array(value(self.U)).ravel())
         res = OCPResult(
-            t=model.simulation.t_start + self.h * np.arange(self.N + 1), states=X, rate=U,
-            success=success and stats.get("success", False), status=stats.get("return_status", "unknown"),
-            iterations=int(stats.get("iter_count", -1)), solve_time=wall, objective=float(value(self.J)), model=model, p=p,
+            t=model.simulation.t_start + self.h * np.arange(self.N + 1),
+            states=X,
+            rate=U,
+            success=success and stats.get("success", False),
+            status=stats.get("return_status", "unknown"),
+            iterations=int(stats.get("iter_count", -1)),
+            solve_time=wall,
+            objective=float(value(self.J)),
+            model=model,
+            p=p,
         )
         if not res.success:
             res.message = self.diagnose(res)
@@ -280,7 +289,9 @@ class HeadingOCP:
             parts.append(f"rudder angle limit ±{self.rudder.max_angle / DEGREE:.3g}° binds at {int(at_angle.sum())} of "
                          f"{len(at_angle)} nodes (from t = {res.t[np.argmax(at_angle)]:.0f} s)")
         if at_rate.any():
-            parts.append(f"rudder rate limit ±{self.rudder.rate / DEGREE:.3g}°/s binds on {int(at_rate.sum())} intervals")
+            parts.append(
+                f"rudder rate limit ±{self.rudder.rate / DEGREE:.3g}°/s binds on {int(at_rate.sum())} intervals"
+            )
         nxt = np.array([self.F(res.states[k], res.rate[k], res.t[k], res.p, self.model.derived(res.p)).full().ravel()
                         for k in range(self.N)])
         defect = np.max(np.abs((nxt - res.states[1:]) / self.scale))
@@ -312,7 +323,10 @@ def ocp_dataset(res: OCPResult, spec: OCPSpec):
     import xarray as xr
 
     model = res.model
-    data = {n: ("time", res.states[:, i], {"units": u}) for i, (n, u) in enumerate(zip(model.state_names, model.state_units))}
+    data = {
+        n: ("time", res.states[:, i], {"units": u})
+        for i, (n, u) in enumerate(zip(model.state_names, model.state_units))
+    }
     for c in model.channels:
         data.setdefault(c.name, ("time", node_outputs(res)[c.name], {"units": c.unit, "long_name": c.long_name}))
     data["rudder_rate"] = ("time", np.append(res.rate, np.nan), {"units": "rad/s", "long_name": "optimal rudder rate"})

@@ -61,8 +61,12 @@ def ocp_section(out: Path) -> list[str]:
     for horizon in (300.0, 1200.0):
         c = compare_with_forcing(spec, horizon)
         res = c.ocp
-        lines += [f"### Horizon {horizon:.0f} s: IPOPT {res.status}, {res.iterations} iterations, {res.solve_time:.1f} s", "",
-                  "| quantity | optimal rudder (mean) | forcing (mean) | RMS difference |", "| --- | --- | --- | --- |"]
+        lines += [
+            f"### Horizon {horizon:.0f} s: IPOPT {res.status}, {res.iterations} iterations, {res.solve_time:.1f} s",
+            "",
+            "| quantity | optimal rudder (mean) | forcing (mean) | RMS difference |",
+            "| --- | --- | --- | --- |",
+        ]
         for name, a, b, rms in c.table:
             fmt = lambda v: "" if v != v else f"{v:.3g}"  # noqa: E731
             lines.append(f"| {name.replace('|', chr(92) + '|')} | {fmt(a)} | {fmt(b)} | {fmt(rms)} |")

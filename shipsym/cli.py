@@ -1,6 +1,7 @@
 """shipsym: a 6-DOF ship simulator with the forcing method of Babarit & Charlou (2023).
 
-Commands: run, plot, manoeuvre, trim, equilibrium, stability, polar, captive, identify, codegen, ocp, rudder-design, hydrodb (build, convert), reproduce, bench.
+Commands: run, plot, manoeuvre, trim, equilibrium, stability, polar, captive, identify, codegen, ocp, rudder-design,
+hydrodb (build, convert), reproduce, bench.
 Values with units are accepted where a quantity is asked for ('15 kn', '10 min').
 """
 from __future__ import annotations
@@ -306,7 +307,9 @@ def _identify(args: argparse.Namespace) -> int:
         try:
             ds = xr.load_dataset(source)
         except (OSError, ValueError) as exc:
-            raise ScenarioError(source.name, f"not a NetCDF file of shipsym captive ({exc.__class__.__name__})") from None
+            raise ScenarioError(
+                source.name, f"not a NetCDF file of shipsym captive ({exc.__class__.__name__})"
+            ) from None
     chosen = args.hull or args.rudder or args.added_mass
     ident = identify(ds, hull=args.hull or not chosen, rudder=args.rudder or not chosen,
                      added_mass=args.added_mass or not chosen, source=source.name, explicit=bool(chosen))
@@ -366,8 +369,11 @@ def _hydrodb_convert(args: argparse.Namespace) -> int:
                     length=q(args.ulen, "length", "--ulen"), water_depth=q(args.water_depth, "length", "--water-depth"))
     write_plain(ds, args.output)
     db = read_database(args.output)  # what the force models will see
-    print(f"wrote {args.output}: {len(db.omega)} frequencies {db.omega.min():.3g}–{db.omega.max():.3g} rad/s, "
-          f"{len(db.heading)} headings, A(inf) {'from the file' if np.any(np.isinf(ds.omega.values)) else 'taken as A at the highest frequency'}")
+    print(
+        f"wrote {args.output}: {len(db.omega)} frequencies {db.omega.min():.3g}–{db.omega.max():.3g} rad/s, "
+        f"{len(db.heading)} headings, A(inf) "
+        f"{'from the file' if np.any(np.isinf(ds.omega.values)) else 'taken as A at the highest frequency'}"
+    )
     return 0
 
 
@@ -406,7 +412,9 @@ def _hydrodb_build(args: argparse.Namespace) -> int:
     try:
         headings = np.radians([float(h) for h in args.headings.split(",")])
     except ValueError:
-        raise ScenarioError("--headings", f"expected comma-separated angles in degrees; got {args.headings!r}") from None
+        raise ScenarioError(
+            "--headings", f"expected comma-separated angles in degrees; got {args.headings!r}"
+        ) from None
     if not np.all(np.isfinite(headings)):
         raise ScenarioError("--headings", f"expected finite angles; got {args.headings!r}")
     # Capytaine's dense influence matrices: two complex N x N (N panels, about 2 per station and level)
@@ -455,7 +463,9 @@ def build_parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="simulate a scenario; write NetCDF (and CSV, figure)")
     run.add_argument("scenario", help="a scenario file (YAML), e.g. scenarios/towed_box.yaml")
     run.add_argument("-o", "--output", help="results file (.nc); default out/<name>.nc")
-    run.add_argument("--t-end", type=positive_seconds, help="end time (s, or with a unit: '10 min'), on the output grid")
+    run.add_argument(
+        "--t-end", type=positive_seconds, help="end time (s, or with a unit: '10 min'), on the output grid"
+    )
     run.add_argument("--dt", type=positive_seconds,
                      help="RK4 time step (s, or with a unit); must divide the scenario's output step")
     run.add_argument("--solver", choices=SOLVER_NAMES, help="time integrator (default: the scenario's)")
@@ -492,7 +502,9 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--solve", help="controls of the steady state: rudder (default: a straight course), rudder,rpm "
                                     "(with --speed), or none (a steady turn at the scenario's rudder angle)")
     st.add_argument("--speed", help="target speed with a unit (with --solve rudder,rpm)")
-    st.add_argument("--spiral", action="store_true", help="also run the reverse and Dieudonné spiral tests, and plot them")
+    st.add_argument(
+        "--spiral", action="store_true", help="also run the reverse and Dieudonné spiral tests, and plot them"
+    )
     st.add_argument("--spiral-range", default="10 deg", help="largest rudder angle of the spirals (default 10 deg)")
     st.add_argument("--hold", help="how long each Dieudonné rudder angle is held (default 90 L/U)")
     st.add_argument("-o", "--output", help="the spiral figure (.png); default out/<name>_spiral.png")
@@ -506,14 +518,24 @@ def build_parser() -> argparse.ArgumentParser:
     cap.add_argument("programme", help="a captive-test file (YAML), e.g. scenarios/kvlcc2_captive.yaml")
     _sweep_arguments(cap, "the results", "the steady values, one row per test")
     cap.set_defaults(func=_captive)
-    idf = sub.add_parser("identify", help="MMG hull, rudder and added-mass coefficients from captive tests (least squares)")
-    idf.add_argument("data", help="a shipsym captive result (.nc) or measured captive data (.csv, columns in the README)")
+    idf = sub.add_parser(
+        "identify", help="MMG hull, rudder and added-mass coefficients from captive tests (least squares)"
+    )
+    idf.add_argument(
+        "data", help="a shipsym captive result (.nc) or measured captive data (.csv, columns in the README)"
+    )
     idf.add_argument("--hull", action="store_true", help="the hull coefficients (and what they need)")
     idf.add_argument("--rudder", action="store_true", help="the rudder's t_R, a_H, x'_H, gamma_R, l'_R")
     idf.add_argument("--added-mass", action="store_true", help="m_x, m_y, J_z from the PMM tests")
-    idf.add_argument("-o", "--output", help="the coefficients (.yaml; default out/<data>_coefficients.yaml): a models: block, or with --vessel "
-                                                          "a whole vessel file")
-    idf.add_argument("--vessel", help="a vessel file to write again with the identified coefficients (-o: the new file)")
+    idf.add_argument(
+        "-o",
+        "--output",
+        help="the coefficients (.yaml; default out/<data>_coefficients.yaml): a models: block, or with --vessel "
+        "a whole vessel file",
+    )
+    idf.add_argument(
+        "--vessel", help="a vessel file to write again with the identified coefficients (-o: the new file)"
+    )
     idf.set_defaults(func=_identify)
     man = sub.add_parser("manoeuvre", help="turning-circle or zig-zag indices of a results file, with IMO criteria")
     man.add_argument("results", help="a results file of a turning circle or zig-zag run (.nc)")

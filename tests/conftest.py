@@ -24,7 +24,9 @@ def edited_scenario(name: str, set: dict | None = None, add: dict | None = None,
     return load_edited(SCENARIOS / name, set, add, remove)
 
 
-def scenario_with(name: str, set: dict | None = None, add: dict | None = None, remove: tuple[str, ...] = ()) -> ShipModel:
+def scenario_with(
+    name: str, set: dict | None = None, add: dict | None = None, remove: tuple[str, ...] = ()
+) -> ShipModel:
     """The model of a committed scenario edited by `edited_scenario`."""
     return ShipModel(edited_scenario(name, set, add, remove))
 

@@ -172,8 +172,19 @@ def test_readme_python_api_example_runs():
 #: data → force models → solvers → the scenario loader → analyses → the towing tank → the studies (the independent
 #: numpy ship of `verification/` reads the records and the quaternion gain); the top-level modules (errors,
 #: parallel work, plug-ins, the CLI) sit beside them and may not close a cycle either
-LAYERS = ("shipsym.scenario", "shipsym.core", "shipsym.verification", "shipsym.io", "shipsym.hydro", "shipsym.forces", "shipsym.solvers",
-          "shipsym.loading", "shipsym.analysis", "shipsym.captive", "shipsym.studies")
+LAYERS = (
+    "shipsym.scenario",
+    "shipsym.core",
+    "shipsym.verification",
+    "shipsym.io",
+    "shipsym.hydro",
+    "shipsym.forces",
+    "shipsym.solvers",
+    "shipsym.loading",
+    "shipsym.analysis",
+    "shipsym.captive",
+    "shipsym.studies",
+)
 
 
 def _package_of(module: str) -> str:
@@ -271,7 +282,10 @@ def test_the_model_is_addressed_by_name():
     found = []
     for pkg in MODEL_USERS:
         for path in sorted(ROOT.glob(f"{pkg}/**/*.py")):
-            found += [f"{path.relative_to(ROOT)}:{line}: {what}" for line, what in _hand_built(ast.parse(path.read_text()), names)]
+            found += [
+                f"{path.relative_to(ROOT)}:{line}: {what}"
+                for line, what in _hand_built(ast.parse(path.read_text()), names)
+            ]
     assert not found, "use model.states / model.controls / the force model's names instead:\n" + "\n".join(found)
 
 

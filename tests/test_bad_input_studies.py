@@ -67,7 +67,10 @@ POLAR = {"tws": ["10 m/s"], "twa": ["90 deg"], "rpm": ["99 rpm"]}
 CASES = {
     # equilibrium, trim, stability: options
     "equilibrium --solve ,": (lambda t: eq(t, "--solve", ","), "--solve: expected comma-separated names"),
-    "equilibrium --solve rudder,rudder": (lambda t: eq(t, "--solve", "rudder,rudder"), "--solve: 'rudder,rudder' names"),
+    "equilibrium --solve rudder,rudder": (
+        lambda t: eq(t, "--solve", "rudder,rudder"),
+        "--solve: 'rudder,rudder' names",
+    ),
     "equilibrium --solve flaps": (lambda t: eq(t, "--solve", "flaps"), "--solve: cannot solve for 'flaps'"),
     "equilibrium --solve rpm without a speed": (lambda t: eq(t, "--solve", "rpm"), "needs the target speed or the "),
     "equilibrium --speed nan": (lambda t: eq(t, "--solve", "rpm", "--speed", "nan kn"), "--speed: expected a finite"),
@@ -76,229 +79,484 @@ CASES = {
     "equilibrium --solve rpm,speed": (lambda t: eq(t, "--solve", "rpm,speed", "--speed", "8 kn"), "not both"),
     "equilibrium of a missing file": (lambda t: ["equilibrium", str(t / "none.yaml")], "no such scenario file"),
     "trim --speed inf": (lambda t: ["trim", str(SCENARIOS / TURN), "--speed", "inf kn"], "--speed: expected a finite"),
-    "trim without a propeller": (lambda t: ["trim", str(SCENARIOS / "towed_box.yaml"), "--speed", "2 kn"],
-                                 "trim needs a propeller"),
-    "stability --solve rudder,rudder": (lambda t: ["stability", str(SCENARIOS / TURN), "--solve", "rudder,rudder"],
-                                        "--solve: 'rudder,rudder' names"),
+    "trim without a propeller": (
+        lambda t: ["trim", str(SCENARIOS / "towed_box.yaml"), "--speed", "2 kn"],
+        "trim needs a propeller",
+    ),
+    "stability --solve rudder,rudder": (
+        lambda t: ["stability", str(SCENARIOS / TURN), "--solve", "rudder,rudder"],
+        "--solve: 'rudder,rudder' names",
+    ),
     "stability --spiral-range beyond the rudder": (
         lambda t: ["stability", str(SCENARIOS / TURN), "--spiral", "--spiral-range", "40 deg", "-o", str(t / "s.png")],
-        "--spiral-range: expected an angle in (0, 35]"),
-    "stability --spiral figure in /proc": (lambda t: ["stability", str(SCENARIOS / TURN), "--spiral", "-o", "/proc/s.png"],
-                                           "-o/--output: cannot write in /proc"),
-    "stability of a ship in waves": (lambda t: ["stability", str(SCENARIOS / "forced_heading_waves_free.yaml")],
-                                     "waves"),
+        "--spiral-range: expected an angle in (0, 35]",
+    ),
+    "stability --spiral figure in /proc": (
+        lambda t: ["stability", str(SCENARIOS / TURN), "--spiral", "-o", "/proc/s.png"],
+        "-o/--output: cannot write in /proc",
+    ),
+    "stability of a ship in waves": (
+        lambda t: ["stability", str(SCENARIOS / "forced_heading_waves_free.yaml")],
+        "waves",
+    ),
     # quiet defaults and included vessel files
     "resistance mmg without R_0": (
         lambda t: eq(t, name=TURN, set={"vessel.file": str(_vessel_without(t, "R_0"))}),
-        "R_0: missing required field"),
+        "R_0: missing required field",
+    ),
     # a coefficient missing from the vessel file is missing, not a misspelling of its neighbour (Y_rrr, Y_r, …)
-    **{f"missing {key} in the vessel file": (
-        lambda t, key=key: eq(t, name=TURN, set={"vessel.file": str(_vessel_without(t, key))}),
-        f"forces[3].{key}: missing required field (give it here or in KVLCC2's vessel file, models.mmg_hull)")
-       for key in ("N_rrr", "Y_v", "N_r", "m_y", "Y_rrr", "X_vvvv")},
+    **{
+        f"missing {key} in the vessel file": (
+            lambda t, key=key: eq(t, name=TURN, set={"vessel.file": str(_vessel_without(t, key))}),
+            f"forces[3].{key}: missing required field (give it here or in KVLCC2's vessel file, models.mmg_hull)",
+        )
+        for key in ("N_rrr", "Y_v", "N_r", "m_y", "Y_rrr", "X_vvvv")
+    },
     "misspelt key in the vessel file": (
         lambda t: eq(t, name=TURN, set={"vessel.file": str(_vessel_renamed(t, "gm_transverse", "gm_tranverse"))}),
-        "k.yaml:"),
+        "k.yaml:",
+    ),
     "B-series without blades": (
-        lambda t: eq(t, name=TURN, set={"vessel.file": str(_vessel_without(t, "blades"))},
-                     add={"forces.propeller.kt_model": "wageningen"}), "blades: missing required field"),
+        lambda t: eq(
+            t,
+            name=TURN,
+            set={"vessel.file": str(_vessel_without(t, "blades"))},
+            add={"forces.propeller.kt_model": "wageningen"},
+        ),
+        "blades: missing required field",
+    ),
     "critical damping with a negative GM": (
-        lambda t: eq(t, name=TURN, set={"vessel.file": str(_vessel_renamed(t, "gm_transverse: 5.71 m",
-                                                                            "gm_transverse: -1 m"))},
-                     add={"forces.linear_damping.critical_fraction": {"roll": 0.05}}),
-        "a fraction of critical damping needs a positive restoring stiffness"),
-    "froude_range reversed": (lambda t: eq(t, name=TURN, add={"forces.mmg_hull.froude_range": [0.3, 0.1]}),
-                              "froude_range: expected [low, high]"),
+        lambda t: eq(
+            t,
+            name=TURN,
+            set={"vessel.file": str(_vessel_renamed(t, "gm_transverse: 5.71 m", "gm_transverse: -1 m"))},
+            add={"forces.linear_damping.critical_fraction": {"roll": 0.05}},
+        ),
+        "a fraction of critical damping needs a positive restoring stiffness",
+    ),
+    "froude_range reversed": (
+        lambda t: eq(t, name=TURN, add={"forces.mmg_hull.froude_range": [0.3, 0.1]}),
+        "froude_range: expected [low, high]",
+    ),
     # polar files
-    "polar duplicate rpm": (lambda t: ["polar", polar_file(t, {**POLAR, "rpm": ["99 rpm", "99 rpm"]}), "-o",
-                                       str(t / "p.nc")], "polar: a condition is given twice"),
-    "polar duplicate twa": (lambda t: ["polar", polar_file(t, {**POLAR, "twa": ["90 deg", "90 deg"]}), "-o",
-                                       str(t / "p.nc")], "polar: a wind speed or angle is given twice"),
-    "polar tiny step": (lambda t: ["polar", polar_file(t, {**POLAR, "twa": {"from": "0 deg", "to": "180 deg",
-                                                                           "step": "1e-9 deg"}}), "-o", str(t / "p.nc")],
-                        "polar.twa.step: "),
-    "polar negative tws": (lambda t: ["polar", polar_file(t, {**POLAR, "tws": ["-5 m/s"]}), "-o", str(t / "p.nc")],
-                           "polar.tws[0]: expected values in"),
-    "polar twa beyond 360": (lambda t: ["polar", polar_file(t, {**POLAR, "twa": ["400 deg"]}), "-o", str(t / "p.nc")],
-                             "polar.twa[0]: expected values in"),
-    "polar without conditions": (lambda t: ["polar", polar_file(t, {"tws": ["5 m/s"], "twa": ["90 deg"]}), "-o",
-                                            str(t / "p.nc")], "polar: give the propeller speeds held"),
-    "polar unknown key": (lambda t: ["polar", polar_file(t, {**POLAR, "furling": True}), "-o", str(t / "p.nc")],
-                          "polar.furling: unknown key"),
+    "polar duplicate rpm": (
+        lambda t: ["polar", polar_file(t, {**POLAR, "rpm": ["99 rpm", "99 rpm"]}), "-o", str(t / "p.nc")],
+        "polar: a condition is given twice",
+    ),
+    "polar duplicate twa": (
+        lambda t: ["polar", polar_file(t, {**POLAR, "twa": ["90 deg", "90 deg"]}), "-o", str(t / "p.nc")],
+        "polar: a wind speed or angle is given twice",
+    ),
+    "polar tiny step": (
+        lambda t: [
+            "polar",
+            polar_file(t, {**POLAR, "twa": {"from": "0 deg", "to": "180 deg", "step": "1e-9 deg"}}),
+            "-o",
+            str(t / "p.nc"),
+        ],
+        "polar.twa.step: ",
+    ),
+    "polar negative tws": (
+        lambda t: ["polar", polar_file(t, {**POLAR, "tws": ["-5 m/s"]}), "-o", str(t / "p.nc")],
+        "polar.tws[0]: expected values in",
+    ),
+    "polar twa beyond 360": (
+        lambda t: ["polar", polar_file(t, {**POLAR, "twa": ["400 deg"]}), "-o", str(t / "p.nc")],
+        "polar.twa[0]: expected values in",
+    ),
+    "polar without conditions": (
+        lambda t: ["polar", polar_file(t, {"tws": ["5 m/s"], "twa": ["90 deg"]}), "-o", str(t / "p.nc")],
+        "polar: give the propeller speeds held",
+    ),
+    "polar unknown key": (
+        lambda t: ["polar", polar_file(t, {**POLAR, "furling": True}), "-o", str(t / "p.nc")],
+        "polar.furling: unknown key",
+    ),
     "polar figure is a folder": (
         lambda t: ((t / "p.png").mkdir(), ["polar", polar_file(t, POLAR), "-o", str(t / "p.nc")])[1],
-        "-o/--output (its figure): "),
-    "polar --csv in /proc": (lambda t: ["polar", polar_file(t, POLAR), "-o", str(t / "p.nc"), "--csv", "/proc/p.csv"],
-                             "--csv: cannot write in /proc"),
-    "polar -o with another suffix": (lambda t: ["polar", polar_file(t, POLAR), "-o", str(t / "p.csv")],
-                                     "-o/--output: expected a .nc file"),
+        "-o/--output (its figure): ",
+    ),
+    "polar --csv in /proc": (
+        lambda t: ["polar", polar_file(t, POLAR), "-o", str(t / "p.nc"), "--csv", "/proc/p.csv"],
+        "--csv: cannot write in /proc",
+    ),
+    "polar -o with another suffix": (
+        lambda t: ["polar", polar_file(t, POLAR), "-o", str(t / "p.csv")],
+        "-o/--output: expected a .nc file",
+    ),
     "polar edit of the initial state": (
-        lambda t: ["polar", _study_with_ship_edit(t, "kvlcc2_sails_polar.yaml", "set", {"initial.u": "10 kn"}), "-o",
-                   str(t / "p.nc")], "ship.set.initial.u: this edit would change nothing"),
+        lambda t: [
+            "polar",
+            _study_with_ship_edit(t, "kvlcc2_sails_polar.yaml", "set", {"initial.u": "10 kn"}),
+            "-o",
+            str(t / "p.nc"),
+        ],
+        "ship.set.initial.u: this edit would change nothing",
+    ),
     "polar edit of the wind speed": (
-        lambda t: ["polar", _study_with_ship_edit(t, "kvlcc2_sails_polar.yaml", "set", {"forces.wind.speed": "5 m/s"}),
-                   "-o", str(t / "p.nc")], "ship.set.forces.wind.speed: this edit would change nothing"),
+        lambda t: [
+            "polar",
+            _study_with_ship_edit(t, "kvlcc2_sails_polar.yaml", "set", {"forces.wind.speed": "5 m/s"}),
+            "-o",
+            str(t / "p.nc"),
+        ],
+        "ship.set.forces.wind.speed: this edit would change nothing",
+    ),
     "polar add and set on one key": (
-        lambda t: ["polar", _study_with_ship_edit(t, "kvlcc2_sails_polar.yaml", "set",
-                                                  {"forces.propeller.kt_model": "wageningen"}), "-o", str(t / "p.nc")],
-        "both set and added"),
+        lambda t: [
+            "polar",
+            _study_with_ship_edit(t, "kvlcc2_sails_polar.yaml", "set", {"forces.propeller.kt_model": "wageningen"}),
+            "-o",
+            str(t / "p.nc"),
+        ],
+        "both set and added",
+    ),
     "polar ship.add error at the study key": (
-        lambda t: ["polar", _study_with_ship_edit(t, "kvlcc2_sails_polar.yaml", "add", {"forces.rudder.area": "-5 m^2"}),
-                   "-o", str(t / "p.nc")], "ship.add.forces.rudder.area: expected a positive value"),
-    "polar ship without sails": (lambda t: ["polar", _polar_on(t, TURN), "-o", str(t / "p.nc")],
-                                 "the polar's ship needs a wind model"),
-    "polar power not a power": (lambda t: ["polar", polar_file(t, {**POLAR, "power": ["5 kn"]}), "-o", str(t / "p.nc")],
-                                "polar.power[0]: "),
+        lambda t: [
+            "polar",
+            _study_with_ship_edit(t, "kvlcc2_sails_polar.yaml", "add", {"forces.rudder.area": "-5 m^2"}),
+            "-o",
+            str(t / "p.nc"),
+        ],
+        "ship.add.forces.rudder.area: expected a positive value",
+    ),
+    "polar ship without sails": (
+        lambda t: ["polar", _polar_on(t, TURN), "-o", str(t / "p.nc")],
+        "the polar's ship needs a wind model",
+    ),
+    "polar power not a power": (
+        lambda t: ["polar", polar_file(t, {**POLAR, "power": ["5 kn"]}), "-o", str(t / "p.nc")],
+        "polar.power[0]: ",
+    ),
     # captive programmes
     "captive w' 1e-6 (memory)": (
-        lambda t: ["captive", captive_file(t, tests=[{"type": "pure_sway", "amplitude": 0.02, "frequency": [1e-6]}]),
-                   "-o", str(t / "c.nc")], "tests[0]: the pure_sway test lasts"),
+        lambda t: [
+            "captive",
+            captive_file(t, tests=[{"type": "pure_sway", "amplitude": 0.02, "frequency": [1e-6]}]),
+            "-o",
+            str(t / "c.nc"),
+        ],
+        "tests[0]: the pure_sway test lasts",
+    ),
     "captive settle_lengths 1e9 (memory)": (
-        lambda t: ["captive", captive_file(t, {"settle_lengths": 1e9}, tests=[{"type": "static_drift",
-                                                                                "drift_angle": ["4 deg"]}]),
-                   "-o", str(t / "c.nc")], "RK4 steps of"),
+        lambda t: [
+            "captive",
+            captive_file(t, {"settle_lengths": 1e9}, tests=[{"type": "static_drift", "drift_angle": ["4 deg"]}]),
+            "-o",
+            str(t / "c.nc"),
+        ],
+        "RK4 steps of",
+    ),
     "captive carriage at 1e-6 m/s (memory)": (
-        lambda t: ["captive", captive_file(t, {"speed": "1e-6 m/s"}, tests=[{"type": "static_drift",
-                                                                              "drift_angle": ["4 deg"]}]),
-                   "-o", str(t / "c.nc")], "RK4 steps of"),
-    "captive free heave twice": (lambda t: ["captive", captive_file(t, {"free": ["heave", "heave"]}), "-o",
-                                            str(t / "c.nc")], "carriage.free[1]: heave is listed twice"),
-    "captive free yaw": (lambda t: ["captive", captive_file(t, {"free": ["yaw"]}), "-o", str(t / "c.nc")],
-                         "carriage.free[0]: expected heave, roll or pitch"),
-    "captive samples 10": (lambda t: ["captive", captive_file(t, {"samples": 10}), "-o", str(t / "c.nc")],
-                           "carriage.samples: expected a value in [50"),
+        lambda t: [
+            "captive",
+            captive_file(t, {"speed": "1e-6 m/s"}, tests=[{"type": "static_drift", "drift_angle": ["4 deg"]}]),
+            "-o",
+            str(t / "c.nc"),
+        ],
+        "RK4 steps of",
+    ),
+    "captive free heave twice": (
+        lambda t: ["captive", captive_file(t, {"free": ["heave", "heave"]}), "-o", str(t / "c.nc")],
+        "carriage.free[1]: heave is listed twice",
+    ),
+    "captive free yaw": (
+        lambda t: ["captive", captive_file(t, {"free": ["yaw"]}), "-o", str(t / "c.nc")],
+        "carriage.free[0]: expected heave, roll or pitch",
+    ),
+    "captive samples 10": (
+        lambda t: ["captive", captive_file(t, {"samples": 10}), "-o", str(t / "c.nc")],
+        "carriage.samples: expected a value in [50",
+    ),
     "captive negative sway amplitude (of L)": (
-        lambda t: ["captive", captive_file(t, tests=[{"type": "pure_sway", "amplitude": -0.02, "frequency": [1.0]}]),
-                   "-o", str(t / "c.nc")], "tests[0].amplitude[0]: expected a positive amplitude; got -0.02 (of L)"),
+        lambda t: [
+            "captive",
+            captive_file(t, tests=[{"type": "pure_sway", "amplitude": -0.02, "frequency": [1.0]}]),
+            "-o",
+            str(t / "c.nc"),
+        ],
+        "tests[0].amplitude[0]: expected a positive amplitude; got -0.02 (of L)",
+    ),
     "captive zero frequency": (
-        lambda t: ["captive", captive_file(t, tests=[{"type": "pure_yaw", "amplitude": "4 deg", "frequency": [0.0]}]),
-                   "-o", str(t / "c.nc")], "tests[0].frequency[0]: expected a positive frequency"),
+        lambda t: [
+            "captive",
+            captive_file(t, tests=[{"type": "pure_yaw", "amplitude": "4 deg", "frequency": [0.0]}]),
+            "-o",
+            str(t / "c.nc"),
+        ],
+        "tests[0].frequency[0]: expected a positive frequency",
+    ),
     "captive drift angle 90 deg": (
-        lambda t: ["captive", captive_file(t, tests=[{"type": "static_drift", "drift_angle": ["90 deg"]}]), "-o",
-                   str(t / "c.nc")], "tests[0].drift_angle[0]: expected |angle| < 89 deg"),
-    "captive no tests": (lambda t: ["captive", captive_file(t, tests=[]), "-o", str(t / "c.nc")],
-                         "tests: expected at least one test"),
+        lambda t: [
+            "captive",
+            captive_file(t, tests=[{"type": "static_drift", "drift_angle": ["90 deg"]}]),
+            "-o",
+            str(t / "c.nc"),
+        ],
+        "tests[0].drift_angle[0]: expected |angle| < 89 deg",
+    ),
+    "captive no tests": (
+        lambda t: ["captive", captive_file(t, tests=[]), "-o", str(t / "c.nc")],
+        "tests: expected at least one test",
+    ),
     "captive edit of the initial speed": (
-        lambda t: ["captive", _study_with_ship_edit(t, "kvlcc2_captive.yaml", "set", {"initial.u": "100 kn"}), "-o",
-                   str(t / "c.nc")], "ship.set.initial.u: this edit would change nothing: the carriage sets"),
+        lambda t: [
+            "captive",
+            _study_with_ship_edit(t, "kvlcc2_captive.yaml", "set", {"initial.u": "100 kn"}),
+            "-o",
+            str(t / "c.nc"),
+        ],
+        "ship.set.initial.u: this edit would change nothing: the carriage sets",
+    ),
     "captive edit of the rudder command": (
-        lambda t: ["captive", _study_with_ship_edit(t, "kvlcc2_captive.yaml", "add",
-                                                    {"forces.rudder.command": {"type": "constant", "angle": "5 deg"}}),
-                   "-o", str(t / "c.nc")], "each test sets the rudder angle"),
+        lambda t: [
+            "captive",
+            _study_with_ship_edit(
+                t, "kvlcc2_captive.yaml", "add", {"forces.rudder.command": {"type": "constant", "angle": "5 deg"}}
+            ),
+            "-o",
+            str(t / "c.nc"),
+        ],
+        "each test sets the rudder angle",
+    ),
     "captive edit of t_end": (
-        lambda t: ["captive", _study_with_ship_edit(t, "kvlcc2_captive.yaml", "set", {"simulation.t_end": "5 s"}),
-                   "-o", str(t / "c.nc")], "ship.set.simulation.t_end: this edit would change nothing"),
+        lambda t: [
+            "captive",
+            _study_with_ship_edit(t, "kvlcc2_captive.yaml", "set", {"simulation.t_end": "5 s"}),
+            "-o",
+            str(t / "c.nc"),
+        ],
+        "ship.set.simulation.t_end: this edit would change nothing",
+    ),
     "captive tabulated propeller speed": (
-        lambda t: ["captive", _study_with_ship_edit(t, "kvlcc2_captive.yaml", "set", {"forces.propeller.speed": {
-            "file": str(_rpm_table(t)), "value_unit": "rpm"}}), "-o", str(t / "c.nc")],
-        "ship.file: the propeller's speed is a table"),
+        lambda t: [
+            "captive",
+            _study_with_ship_edit(
+                t,
+                "kvlcc2_captive.yaml",
+                "set",
+                {"forces.propeller.speed": {"file": str(_rpm_table(t)), "value_unit": "rpm"}},
+            ),
+            "-o",
+            str(t / "c.nc"),
+        ],
+        "ship.file: the propeller's speed is a table",
+    ),
     "captive figure is a folder": (
         lambda t: ((t / "c.png").mkdir(), ["captive", captive_file(t), "-o", str(t / "c.nc")])[1],
-        "-o/--output (its figure): "),
-    "captive --csv in /proc": (lambda t: ["captive", captive_file(t), "-o", str(t / "c.nc"), "--csv", "/proc/c.csv"],
-                               "--csv: cannot write in /proc"),
+        "-o/--output (its figure): ",
+    ),
+    "captive --csv in /proc": (
+        lambda t: ["captive", captive_file(t), "-o", str(t / "c.nc"), "--csv", "/proc/c.csv"],
+        "--csv: cannot write in /proc",
+    ),
     "captive --dask not a scheduler": (
         lambda t: ["captive", captive_file(t), "-o", str(t / "c.nc"), "--dask", "tcp://127.0.0.1:1"],
-        "--dask: cannot reach a Dask scheduler"),
+        "--dask: cannot reach a Dask scheduler",
+    ),
     # identify: measured CSV
     "identify U = 0": (lambda t: identify(t, measured(t, {(1, "U"): "0"})), "m.csv:3: column U: expected a positive"),
     "identify U < 0": (lambda t: identify(t, measured(t, {(2, "U"): "-1"})), "m.csv:4: column U: expected a positive"),
-    "identify U in knots (Fn)": (lambda t: identify(t, measured(t, {(k, "U"): "19" for k in range(4)})),
-                                 "column U: 19 m/s is Froude number"),
-    "identify rho negative": (lambda t: identify(t, measured(t, {(k, "rho"): "-1000" for k in range(4)})),
-                              "m.csv: rho: expected a value in [950, 1100]"),
-    "identify rho varies": (lambda t: identify(t, measured(t, {(1, "rho"): "1025"})),
-                            "m.csv: column rho: expected one finite value in every row"),
-    "identify L = 0": (lambda t: identify(t, measured(t, {(k, "L"): "0" for k in range(4)})),
-                       "m.csv: L: expected a positive value"),
-    "identify delta in radians": (lambda t: identify(t, measured(t, {(k, "delta"): "0.35" for k in range(4)})),
-                                  "m.csv: column delta: the largest |delta| is 0.35 deg: these look like radians"),
-    "identify beta in radians": (lambda t: identify(t, measured(t, {(k, "beta"): str(0.07 * (k - 1.5)) for k in range(4)})),
-                                 "column beta: the largest |beta|"),
-    "identify delta 120 deg": (lambda t: identify(t, measured(t, {(0, "delta"): "120"})),
-                               "m.csv:2: column delta: expected a value in [-90, 90] deg; got 120 deg"),
+    "identify U in knots (Fn)": (
+        lambda t: identify(t, measured(t, {(k, "U"): "19" for k in range(4)})),
+        "column U: 19 m/s is Froude number",
+    ),
+    "identify rho negative": (
+        lambda t: identify(t, measured(t, {(k, "rho"): "-1000" for k in range(4)})),
+        "m.csv: rho: expected a value in [950, 1100]",
+    ),
+    "identify rho varies": (
+        lambda t: identify(t, measured(t, {(1, "rho"): "1025"})),
+        "m.csv: column rho: expected one finite value in every row",
+    ),
+    "identify L = 0": (
+        lambda t: identify(t, measured(t, {(k, "L"): "0" for k in range(4)})),
+        "m.csv: L: expected a positive value",
+    ),
+    "identify delta in radians": (
+        lambda t: identify(t, measured(t, {(k, "delta"): "0.35" for k in range(4)})),
+        "m.csv: column delta: the largest |delta| is 0.35 deg: these look like radians",
+    ),
+    "identify beta in radians": (
+        lambda t: identify(t, measured(t, {(k, "beta"): str(0.07 * (k - 1.5)) for k in range(4)})),
+        "column beta: the largest |beta|",
+    ),
+    "identify delta 120 deg": (
+        lambda t: identify(t, measured(t, {(0, "delta"): "120"})),
+        "m.csv:2: column delta: expected a value in [-90, 90] deg; got 120 deg",
+    ),
     "identify NaN X": (lambda t: identify(t, measured(t, {(2, "X"): "nan"})), "m.csv:4: column X: expected a finite"),
-    "identify empty Y cell": (lambda t: identify(t, measured(t, {(1, "Y"): ""})), "m.csv:3: column Y: expected a finite"),
-    "identify X 1e308": (lambda t: identify(t, measured(t, {(1, "X"): "1e308"})), "m.csv:3: column X: 1e+308 is beyond"),
-    "identify text in X": (lambda t: identify(t, measured(t, {(1, "X"): "abc"})), "m.csv:3: column X: expected a number"),
+    "identify empty Y cell": (
+        lambda t: identify(t, measured(t, {(1, "Y"): ""})),
+        "m.csv:3: column Y: expected a finite",
+    ),
+    "identify X 1e308": (
+        lambda t: identify(t, measured(t, {(1, "X"): "1e308"})),
+        "m.csv:3: column X: 1e+308 is beyond",
+    ),
+    "identify text in X": (
+        lambda t: identify(t, measured(t, {(1, "X"): "abc"})),
+        "m.csv:3: column X: expected a number",
+    ),
     "identify r' 50": (lambda t: identify(t, measured(t, {(0, "r_prime"): "50"})), "m.csv:2: column r_prime: expected"),
-    "identify unknown type": (lambda t: identify(t, measured(t, {(0, "type"): "oblique"})), "m.csv:2: unknown test type"),
+    "identify unknown type": (
+        lambda t: identify(t, measured(t, {(0, "type"): "oblique"})),
+        "m.csv:2: unknown test type",
+    ),
     "identify unknown column": (lambda t: identify(t, measured(t, header=HEADER + ["Z"])), "unknown column 'Z'"),
-    "identify misspelt column": (lambda t: identify(t, measured(t, header=[h if h != "X_P" else "X_p" for h in HEADER])),
-                                 "unknown column 'X_p'; did you mean 'X_P'?"),
+    "identify misspelt column": (
+        lambda t: identify(t, measured(t, header=[h if h != "X_P" else "X_p" for h in HEADER])),
+        "unknown column 'X_p'; did you mean 'X_P'?",
+    ),
     "identify column twice": (lambda t: identify(t, measured(t, header=HEADER + ["U"])), "columns given twice: U"),
-    "identify wrong unit": (lambda t: identify(t, measured(t, header=["U [m]" if h == "U" else h for h in HEADER])),
-                            "column U: "),
+    "identify wrong unit": (
+        lambda t: identify(t, measured(t, header=["U [m]" if h == "U" else h for h in HEADER])),
+        "column U: ",
+    ),
     "identify unit on a non-dimensional column": (
         lambda t: identify(t, measured(t, header=["r_prime [deg]" if h == "r_prime" else h for h in HEADER])),
-        "column r_prime is non-dimensional"),
-    "identify short row": (lambda t: identify(t, measured(t, extra="static_drift,1,2\n")), "m.csv:6: expected 14 values"),
-    "identify header only": (lambda t: (t.joinpath("h.csv").write_text(",".join(HEADER) + "\n"),
-                                        identify(t, str(t / "h.csv")))[1], "h.csv: expected a header and at least one"),
-    "identify 2 MB line": (lambda t: (t.joinpath("long.csv").write_text(",".join(HEADER) + "\n" + "1" * (2 << 20) + "\n"),
-                                      identify(t, str(t / "long.csv")))[1], "long.csv:2: a line longer than"),
-    "identify latin-1": (lambda t: (t.joinpath("l.csv").write_bytes((",".join(HEADER) + "\ncaf\xe9\n").encode("latin-1")),
-                                    identify(t, str(t / "l.csv")))[1], "l.csv: not UTF-8 text"),
-    "identify missing columns": (lambda t: identify(t, measured(t, header=[h for h in HEADER if h not in ("N", "rho")])),
-                                 "m.csv: missing columns: N, rho"),
+        "column r_prime is non-dimensional",
+    ),
+    "identify short row": (
+        lambda t: identify(t, measured(t, extra="static_drift,1,2\n")),
+        "m.csv:6: expected 14 values",
+    ),
+    "identify header only": (
+        lambda t: (t.joinpath("h.csv").write_text(",".join(HEADER) + "\n"), identify(t, str(t / "h.csv")))[1],
+        "h.csv: expected a header and at least one",
+    ),
+    "identify 2 MB line": (
+        lambda t: (
+            t.joinpath("long.csv").write_text(",".join(HEADER) + "\n" + "1" * (2 << 20) + "\n"),
+            identify(t, str(t / "long.csv")),
+        )[1],
+        "long.csv:2: a line longer than",
+    ),
+    "identify latin-1": (
+        lambda t: (
+            t.joinpath("l.csv").write_bytes((",".join(HEADER) + "\ncaf\xe9\n").encode("latin-1")),
+            identify(t, str(t / "l.csv")),
+        )[1],
+        "l.csv: not UTF-8 text",
+    ),
+    "identify missing columns": (
+        lambda t: identify(t, measured(t, header=[h for h in HEADER if h not in ("N", "rho")])),
+        "m.csv: missing columns: N, rho",
+    ),
     "identify PMM without acceleration amplitude": (
-        lambda t: identify(t, measured(t, {(k, "type"): "pure_sway" for k in range(4)},
-                                       header=HEADER + ["omega_prime", "Y_quadrature"])),
-        "pure_sway tests need the column acceleration_amplitude"),
+        lambda t: identify(
+            t,
+            measured(t, {(k, "type"): "pure_sway" for k in range(4)}, header=HEADER + ["omega_prime", "Y_quadrature"]),
+        ),
+        "pure_sway tests need the column acceleration_amplitude",
+    ),
     "identify PMM empty acceleration amplitude": (
-        lambda t: identify(t, measured(t, {**{(k, "type"): "pure_sway" for k in range(4)}, (1, "acceleration_amplitude"): ""},
-                                       header=HEADER + ["omega_prime", "Y_quadrature", "acceleration_amplitude"])),
-        "column acceleration_amplitude: expected a finite number"),
+        lambda t: identify(
+            t,
+            measured(
+                t,
+                {**{(k, "type"): "pure_sway" for k in range(4)}, (1, "acceleration_amplitude"): ""},
+                header=HEADER + ["omega_prime", "Y_quadrature", "acceleration_amplitude"],
+            ),
+        ),
+        "column acceleration_amplitude: expected a finite number",
+    ),
     "identify PMM zero amplitude": (
-        lambda t: identify(t, measured(t, {**{(k, "type"): "pure_sway" for k in range(4)},
-                                           **{(k, "acceleration_amplitude"): "0" for k in range(4)}},
-                                       header=HEADER + ["omega_prime", "Y_quadrature", "acceleration_amplitude"])),
-        "column acceleration_amplitude: expected a positive value"),
-    "identify --rudder without F_N": (lambda t: identify(t, measured(t), "--rudder"),
-                                      "--rudder: the data have no rudder normal force (F_N)"),
-    "identify --added-mass without PMM": (lambda t: identify(t, measured(t), "--added-mass"),
-                                          "--added-mass: the data have no PMM tests"),
-    "identify --hull with too few tests": (lambda t: identify(t, measured(t), "--hull"),
-                                           "too few tests to identify"),
-    "identify a .nc without X": (lambda t: identify(t, captive_nc(t, drop=("X",))), "not a captive-test result: missing X"),
+        lambda t: identify(
+            t,
+            measured(
+                t,
+                {
+                    **{(k, "type"): "pure_sway" for k in range(4)},
+                    **{(k, "acceleration_amplitude"): "0" for k in range(4)},
+                },
+                header=HEADER + ["omega_prime", "Y_quadrature", "acceleration_amplitude"],
+            ),
+        ),
+        "column acceleration_amplitude: expected a positive value",
+    ),
+    "identify --rudder without F_N": (
+        lambda t: identify(t, measured(t), "--rudder"),
+        "--rudder: the data have no rudder normal force (F_N)",
+    ),
+    "identify --added-mass without PMM": (
+        lambda t: identify(t, measured(t), "--added-mass"),
+        "--added-mass: the data have no PMM tests",
+    ),
+    "identify --hull with too few tests": (lambda t: identify(t, measured(t), "--hull"), "too few tests to identify"),
+    "identify a .nc without X": (
+        lambda t: identify(t, captive_nc(t, drop=("X",))),
+        "not a captive-test result: missing X",
+    ),
     "identify a .nc without lpp": (lambda t: identify(t, captive_nc(t, attrs_drop=("lpp",))), "missing L"),
-    "identify a .nc with a NaN X": (lambda t: identify(t, captive_nc(t, nan_x=True)),
-                                    "c.nc: test 2 (static_drift), X: expected a finite number"),
-    "identify a text file named .nc": (lambda t: (t.joinpath("x.nc").write_text("not netcdf"),
-                                                  identify(t, str(t / "x.nc")))[1], "x.nc: not a NetCDF file"),
+    "identify a .nc with a NaN X": (
+        lambda t: identify(t, captive_nc(t, nan_x=True)),
+        "c.nc: test 2 (static_drift), X: expected a finite number",
+    ),
+    "identify a text file named .nc": (
+        lambda t: (t.joinpath("x.nc").write_text("not netcdf"), identify(t, str(t / "x.nc")))[1],
+        "x.nc: not a NetCDF file",
+    ),
     "identify --vessel invalid YAML": (
-        lambda t: (t.joinpath("v.yaml").write_text("a: [1, 2\n"),
-                   identify(t, str(DATA / "captive_hull.csv"), "--vessel", str(t / "v.yaml")))[1],
-        "--vessel: v.yaml: line"),
-    "identify --vessel missing": (lambda t: identify(t, str(DATA / "captive_hull.csv"), "--vessel", str(t / "no.yaml")),
-                                  "--vessel: no such vessel file"),
-    "identify -o with another suffix": (lambda t: ["identify", str(DATA / "captive_hull.csv"), "-o", str(t / "c.txt")],
-                                        "-o/--output: expected a .yaml file"),
+        lambda t: (
+            t.joinpath("v.yaml").write_text("a: [1, 2\n"),
+            identify(t, str(DATA / "captive_hull.csv"), "--vessel", str(t / "v.yaml")),
+        )[1],
+        "--vessel: v.yaml: line",
+    ),
+    "identify --vessel missing": (
+        lambda t: identify(t, str(DATA / "captive_hull.csv"), "--vessel", str(t / "no.yaml")),
+        "--vessel: no such vessel file",
+    ),
+    "identify -o with another suffix": (
+        lambda t: ["identify", str(DATA / "captive_hull.csv"), "-o", str(t / "c.txt")],
+        "-o/--output: expected a .yaml file",
+    ),
     # OCP
-    "OCP interval 1e-5 s": (lambda t: ["ocp", ocp_file(t, {"ocp.interval": "1e-5 s"}), "-o", str(t / "o.nc")],
-                            "ocp.interval: 300 s in intervals of 1e-05 s is 30,000,000 shooting nodes"),
-    "OCP horizon 1e9 s": (lambda t: ["ocp", ocp_file(t), "--horizon", "1e9", "-o", str(t / "o.nc")],
-                          "ocp.interval: 1e+09 s in intervals of 1 s"),
-    "OCP substeps 100000": (lambda t: ["ocp", ocp_file(t, {"ocp.substeps": 100000}), "-o", str(t / "o.nc")],
-                            "ocp.substeps: 100,000 RK4 steps per interval"),
-    "OCP heading without a unit": (lambda t: ["ocp", ocp_file(t, {"ocp.heading": 10}), "-o", str(t / "o.nc")],
-                                   "ocp.heading: missing unit"),
-    "OCP unknown hessian": (lambda t: ["ocp", ocp_file(t, {"ocp.hessian": "bfgs"}), "-o", str(t / "o.nc")],
-                            "ocp.hessian: expected one of"),
+    "OCP interval 1e-5 s": (
+        lambda t: ["ocp", ocp_file(t, {"ocp.interval": "1e-5 s"}), "-o", str(t / "o.nc")],
+        "ocp.interval: 300 s in intervals of 1e-05 s is 30,000,000 shooting nodes",
+    ),
+    "OCP horizon 1e9 s": (
+        lambda t: ["ocp", ocp_file(t), "--horizon", "1e9", "-o", str(t / "o.nc")],
+        "ocp.interval: 1e+09 s in intervals of 1 s",
+    ),
+    "OCP substeps 100000": (
+        lambda t: ["ocp", ocp_file(t, {"ocp.substeps": 100000}), "-o", str(t / "o.nc")],
+        "ocp.substeps: 100,000 RK4 steps per interval",
+    ),
+    "OCP heading without a unit": (
+        lambda t: ["ocp", ocp_file(t, {"ocp.heading": 10}), "-o", str(t / "o.nc")],
+        "ocp.heading: missing unit",
+    ),
+    "OCP unknown hessian": (
+        lambda t: ["ocp", ocp_file(t, {"ocp.hessian": "bfgs"}), "-o", str(t / "o.nc")],
+        "ocp.hessian: expected one of",
+    ),
     "OCP -o in /proc": (lambda t: ["ocp", ocp_file(t), "-o", "/proc/o.nc"], "-o/--output: cannot write in /proc"),
-    "OCP missing ship": (lambda t: ["ocp", ocp_file(t, {"ship": str(t / "none.yaml")}), "-o", str(t / "o.nc")],
-                         "ship: no such scenario file"),
+    "OCP missing ship": (
+        lambda t: ["ocp", ocp_file(t, {"ship": str(t / "none.yaml")}), "-o", str(t / "o.nc")],
+        "ship: no such scenario file",
+    ),
     # the BEM database
     "hydrodb build --n-omega 0": (lambda t: _bem(t, "--n-omega", "0"), "--n-omega: expected 1 to 500"),
-    "hydrodb build --omega-min above max": (lambda t: _bem(t, "--omega-min", "2", "--omega-max", "1"),
-                                            "--omega-min/--omega-max: expected 0 < min < max"),
-    "hydrodb build --headings not numbers": (lambda t: _bem(t, "--headings", "0,north"),
-                                             "--headings: expected comma-separated angles"),
+    "hydrodb build --omega-min above max": (
+        lambda t: _bem(t, "--omega-min", "2", "--omega-max", "1"),
+        "--omega-min/--omega-max: expected 0 < min < max",
+    ),
+    "hydrodb build --headings not numbers": (
+        lambda t: _bem(t, "--headings", "0,north"),
+        "--headings: expected comma-separated angles",
+    ),
     "hydrodb build --stations 1": (lambda t: _bem(t, "--stations", "1"), "--stations: expected 2 to 1000"),
-    "hydrodb build 1000 x 1000 panels (memory)": (lambda t: _bem(t, "--stations", "1000", "--levels", "1000"),
-                                                  "--stations/--levels: about 2,000,000 panels"),
-    "rudder-design areas not numbers": (lambda t: ["rudder-design", ocp_file(t), "--areas", "5,x", "-o", str(t / "f.png")],
-                                        "--areas: "),
+    "hydrodb build 1000 x 1000 panels (memory)": (
+        lambda t: _bem(t, "--stations", "1000", "--levels", "1000"),
+        "--stations/--levels: about 2,000,000 panels",
+    ),
+    "rudder-design areas not numbers": (
+        lambda t: ["rudder-design", ocp_file(t), "--areas", "5,x", "-o", str(t / "f.png")],
+        "--areas: ",
+    ),
 }
 
 

@@ -106,9 +106,24 @@ def test_files_get_the_users_umask(tmp_path, monkeypatch):
 def _rudder_design_on_a_pool(tmp_path) -> tuple[subprocess.Popen, list[int]]:
     """`shipsym rudder-design` with two areas started in tmp_path, once its two pool workers run."""
     env = dict(os.environ, PYTHONUNBUFFERED="1")
-    proc = subprocess.Popen([sys.executable, "-m", "shipsym.cli", "rudder-design", str(SCENARIOS / "ocp_heading_wind.yaml"),
-                             "--areas", "10,112.5", "-o", str(tmp_path / "f.png")], env=env, cwd=tmp_path,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "shipsym.cli",
+            "rudder-design",
+            str(SCENARIOS / "ocp_heading_wind.yaml"),
+            "--areas",
+            "10,112.5",
+            "-o",
+            str(tmp_path / "f.png"),
+        ],
+        env=env,
+        cwd=tmp_path,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     return proc, _pool_workers(proc)
 
 
@@ -156,9 +171,24 @@ def test_background_builds_are_waited_for(towed_box, monkeypatch, tmp_path):
 
 
 def test_ctrl_c_ends_a_run_in_one_line_with_exit_130_and_no_file(tmp_path):
-    proc = subprocess.Popen([sys.executable, "-m", "shipsym.cli", "run", str(SCENARIOS / "forced_heading_waves_free.yaml"),
-                             "--t-end", "60000", "--no-plot", "-o", str(tmp_path / "r.nc")], cwd=tmp_path,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "shipsym.cli",
+            "run",
+            str(SCENARIOS / "forced_heading_waves_free.yaml"),
+            "--t-end",
+            "60000",
+            "--no-plot",
+            "-o",
+            str(tmp_path / "r.nc"),
+        ],
+        cwd=tmp_path,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     time.sleep(6.0)  # the model is built and the run under way
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=120)

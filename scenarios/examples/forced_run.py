@@ -20,8 +20,9 @@ mu = res["mu_psi"]
 print(f"side force at the rudder to hold the heading: {mu[-1] / 1e3:.0f} kN after {res.t[-1]:.0f} s "
       f"(heading stays {np.degrees(np.max(np.abs(res['psi']))):.1e} deg from 0)")
 wind = [n for n in model.parameters.names if n.startswith("wind.") and n.endswith("speed")]
-stronger = shipsym.simulate(model, parameters={wind[0]: 1.5 * model.parameters.defaults[model.parameters.index(wind[0])]},
-                            progress=False)
+stronger = shipsym.simulate(
+    model, parameters={wind[0]: 1.5 * model.parameters.defaults[model.parameters.index(wind[0])]}, progress=False
+)
 print(f"with 1.5 x the wind speed: {stronger['mu_psi'][-1] / 1e3:.0f} kN")
 ds = res.to_dataset()
 print(f"dataset: {len(ds.data_vars)} variables, attributes scenario_name={ds.attrs['scenario_name']!r}, "

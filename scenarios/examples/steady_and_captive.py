@@ -40,5 +40,8 @@ with tempfile.TemporaryDirectory() as tmp:
     Path(tmp, "captive.yaml").write_text(yaml.safe_dump(captive))
     tests = shipsym.run_captive(shipsym.load_captive_spec(Path(tmp, "captive.yaml")))
     ident = shipsym.identify(tests)
-    print(f"{tests.sizes['test']} captive tests: Y'_v = {ident.hull['Y_v'].value:.4f}, N'_r = {ident.hull['N_r'].value:.4f}, "
-          f"a_H = {ident.rudder['a_H'].value:.3f}, m'_y = {ident.hull['m_y'].value:.3f}")
+    print(
+        f"{tests.sizes['test']} captive tests: Y'_v = {ident.hull['Y_v'].value:.4f}, "
+        f"N'_r = {ident.hull['N_r'].value:.4f}, "
+        f"a_H = {ident.rudder['a_H'].value:.3f}, m'_y = {ident.hull['m_y'].value:.3f}"
+    )

@@ -79,10 +79,12 @@ class Equilibrium:
     def report(self) -> str:
         """The steady state, the solved controls, each model's force at G and the residual, as text."""
         deg = 180 / np.pi
-        lines = [f"{self.model.name}: steady state (relative residual {self.residual:.1e})",
-                 f"  u {self['u']:.6g} m/s ({self['u'] * 3600 / 1852:.4g} kn), v {self['v']:.4g} m/s, "
-                 f"r {self['r'] * deg:.4g} deg/s, heel {self['phi'] * deg:.4g} deg, trim {self['theta'] * deg:.4g} deg, "
-                 f"z {self['z']:.4g} m"]
+        lines = [
+            f"{self.model.name}: steady state (relative residual {self.residual:.1e})",
+            f"  u {self['u']:.6g} m/s ({self['u'] * 3600 / 1852:.4g} kn), v {self['v']:.4g} m/s, "
+            f"r {self['r'] * deg:.4g} deg/s, heel {self['phi'] * deg:.4g} deg, trim {self['theta'] * deg:.4g} deg, "
+            f"z {self['z']:.4g} m",
+        ]
         for name, value in self.solved.items():
             shown = f"{value * deg:.6g} deg" if name.endswith("angle") else f"{value * 30 / np.pi:.6g} rpm"
             lines.append(f"  solved {name} = {shown}")
@@ -177,7 +179,9 @@ class SteadyProblem:
             if prop.output("torque") not in [ch.name for ch in model.channels]:
                 raise ScenarioError(prop.name, "a power target needs the propeller's torque: kt_model: wageningen")
             torque = model.outputs(self.t, s, P)[model.channel_index(prop.output("torque"))]
-            eqs.append((P[model.parameters.index(prop.parameter("speed"))] * torque - targets[2]) / ca.fmax(targets[2], 1.0))
+            eqs.append(
+                (P[model.parameters.index(prop.parameter("speed"))] * torque - targets[2]) / ca.fmax(targets[2], 1.0)
+            )
         F = ca.vertcat(*eqs)
         self.function = ca.Function("steady", [w, p, psi, targets], [F, ca.jacobian(F, w), ca.jacobian(F, psi)])
 

@@ -81,7 +81,9 @@ class PolarSpec:
 
     @property
     def conditions(self) -> list[tuple[str, float]]:
-        return [("rpm", n) for n in self.rpm] + [("speed", v) for v in self.speeds] + [("power", P) for P in self.powers]
+        return (
+            [("rpm", n) for n in self.rpm] + [("speed", v) for v in self.speeds] + [("power", P) for P in self.powers]
+        )
 
 
 def _grid(node: Node, key: str, dimension: str, between: tuple[float, float]) -> np.ndarray:
@@ -189,8 +191,14 @@ class PolarShip:
               guess: Equilibrium | None) -> Equilibrium:
         kind, value = condition
         problem = self.problems[(sails, kind)]
-        eq = problem.solve(self.parameters(sails, condition, tws, twa), psi=0.0, speed=value if kind == "speed" else None,
-                           power=value if kind == "power" else None, guess=guess, check_limits=False)
+        eq = problem.solve(
+            self.parameters(sails, condition, tws, twa),
+            psi=0.0,
+            speed=value if kind == "speed" else None,
+            power=value if kind == "power" else None,
+            guess=guess,
+            check_limits=False,
+        )
         if kind == "power":  # the target equation is not part of the force residual: checked here
             delivered = point_values(self, eq)["delivered_power"]
             if abs(delivered / value - 1) > 1e-9:
@@ -210,12 +218,18 @@ def point_values(ship: PolarShip, eq: Equilibrium) -> dict[str, float]:
     model = eq.model
     n = eq.p[model.parameters.index(prop.parameter("speed"))] / (2 * np.pi)
     out = {
-        "speed": float(np.hypot(eq["u"], eq["v"])), "drift_angle": float(np.arctan2(-eq["v"], eq["u"])),
-        "heel": eq["phi"], "trim": eq["theta"], "sinkage": eq["z"],
-        "rudder_angle": eq.p[model.parameters.index(rudder.parameter("command_angle"))], "propeller_speed": float(n),
-        "thrust": eq[prop.output("thrust")], "torque": eq[prop.output("torque")],
+        "speed": float(np.hypot(eq["u"], eq["v"])),
+        "drift_angle": float(np.arctan2(-eq["v"], eq["u"])),
+        "heel": eq["phi"],
+        "trim": eq["theta"],
+        "sinkage": eq["z"],
+        "rudder_angle": eq.p[model.parameters.index(rudder.parameter("command_angle"))],
+        "propeller_speed": float(n),
+        "thrust": eq[prop.output("thrust")],
+        "torque": eq[prop.output("torque")],
         "delivered_power": float(2 * np.pi * n * eq[prop.output("torque")]),
-        "sail_thrust": eq.outputs.get(sails.output("X"), 0.0), "sail_side_force": eq.outputs.get(sails.output("Y"), 0.0),
+        "sail_thrust": eq.outputs.get(sails.output("X"), 0.0),
+        "sail_side_force": eq.outputs.get(sails.output("Y"), 0.0),
         "residual": eq.residual,
     }
     return out
@@ -283,7 +297,9 @@ def compute_polar(spec: PolarSpec, *, dask_address: str | None = None, workers: 
                   progress=None) -> xr.Dataset:
     """The polar of a spec as an xarray Dataset with dims (condition, tws, twa); `progress(done, total)` per row."""
     if not isinstance(spec, PolarSpec):
-        raise ScenarioError("", f"compute_polar: expected a PolarSpec (load_polar_spec(path)); got {type(spec).__name__}")
+        raise ScenarioError(
+            "", f"compute_polar: expected a PolarSpec (load_polar_spec(path)); got {type(spec).__name__}"
+        )
     conditions = spec.conditions
     rows = [(c, i) for c in range(len(conditions)) for i in range(len(spec.tws))]
     if spec.path is not None and (workers > 1 or dask_address):
@@ -316,9 +332,19 @@ def compute_polar(spec: PolarSpec, *, dask_address: str | None = None, workers: 
         coords={
             "condition": [_label(k, v) for k, v in conditions],
             "tws": ("tws", spec.tws, {"units": "m/s", "long_name": "true wind speed"}),
-            "twa": ("twa", spec.twa, {"units": "rad", "long_name": "true wind angle from the bow, clockwise (0-180 deg: wind from starboard)"}),
-            "held_propeller_speed": ("condition", [v / (2 * np.pi) if k == "rpm" else np.nan for k, v in conditions],
-                                     {"units": "1/s"}),
+            "twa": (
+                "twa",
+                spec.twa,
+                {
+                    "units": "rad",
+                    "long_name": "true wind angle from the bow, clockwise (0-180 deg: wind from starboard)",
+                },
+            ),
+            "held_propeller_speed": (
+                "condition",
+                [v / (2 * np.pi) if k == "rpm" else np.nan for k, v in conditions],
+                {"units": "1/s"},
+            ),
             "held_ship_speed": ("condition", [v if k == "speed" else np.nan for k, v in conditions], {"units": "m/s"}),
             "held_power": ("condition", [v if k == "power" else np.nan for k, v in conditions], {"units": "W"}),
         },
@@ -365,6 +391,8 @@ def summary(ds: xr.Dataset) -> str:
         if len(limited):
             i, j = limited[0]
             need = np.degrees(float(ds["rudder_angle"].sel(condition=c).values[i, j]))
-            lines.append(f"    no balance within the rudder's limits at {len(limited)} points, e.g. TWS "
-                         f"{float(ds.tws[i]):g} m/s, TWA {np.degrees(float(ds.twa[j])):.0f} deg (would need {need:.1f} deg)")
+            lines.append(
+                f"    no balance within the rudder's limits at {len(limited)} points, e.g. TWS "
+                f"{float(ds.tws[i]):g} m/s, TWA {np.degrees(float(ds.twa[j])):.0f} deg (would need {need:.1f} deg)"
+            )
     return "\n".join(lines)

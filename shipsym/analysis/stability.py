@@ -425,7 +425,6 @@ def dieudonne_spiral(model: ShipModel, angles: np.ndarray, *, hold: float, dt: f
     from ..solvers.simulate import prepare
 
     p = model.parameter_values() if p is None else np.array(p, float)
-    p[model.parameters.index("numerics.quaternion_gain")] = 1.0  # fixed-step RK4 (as `simulate` does)
     rudder = next(f for f in model.forces if f.kind == "rudder")
     k_angle = model.parameters.index(rudder.parameter("command_angle"))
     L = _length(model)
@@ -505,7 +504,9 @@ def analyse_stability(scenario: Scenario, *, solve: tuple[str, ...] = ("rudder",
     the reverse spiral for |r'| up to that of the largest Dieudonné angle, Dieudonné's with holds of
     `hold` s (default 90 L/U), ±`spiral_range` in 1 deg steps, 0.25 deg steps within ±2 deg."""
     if not isinstance(scenario, Scenario):
-        raise AnalysisError(f"analyse_stability: expected a Scenario (load_scenario(path)); got {type(scenario).__name__}")
+        raise AnalysisError(
+            f"analyse_stability: expected a Scenario (load_scenario(path)); got {type(scenario).__name__}"
+        )
     model = ShipModel(with_fixed_rudder(scenario))
     eq = SteadyProblem(model, solve, speed=speed is not None).solve(speed=speed)
     model_p = eq.p  # the rudder held at the solved angle (and the solved propeller speed) from now on

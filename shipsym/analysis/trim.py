@@ -30,7 +30,9 @@ def self_propulsion_speed(model: ShipModel, speed: float, propeller: str = "prop
     n_sol = float(solver(guess))
     residual = float(ca.Function("g", [n], [X])(n_sol))
     if not np.isfinite(n_sol) or abs(residual) > 1e-3 * max(1.0, abs(float(ca.Function("g", [n], [X])(0.0)))):
-        raise AnalysisError(f"no self-propulsion point found near {guess * 30 / np.pi:.1f} rpm (residual {residual:.3g} N)")
+        raise AnalysisError(
+            f"no self-propulsion point found near {guess * 30 / np.pi:.1f} rpm (residual {residual:.3g} N)"
+        )
     return n_sol
 
 

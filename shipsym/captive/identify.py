@@ -65,11 +65,13 @@ class Identification:
 
     def to_yaml(self) -> str:
         """A `models:` block with the identified coefficients, for a vessel file (standard errors as comments)."""
-        lines = [f"# identified by shipsym identify from {self.source}",
-                 "# non-dimensional as in the MMG standard method (forces by 1/2 rho L d U^2, moments by 1/2 rho L^2 d U^2,",
-                 "# masses by 1/2 rho L^2 d, J_z by 1/2 rho L^4 d); standard errors in the comments",
-                 *[f"# note: {n}" for n in self.notes],
-                 "models:"]
+        lines = [
+            f"# identified by shipsym identify from {self.source}",
+            "# non-dimensional as in the MMG standard method (forces by 1/2 rho L d U^2, moments by 1/2 rho L^2 d U^2,",
+            "# masses by 1/2 rho L^2 d, J_z by 1/2 rho L^4 d); standard errors in the comments",
+            *[f"# note: {n}" for n in self.notes],
+            "models:",
+        ]
         for block, coefs in (("mmg_hull", self.hull), ("rudder", self.rudder)):
             if not coefs:
                 continue

@@ -176,7 +176,9 @@ def read_measured(path: str | Path) -> xr.Dataset:
             try:
                 values.append(float(text) * factor if text != "" else np.nan)
             except ValueError:
-                raise ScenarioError(f"{path.name}:{number}: column {name}", f"expected a number; got {text!r}") from None
+                raise ScenarioError(
+                    f"{path.name}:{number}: column {name}", f"expected a number; got {text!r}"
+                ) from None
         return np.array(values)
 
     data, attrs, coords = {}, {}, {}

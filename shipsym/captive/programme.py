@@ -140,7 +140,9 @@ def _expand(t: Node, kind: str, speed: float, rpm: float, length: float, where: 
         amps = angles("amplitude")
     else:
         raw_a = t.raw("amplitude")
-        of_length = not isinstance(raw_a, str) and not (isinstance(raw_a, list) and any(isinstance(v, str) for v in raw_a))
+        of_length = not isinstance(raw_a, str) and not (
+            isinstance(raw_a, list) and any(isinstance(v, str) for v in raw_a)
+        )
         amps = ([a * length for a in _values(t, "amplitude", "", nondimensional=True)] if of_length else
                 _values(t, "amplitude", "length"))
     for k, a in enumerate(amps):
@@ -220,7 +222,10 @@ def load_captive_spec(path: str | Path) -> CaptiveSpec:
         if test.rudder_angle and rudder is None:
             raise ScenarioError("tests", "rudder angles need a rudder model in the ship scenario")
         if rudder is not None and abs(test.rudder_angle) > rudder.max_angle:
-            raise ScenarioError("tests", f"a {test.kind} test at {np.degrees(test.rudder_angle):g} deg of rudder: beyond "
-                                         f"the rudder's limit of ±{np.degrees(rudder.max_angle):g} deg")
+            raise ScenarioError(
+                "tests",
+                f"a {test.kind} test at {np.degrees(test.rudder_angle):g} deg of rudder: beyond "
+                f"the rudder's limit of ±{np.degrees(rudder.max_angle):g} deg",
+            )
     return CaptiveSpec(name, text, ship, tuple(tests), tuple(dof_names[d] for d in free), rig, settle, transient,
                        periods, samples, path)

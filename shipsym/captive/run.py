@@ -73,7 +73,6 @@ class CaptiveRig:
     def parameters(self, test: CaptiveTest) -> np.ndarray:
         m = self.model
         values = {f"captive.{k}": v for k, v in test.carriage(self.spec.length).items()}
-        values["numerics.quaternion_gain"] = 1.0
         rudder, propeller = m.control("rudder", "command_angle"), m.control("propeller", "speed")
         if rudder is not None:
             values[rudder.name] = test.rudder_angle
@@ -230,8 +229,13 @@ def run_programme(spec: CaptiveSpec, *, workers: int = 2, dask_address: str | No
         mtime = spec.path.stat().st_mtime
         work = [(str(spec.path), mtime, tuple(int(k) for k in c)) for c in chunks if len(c)]
         sizes = np.cumsum([len(w[2]) for w in work])
-        parts = parallel_map(run_chunk, work, dask_address=dask_address, workers=workers,
-                             progress=None if progress is None else lambda done, total: progress(int(sizes[done - 1]), n))
+        parts = parallel_map(
+            run_chunk,
+            work,
+            dask_address=dask_address,
+            workers=workers,
+            progress=None if progress is None else lambda done, total: progress(int(sizes[done - 1]), n),
+        )
         results = [r for part in parts for r in part]
     else:
         results = []
@@ -263,12 +267,19 @@ def captive_dataset(spec: CaptiveSpec, rig: CaptiveRig,
             "test": np.arange(len(tests)),
             "type": ("test", [t.kind for t in tests]),
             "speed": ("test", [t.speed for t in tests], {"units": "m/s", "long_name": "carriage speed U"}),
-            "drift_angle": ("test", [t.drift_angle for t in tests], {"units": "rad", "long_name": "drift angle beta at midship"}),
+            "drift_angle": (
+                "test",
+                [t.drift_angle for t in tests],
+                {"units": "rad", "long_name": "drift angle beta at midship"},
+            ),
             "yaw_rate": ("test", [t.yaw_rate for t in tests], {"units": "1", "long_name": "r' = r L / U"}),
             "rudder_angle": ("test", [t.rudder_angle for t in tests], {"units": "rad"}),
             "frequency": ("test", [t.frequency for t in tests], {"units": "1", "long_name": "w' = w L / U"}),
-            "amplitude": ("test", [t.amplitude for t in tests], {"units": "m or rad",
-                                                                  "long_name": "PMM amplitude (sway, surge: m; yaw: rad)"}),
+            "amplitude": (
+                "test",
+                [t.amplitude for t in tests],
+                {"units": "m or rad", "long_name": "PMM amplitude (sway, surge: m; yaw: rad)"},
+            ),
             "propeller_speed": ("test", [t.propeller_speed / (2 * np.pi) for t in tests], {"units": "1/s"}),
             "time": (("test", "sample"), np.array([s["t"] for _, s in results]), {"units": "s"}),
         },

@@ -105,7 +105,9 @@ class ForceResult:
 class Scope:
     """Parameters of one force-model instance, named '<instance>.<name>'."""
 
-    def __init__(self, params: Parameters, prefix: str, admissible: Mapping[str, Mapping[str, Any]] | None = None) -> None:
+    def __init__(
+        self, params: Parameters, prefix: str, admissible: Mapping[str, Mapping[str, Any]] | None = None
+    ) -> None:
         self.params = params
         self.prefix = prefix
         self.admissible = admissible or {}

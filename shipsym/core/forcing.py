@@ -274,7 +274,11 @@ def diagnose_singular(W: np.ndarray, layout: ForcingLayout, column_labels: list[
     for j in sorted(c for c in cols if c >= n_free):
         col = np.abs(Wn[:, j])
         along = int(np.argmax(col))
-        where = f"the free DOF {DOF_NAMES[along]}" if along in layout.free else f"{DOF_NAMES[along]}, which another column already drives"
+        where = (
+            f"the free DOF {DOF_NAMES[along]}"
+            if along in layout.free
+            else f"{DOF_NAMES[along]}, which another column already drives"
+        )
         wasted.append(f"{j - n_free + 1} ({column_labels[j - n_free]}) acts along {where}")
     if wasted:
         parts.append("T_tau_mu column " + "; column ".join(wasted))

@@ -33,7 +33,15 @@ from .forcing import (
 )
 from .names import (EXTRA_FORCE, VESSEL, forcing_force_name, output_name, parameter_name, prescribed_name,
                     state_block_name, state_variable_name)
-from .kinematics import T_qw, euler_angles, euler_trig, normalised, position_rate, quaternion_from_euler, rotation_body_to_ned
+from .kinematics import (
+    T_qw,
+    euler_angles,
+    euler_trig,
+    normalised,
+    position_rate,
+    quaternion_from_euler,
+    rotation_body_to_ned,
+)
 from .parameters import ParameterTable, Parameters
 
 STATE_NAMES = ("x", "y", "z", "qr", "qi", "qj", "qk", "u", "v", "w", "p", "q", "r")
@@ -223,7 +231,8 @@ class ShipModel:
 
     Public attributes: `rhs` (t, s, p) -> s_dot and `outputs` (t, s, p) -> y (CasADi functions with named
     inputs and outputs), `parameters` (names, units, default values), `state_names`, `state_units`,
-    `channels` (the output variables), `forced_dofs`, `mass_matrix` (p -> M_T), `rigid_mass` (p -> M), and the scenario it was built from (`scenario`,
+    `channels` (the output variables), `forced_dofs`, `mass_matrix` (p -> M_T), `rigid_mass` (p -> M), and the scenario
+    it was built from (`scenario`,
     frozen: what a run records as its source).
     """
 
@@ -248,7 +257,9 @@ class ShipModel:
         # outside the right-hand side, as a "derived parameter" input d
         M_T_inv_of_p = ca.inv(M_T)
         M_T_inv = ca.SX.sym("M_T_inv", M_T_inv_of_p.sparsity())  # keeps structural zeros of the inverse
-        V_dot = free_acceleration(M_T_inv, forces.tau, fictitious_force(vessel_terms["mass"], vessel_terms["inertia"], ctx.V))
+        V_dot = free_acceleration(
+            M_T_inv, forces.tau, fictitious_force(vessel_terms["mass"], vessel_terms["inertia"], ctx.V)
+        )
         V_dot, W_expr, prescribed = self._forcing_terms(params, ctx, scenario, M_T_inv, V_dot, forces)
         X, V = ctx.X, ctx.V
         q_raw = X[3:7]
@@ -257,7 +268,9 @@ class ShipModel:
         s_dot = ca.vertcat(position_rate(ctx.q, V, ctx.r_G), q_dot, V_dot, *forces.state_rates)
         y = ca.vertcat(*forces.outputs)
         self.channels = tuple(forces.channels)
-        self.state_names = tuple(STATE_NAMES) + tuple(state_variable_name(mo.name, n) for mo in scenario.forces for n in mo.state_names)
+        self.state_names = tuple(STATE_NAMES) + tuple(
+            state_variable_name(mo.name, n) for mo in scenario.forces for n in mo.state_names
+        )
         self.state_units = tuple(STATE_UNITS) + tuple(u for mo in scenario.forces for u in mo.state_units)
         self.parameters: ParameterTable = params.table()
         #: the inputs the force models declare that are parameters of this model (a tabulated or commanded one
@@ -293,7 +306,9 @@ class ShipModel:
         k = 13
         for mo in scenario.forces:
             for name, unit in zip(mo.state_names, mo.state_units):
-                blocks.append(StateBlock(state_block_name(mo.name, name), slice(k, k + 1), (unit,), f"{mo.name}: {name}"))
+                blocks.append(
+                    StateBlock(state_block_name(mo.name, name), slice(k, k + 1), (unit,), f"{mo.name}: {name}")
+                )
                 k += 1
         return tuple(blocks)
 
@@ -341,7 +356,9 @@ class ShipModel:
             terms.breakpoints.extend(res.breakpoints)
             terms.tau += res.tau
             for c, unit, i in zip(FORCE_COMPONENTS, FORCE_UNITS, range(6)):
-                terms.channels.append(Channel(output_name(model.name, c), unit, f"{model.name} force, component {c} at G, body axes"))
+                terms.channels.append(
+                    Channel(output_name(model.name, c), unit, f"{model.name} force, component {c} at G, body axes")
+                )
                 terms.outputs.append(res.tau[i])
             for key, (expr, unit) in res.outputs.items():
                 terms.channels.append(Channel(output_name(model.name, key), unit, f"{model.name}: {key}"))
@@ -360,7 +377,9 @@ class ShipModel:
         if forcing is None:
             self.layout = None
             for k, c in enumerate(FORCE_COMPONENTS):
-                terms.channels.append(Channel(output_name(EXTRA_FORCE, c), FORCE_UNITS[k], f"forcing extra force, {c} (no forcing: zero)"))
+                terms.channels.append(
+                    Channel(output_name(EXTRA_FORCE, c), FORCE_UNITS[k], f"forcing extra force, {c} (no forcing: zero)")
+                )
                 terms.outputs.append(tau_hat[k])
             return V_dot, None, None
         t, X, V, q, r_G = self.t, ctx.X, ctx.V, ctx.q, ctx.r_G
@@ -391,15 +410,25 @@ class ShipModel:
         tau_hat = ca.mtimes(T_tau_mu, mu)
         V_dot = V_dot + ca.mtimes(M_T_inv, tau_hat)
         for k, c in enumerate(FORCE_COMPONENTS):
-            terms.channels.append(Channel(output_name(EXTRA_FORCE, c), FORCE_UNITS[k], f"forcing extra force tau_hat, {c} at G, body axes"))
+            terms.channels.append(
+                Channel(
+                    output_name(EXTRA_FORCE, c), FORCE_UNITS[k], f"forcing extra force tau_hat, {c} at G, body axes"
+                )
+            )
             terms.outputs.append(tau_hat[k])
         for j, dof in enumerate(layout.forced):
             col = forcing.T_tau_mu[:, j]
             unit = "N" if np.any(col[:3]) else "N*m"
-            terms.channels.append(Channel(forcing_force_name(DOF_NAMES[dof]), unit, f"forcing force mu_{j + 1}: {forcing.column_labels[j]}"))
+            terms.channels.append(
+                Channel(
+                    forcing_force_name(DOF_NAMES[dof]), unit, f"forcing force mu_{j + 1}: {forcing.column_labels[j]}"
+                )
+            )
             terms.outputs.append(mu[j])
         for dof in layout.forced:
-            terms.channels.append(Channel(prescribed_name(DOF_NAMES[dof]), DOF_UNITS[dof], f"prescribed {DOF_NAMES[dof]}"))
+            terms.channels.append(
+                Channel(prescribed_name(DOF_NAMES[dof]), DOF_UNITS[dof], f"prescribed {DOF_NAMES[dof]}")
+            )
             terms.outputs.append(Xi_hat[dof])
         return V_dot, W, (Xi_hat, Xi_hat_dot)
 

@@ -28,9 +28,12 @@ class ConstantForce(ForceModel):
             sub.finish()
             return out
 
-        inputs = ConstantForceInputs(triple("force", "force", ("X", "Y", "Z")), triple("moment", "moment", ("K", "M", "N")),
-                                     triple("point", "length", ("x", "y", "z")),
-                                     node.string("frame", "body", choices=("body", "ned")))
+        inputs = ConstantForceInputs(
+            triple("force", "force", ("X", "Y", "Z")),
+            triple("moment", "moment", ("K", "M", "N")),
+            triple("point", "length", ("x", "y", "z")),
+            node.string("frame", "body", choices=("body", "ned")),
+        )
         node.finish()
         return inputs
 

@@ -92,7 +92,9 @@ class QuadraticDamping(ForceModel):
 
     @classmethod
     def parse(cls, node, vessel) -> DampingInputs:
-        return DampingInputs(read_matrix_6x6(node, "quadratic_damping_force", "quadratic_damping_moment", nonnegative=True))
+        return DampingInputs(
+            read_matrix_6x6(node, "quadratic_damping_force", "quadratic_damping_moment", nonnegative=True)
+        )
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
         return ForceResult(-ca.mtimes(scope.matrix("B", self.B), ca.fabs(ctx.V) * ctx.V))

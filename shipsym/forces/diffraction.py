@@ -2,7 +2,8 @@
 
 For each wave component i (amplitude a_i, frequency omega_i, wave number k_i, direction gamma_i, phase phi_i):
 
-    tau_dif = Re( sum_i F_dif(omega_e,i, beta_i) a_i exp(i theta_i) ),   theta_i = k_i (x cos gamma_i + y sin gamma_i) - omega_i t + phi_i
+    tau_dif = Re( sum_i F_dif(omega_e,i, beta_i) a_i exp(i theta_i) ),
+    theta_i = k_i (x cos gamma_i + y sin gamma_i) - omega_i t + phi_i
 
 at the database's reference point (the body origin, position (x, y) in NED), with the relative heading
 beta_i = gamma_i - psi and the encounter frequency omega_e,i = omega_i - k_i U cos(gamma_i - psi) for the
@@ -77,4 +78,6 @@ class Diffraction(ForceModel):
                 F[k] += sign * a * (re * c - im * s)
         T = ctx.origin_transform()
         tau = ca.mtimes(T.T, F)  # at the body origin -> at G
-        return ForceResult(tau, {f"at_origin_{c}": (F[k], "N" if k < 3 else "N*m") for k, c in enumerate(FORCE_COMPONENTS)})
+        return ForceResult(
+            tau, {f"at_origin_{c}": (F[k], "N" if k < 3 else "N*m") for k, c in enumerate(FORCE_COMPONENTS)}
+        )

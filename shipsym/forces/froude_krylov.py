@@ -54,8 +54,10 @@ def _triangle_case(n_wet: int) -> ca.Function:
         perms = [(0, 1, 2), (1, 2, 0), (2, 0, 1)]
 
         def pick(values):
-            return [ca.if_else(odd[0], values[perms[0][k]], ca.if_else(odd[1], values[perms[1][k]], values[perms[2][k]]))
-                    for k in range(3)]
+            return [
+                ca.if_else(odd[0], values[perms[0][k]], ca.if_else(odd[1], values[perms[1][k]], values[perms[2][k]]))
+                for k in range(3)
+            ]
 
         vo, va, vb = pick(v)
         do, da, db = pick([d[0], d[1], d[2]])
@@ -185,7 +187,10 @@ class NonlinearHydrostatics(ForceModel):
             eta = self.waves.elevation(P[0, :], P[1, :], ctx.t)
             depth = z + eta
             # Wheeler stretching: the decay is evaluated at the depth below the incident surface
-            p = ctx.rho * ctx.g * z + self.waves.dynamic_pressure(P[0, :], P[1, :], ca.fmax(depth, 0), ctx.t, 1.0) * ctx.rho
+            p = (
+                ctx.rho * ctx.g * z
+                + self.waves.dynamic_pressure(P[0, :], P[1, :], ca.fmax(depth, 0), ctx.t, 1.0) * ctx.rho
+            )
         else:
             depth = z
             p = ctx.rho * ctx.g * z

@@ -59,7 +59,11 @@ class HoltropMennenHull:
         iE = 1 + 89 * np.exp(-((L / B) ** 0.80856) * (1 - self.C_WP) ** 0.30484 * (1 - Cp - 0.0225 * lcb) ** 0.6367
                              * (LR / B) ** 0.34574 * (100 * self.volume / L**3) ** 0.16302)
         c1 = 2223105 * c7**3.78613 * (T / B) ** 1.07961 * (90 - iE) ** -1.37565
-        c3 = 0.56 * self.A_BT**1.5 / (B * T * (0.31 * np.sqrt(self.A_BT) + self.T_F - self.h_B)) if self.A_BT > 0 else 0.0
+        c3 = (
+            0.56 * self.A_BT**1.5 / (B * T * (0.31 * np.sqrt(self.A_BT) + self.T_F - self.h_B))
+            if self.A_BT > 0
+            else 0.0
+        )
         c2 = np.exp(-1.89 * np.sqrt(c3))
         c5 = 1 - 0.8 * self.A_T / (B * T * self.C_M)
         c16 = 8.07981 * Cp - 13.8673 * Cp**2 + 6.984388 * Cp**3 if Cp < 0.8 else 1.73014 - 0.7067 * Cp
@@ -86,7 +90,15 @@ def holtrop_mennen_components(hull: HoltropMennenHull, V, rho: float, nu: float,
     R_F = q * hull.S * CF
     R_APP = q * hull.S_app * hull.k2_app * CF
     m2 = c["c15"] * hull.C_P**2 * ca.exp(-0.1 * Fn**-2)
-    R_W = c["c1"] * c["c2"] * c["c5"] * hull.volume * rho * g * ca.exp(c["m1"] * Fn**-0.9 + m2 * ca.cos(c["lam"] * Fn**-2))
+    R_W = (
+        c["c1"]
+        * c["c2"]
+        * c["c5"]
+        * hull.volume
+        * rho
+        * g
+        * ca.exp(c["m1"] * Fn**-0.9 + m2 * ca.cos(c["lam"] * Fn**-2))
+    )
     if hull.A_BT > 0:
         Fni = V / ca.sqrt(g * (hull.T_F - hull.h_B - 0.25 * np.sqrt(hull.A_BT)) + 0.15 * V**2)
         R_B = 0.11 * ca.exp(-3 * c["P_B"] ** -2) * Fni**3 * hull.A_BT**1.5 * rho * g / (1 + Fni**2)

@@ -68,7 +68,11 @@ class LinearHydrostatics(ForceModel):
         reference = tuple(ref.quantity(k, "length", 0.0) for k in ("x", "y", "z"))
         ref.finish()
         eq = node.node("equilibrium", {})
-        z_eq, phi_eq, theta_eq = eq.quantity("z", "length", 0.0), eq.quantity("phi", "angle", 0.0), eq.quantity("theta", "angle", 0.0)
+        z_eq, phi_eq, theta_eq = (
+            eq.quantity("z", "length", 0.0),
+            eq.quantity("phi", "angle", 0.0),
+            eq.quantity("theta", "angle", 0.0),
+        )
         eq.finish()
         K = waterplane = None
         if node.has("mesh"):

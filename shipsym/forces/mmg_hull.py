@@ -43,7 +43,9 @@ MASS_TERMS = ("m_x", "m_y", "J_z")
 U_REGULARISATION = 1e-3
 
 
-def midship_kinematics(ctx: ForceContext, L: ca.SX, eps: float = U_REGULARISATION) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX, ca.SX]:
+def midship_kinematics(
+    ctx: ForceContext, L: ca.SX, eps: float = U_REGULARISATION
+) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX, ca.SX]:
     """(u, v_m, r, U, beta) with U regularised at rest; shared by the hull, propeller and rudder models."""
     u = ctx.V[0]
     r = ctx.V[5]

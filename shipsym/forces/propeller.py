@@ -76,11 +76,16 @@ class Propeller(ForceModel):
             raise ScenarioError(node.sub("kt_quadratic"), "expected [k0, k1, k2] of K_T = k0 + k1 J + k2 J^2")
         bseries = () if kt_model == "wageningen" else (0.0,)
         inputs = PropellerInputs(
-            L=vessel.particular("lpp", node.sub("model")), D=node.quantity("diameter", "length", positive=True),
-            t_P=node.number("thrust_deduction", between=(0.0, 0.99)), w_P0=node.number("wake_fraction", between=(0.0, 0.99)),
+            L=vessel.particular("lpp", node.sub("model")),
+            D=node.quantity("diameter", "length", positive=True),
+            t_P=node.number("thrust_deduction", between=(0.0, 0.99)),
+            w_P0=node.number("wake_fraction", between=(0.0, 0.99)),
             x_P=node.number("x_position", between=(-1.0, 1.0)),
-            C1=node.number("wake_C1", 0.0, nonnegative=True), C2p=node.number("wake_C2_positive", 1.0, positive=True),
-            C2n=node.number("wake_C2_negative", 1.0, positive=True), kt_model=kt_model, kt=kt,
+            C1=node.number("wake_C1", 0.0, nonnegative=True),
+            C2p=node.number("wake_C2_positive", 1.0, positive=True),
+            C2n=node.number("wake_C2_negative", 1.0, positive=True),
+            kt_model=kt_model,
+            kt=kt,
             # the B-series polynomials' domain (Oosterveld & van Oossanen 1975)
             # required for the B-series (they set K_T and K_Q); unused by the quadratic
             blades=node.number("blades", *bseries, integer=True, between=(2, 7)),

@@ -61,7 +61,9 @@ class Radiation(ForceModel):
         for i in dofs:
             for j in dofs:
                 if np.max(np.abs(db.damping[:, i, j])) > 1e-3 * peak or i == j:
-                    ss = fit_state_space(db.omega, db.added_mass[:, i, j], db.damping[:, i, j], db.added_mass_inf[i, j], order)
+                    ss = fit_state_space(
+                        db.omega, db.added_mass[:, i, j], db.damping[:, i, j], db.added_mass_inf[i, j], order
+                    )
                     pairs.append((i, j, ss))
         return RadiationInputs(dofs, mean_velocity, A_inf, tuple(pairs))
 
@@ -119,5 +121,7 @@ class Radiation(ForceModel):
         F += ca.mtimes(A_inf, LS_dV)
         tau = ca.mtimes(T.T, F)  # generalised force at O -> at G
         A_G = ca.mtimes(T.T, ca.mtimes(A_inf, T))
-        outputs = {f"memory_{c}": (F[d], "N" if d < 3 else "N*m") for c, d in zip(FORCE_COMPONENTS, range(6)) if d in self.dofs}
+        outputs = {
+            f"memory_{c}": (F[d], "N" if d < 3 else "N*m") for c, d in zip(FORCE_COMPONENTS, range(6)) if d in self.dofs
+        }
         return ForceResult(tau, outputs, state_rates=ca.vertcat(*rates), added_mass=A_G)

@@ -11,7 +11,8 @@ propeller model named by `propeller:` (listed before the rudder). Positive delta
 Actuator: the angle delta is a state, delta_dot = clip((delta_c - delta) / T_servo, -rate, +rate), with the
 command clipped to +-max_angle. `servo_time_constant: 0 s` selects the ideal actuator of the MMG standard
 manoeuvres: for a constant or step command the angle moves at exactly the rate limit until it reaches the
-command (closed form in time, so the right-hand side has no stiff servo mode). Commands: constant, step (at a time), table, zig-zag (switching at
+command (closed form in time, so the right-hand side has no stiff servo mode). Commands: constant, step (at a time),
+table, zig-zag (switching at
 +-heading from the initial heading, a discrete state updated after every step) or a PID heading autopilot
 (its integral is a state). `rate` makes delta_dot itself the input (no limits applied): the actuator of
 the optimal-control layer, where the angle and rate limits are NLP constraints.
@@ -221,13 +222,20 @@ class Rudder(ForceModel):
         servo_default = DEFAULT_SERVO_TIME_CONSTANT * (vessel.scaling.factor("time") if vessel.scaling else 1.0)
         inputs = RudderInputs(
             L=vessel.particular("lpp", node.sub("model")),
-            geom=MappingProxyType({"area": node.quantity("area", "area", positive=True),
-                                   "span": node.quantity("span", "length", positive=True)}),
-            coef=MappingProxyType({k: node.number(k, **RUDDER_COEFFICIENT_RANGES.get(k, {})) for k in RUDDER_COEFFICIENTS}),
+            geom=MappingProxyType(
+                {
+                    "area": node.quantity("area", "area", positive=True),
+                    "span": node.quantity("span", "length", positive=True),
+                }
+            ),
+            coef=MappingProxyType(
+                {k: node.number(k, **RUDDER_COEFFICIENT_RANGES.get(k, {})) for k in RUDDER_COEFFICIENTS}
+            ),
             rate=node.quantity("rate_limit", "angular_speed", positive=True),
             max_angle=node.quantity("max_angle", "angle", between=(1e-6, np.pi / 2)),
             T_servo=node.quantity("servo_time_constant", "time", servo_default, nonnegative=True),
-            propeller=node.string("propeller", "propeller"), initial_angle=node.quantity("initial_angle", "angle", 0.0),
+            propeller=node.string("propeller", "propeller"),
+            initial_angle=node.quantity("initial_angle", "angle", 0.0),
             force_depth=node.quantity("force_depth", "length", None),
             command=parse_command(node.node("command", {"type": "constant", "angle": "0 deg"})),
         )

@@ -56,7 +56,10 @@ class Wind(ForceModel):
         return inputs
 
     def controls(self) -> dict[str, tuple[str, str]]:
-        return {"speed": ("m/s", "true wind speed"), "direction": ("rad", "direction the true wind blows towards, from north")}
+        return {
+            "speed": ("m/s", "true wind speed"),
+            "direction": ("rad", "direction the true wind blows towards, from north"),
+        }
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
         V = scope.scalar("speed", self.speed, "m/s")
@@ -101,12 +104,23 @@ class Sails(ForceModel):
         flat = node.number("flat", 1.0, between=(0.0, 1.0))
         sails = []
         for k, item in enumerate(items):
-            s = Node(item, f"{node.sub('sails')}[{k}]", node.base_dir, node.scaling if node.scaled_keys is None or "sails" in node.scaled_keys else None)
-            sail = Sail(s.quantity("area", "area", positive=True), tuple(s.quantity(c, "length") for c in ("x", "y", "z")),
-                        s.quantity("effective_height", "length", None, positive=True))
+            s = Node(
+                item,
+                f"{node.sub('sails')}[{k}]",
+                node.base_dir,
+                node.scaling if node.scaled_keys is None or "sails" in node.scaled_keys else None,
+            )
+            sail = Sail(
+                s.quantity("area", "area", positive=True),
+                tuple(s.quantity(c, "length") for c in ("x", "y", "z")),
+                s.quantity("effective_height", "length", None, positive=True),
+            )
             if induced and sail.effective_height is None and h_eff is None:
-                raise ScenarioError(node.sub("effective_height"), "the ORC induced drag needs the sails' effective height "
-                                    "h_eff (here or per sail); give it, or induced_drag: false for the table's drag alone")
+                raise ScenarioError(
+                    node.sub("effective_height"),
+                    "the ORC induced drag needs the sails' effective height "
+                    "h_eff (here or per sail); give it, or induced_drag: false for the table's drag alone",
+                )
             sails.append(sail)
             s.finish()
         node.string("coefficients", "orc_soft_sail", choices=("orc_soft_sail",))

@@ -148,7 +148,13 @@ def hull_mesh(form: HullForm, n_x: int = 80, n_z: int = 16, freeboard: float = 0
     u = np.linspace(0, np.pi, n_x + 1)
     xs = -L / 2 * np.cos(u)
     zb = form.draught * np.sin(np.linspace(0, np.pi / 2, n_z + 1))  # waterline to keel, fine at the bilge
-    zs = np.concatenate([np.linspace(-freeboard, 0, max(2, int(np.ceil(freeboard / (form.draught / n_z))) + 1))[:-1], zb]) if freeboard > 0 else zb
+    zs = (
+        np.concatenate(
+            [np.linspace(-freeboard, 0, max(2, int(np.ceil(freeboard / (form.draught / n_z))) + 1))[:-1], zb]
+        )
+        if freeboard > 0
+        else zb
+    )
     X, Z = np.meshgrid(xs, zs, indexing="ij")
     Y = form.half_breadth(X, Z)
     verts, faces = [], []
@@ -176,7 +182,9 @@ def box_mesh(L: float, B: float, d: float, freeboard: float = 0.0, n: int = 6) -
         n0, n1 = P.shape[0], P.shape[1]
         for i in range(n0 - 1):
             for j in range(n1 - 1):
-                faces.append([base + i * n1 + j, base + i * n1 + j + 1, base + (i + 1) * n1 + j + 1, base + (i + 1) * n1 + j])
+                faces.append(
+                    [base + i * n1 + j, base + i * n1 + j + 1, base + (i + 1) * n1 + j + 1, base + (i + 1) * n1 + j]
+                )
 
     X, Z = np.meshgrid(xs, zs, indexing="ij")
     grid(np.stack([X, np.full_like(X, B / 2), Z], -1))

@@ -1,6 +1,7 @@
 """Radiation forces from a hydrodynamic database (paper Eqs. 32, 34, 35, zero-speed part).
 
-tau_rad = -A_inf V_dot - integral_0^inf K(tau) V(t - tau) d tau,   K(t) = 2/pi integral_0^inf B(omega) cos(omega t) d omega
+tau_rad = -A_inf V_dot - integral_0^inf K(tau) V(t - tau) d tau,
+K(t) = 2/pi integral_0^inf B(omega) cos(omega t) d omega
 
 A_inf goes into M_T. The memory term has two implementations:
 (a) direct convolution over the velocity history (`convolution_force`, a numpy reference), and

@@ -53,7 +53,9 @@ def pierson_moskowitz(omega: np.ndarray, hs: float, tp: float) -> np.ndarray:
 
 
 def jonswap(omega: np.ndarray, hs: float, tp: float, gamma: float = 3.3) -> np.ndarray:
-    """JONSWAP spectrum (DNV-RP-C205 form): (1 - 0.287 ln gamma) S_PM gamma^exp(-(omega - omega_p)^2 / (2 sigma^2 omega_p^2))."""
+    """JONSWAP spectrum (DNV-RP-C205 form).
+
+    S(omega) = (1 - 0.287 ln gamma) S_PM gamma^exp(-(omega - omega_p)^2 / (2 sigma^2 omega_p^2))."""
     wp = 2 * np.pi / tp
     omega = np.asarray(omega, dtype=float)
     sigma = np.where(omega <= wp, 0.07, 0.09)

@@ -139,7 +139,10 @@ def run_figure(ds: xr.Dataset) -> Figure:
         ax.set_visible(False)
     what = (["track"] if "track" in panels else []) + ["motions"] + (
         ["controls"] if {"rudder", "propeller"} & set(panels) else []) + (["forcing extra force"] if extra else [])
-    fig.suptitle(f"{ds.attrs.get('scenario_name', '')}: {', '.join(what[:-1]) + ' and ' + what[-1] if len(what) > 1 else what[0]}")
+    fig.suptitle(
+        f"{ds.attrs.get('scenario_name', '')}: "
+        f"{', '.join(what[:-1]) + ' and ' + what[-1] if len(what) > 1 else what[0]}"
+    )
     return fig
 
 
@@ -186,9 +189,15 @@ def polar_figure(ds: xr.Dataset) -> Figure:
     for c, cond in enumerate(ds["condition"].values):
         sub = ds.sel(condition=cond)
         held_speed = np.isfinite(float(sub["held_ship_speed"]))
-        first = ("delivered_power", 1e-6, "delivered power [MW]") if held_speed else ("speed", 1 / KNOT, "ship speed [kn]")
-        panels = [first, ("power_saving", 100.0, "power saving [%]"), ("rudder_angle", 180 / np.pi, "rudder angle [deg]"),
-                  ("drift_angle", 180 / np.pi, "drift (leeway) angle [deg]")]
+        first = (
+            ("delivered_power", 1e-6, "delivered power [MW]") if held_speed else ("speed", 1 / KNOT, "ship speed [kn]")
+        )
+        panels = [
+            first,
+            ("power_saving", 100.0, "power saving [%]"),
+            ("rudder_angle", 180 / np.pi, "rudder angle [deg]"),
+            ("drift_angle", 180 / np.pi, "drift (leeway) angle [deg]"),
+        ]
         for k, (name, factor, label) in enumerate(panels):
             polar = k < 2
             ax = fig.add_subplot(n, 4, 4 * c + k + 1, projection="polar" if polar else None)

@@ -60,7 +60,9 @@ def read_vessel_file(node: Node, env: EnvironmentSpec) -> VesselSpec:
 def _vessel_file_spec(data: Any, path: Path, lines: dict[str, int], env: EnvironmentSpec, scale: float) -> VesselSpec:
     """The vessel of a parsed vessel file; its models' data remember where each key is (file, path, line)."""
     vnode = Node(data, "", path.parent)
-    rho_ref = vnode.quantity("reference_density", "density", 1025.0, positive=True)  # read before scaling is switched on
+    rho_ref = vnode.quantity(
+        "reference_density", "density", 1025.0, positive=True
+    )  # read before scaling is switched on
     scaling = FroudeScaling(scale, env.rho / rho_ref) if (scale != 1.0 or env.rho != rho_ref) else None
     vnode.scaling = scaling
     name = vnode.string("name", path.stem)
@@ -88,7 +90,10 @@ def _vessel(node: Node, finish: bool = True) -> VesselSpec:
     g.finish()
     if node.one_of("inertia", "radii_of_gyration") == "inertia":
         i = node.node("inertia")
-        c = {k: i.quantity(k, "inertia", 0.0 if k[1] != k[2] else None) for k in ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")}
+        c = {
+            k: i.quantity(k, "inertia", 0.0 if k[1] != k[2] else None)
+            for k in ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")
+        }
         for k in ("Ixx", "Iyy", "Izz"):
             if c[k] is None:
                 raise ScenarioError(i.sub(k), "missing required field")
@@ -98,14 +103,23 @@ def _vessel(node: Node, finish: bool = True) -> VesselSpec:
         r = node.node("radii_of_gyration")
         k = [r.quantity(n, "length", positive=True) for n in ("kxx", "kyy", "kzz")]
         r.finish()
-        c = {"Ixx": mass * k[0] ** 2, "Iyy": mass * k[1] ** 2, "Izz": mass * k[2] ** 2, "Ixy": 0.0, "Ixz": 0.0, "Iyz": 0.0}
+        c = {
+            "Ixx": mass * k[0] ** 2,
+            "Iyy": mass * k[1] ** 2,
+            "Izz": mass * k[2] ** 2,
+            "Ixy": 0.0,
+            "Ixz": 0.0,
+            "Iyz": 0.0,
+        }
         where = r.path
     inertia = np.array(
         [[c["Ixx"], c["Ixy"], c["Ixz"]], [c["Ixy"], c["Iyy"], c["Iyz"]], [c["Ixz"], c["Iyz"], c["Izz"]]]
     )
     eig = np.linalg.eigvalsh(inertia)
     if eig.min() <= 0:
-        raise ScenarioError(where, f"inertia tensor is not positive definite (eigenvalues {eig.min():.4g} … {eig.max():.4g} kg m^2)")
+        raise ScenarioError(
+            where, f"inertia tensor is not positive definite (eigenvalues {eig.min():.4g} … {eig.max():.4g} kg m^2)"
+        )
     if node.has("added_mass"):
         A = read_matrix_6x6(node.node("added_mass"), "mass", "inertia")
     else:
@@ -134,9 +148,14 @@ def _waves(node: Node, g: float) -> "Waves":  # noqa: F821
     depth = node.quantity("water_depth", "length", np.inf, positive=True)
     direction = node.quantity("direction", "angle")
     if kind == "regular":
-        w = Waves.regular(node.quantity("height", "length", positive=True), node.quantity("period", "time", positive=True),
-                          direction,
-                          node.quantity("phase", "angle", 0.0), depth, g)
+        w = Waves.regular(
+            node.quantity("height", "length", positive=True),
+            node.quantity("period", "time", positive=True),
+            direction,
+            node.quantity("phase", "angle", 0.0),
+            depth,
+            g,
+        )
     else:
         spread = node.node("spreading", {})
         s = spread.number("s", None, positive=True)
@@ -173,7 +192,9 @@ def _forces(items: list, path: str, base: Path, vessel: VesselSpec) -> tuple[For
 
             near = difflib.get_close_matches(kind, sorted(REGISTRY), n=1)
             hint = f"; did you mean {near[0]!r}?" if near else ""
-            raise ScenarioError(node.sub("model"), f"unknown force model {kind!r} (known: {', '.join(sorted(REGISTRY))}){hint}")
+            raise ScenarioError(
+                node.sub("model"), f"unknown force model {kind!r} (known: {', '.join(sorted(REGISTRY))}){hint}"
+            )
         name = node.string("name", kind)
         if name in names:
             raise ScenarioError(node.sub("name"), f"two force models are named {name!r}; give one a different 'name'")
@@ -295,7 +316,9 @@ def scenario_from_mapping(data: Any, text: str, path: Path | None = None) -> Sce
     top = Node(data, "", base)
     name = top.string("name", path.stem if path else "scenario")
     if not _NAME.fullmatch(name):
-        raise ScenarioError("name", f"expected letters, digits, '_', '-' or '.' (it names the output files); got {name!r}")
+        raise ScenarioError(
+            "name", f"expected letters, digits, '_', '-' or '.' (it names the output files); got {name!r}"
+        )
     description = top.string("description", "")
     environment = _environment(top.node("environment", {}))
     vnode = top.node("vessel")
@@ -323,7 +346,9 @@ def _checked_overrides(overrides: Any) -> Mapping[str, Any]:
         raise ScenarioError("overrides", f"expected a mapping of YAML paths to values; got {type(overrides).__name__}")
     for key in overrides:
         if not isinstance(key, str) or not key:
-            raise ScenarioError("overrides", f"expected YAML paths (text, e.g. 'simulation.t_end') as keys; got {key!r}")
+            raise ScenarioError(
+                "overrides", f"expected YAML paths (text, e.g. 'simulation.t_end') as keys; got {key!r}"
+            )
     return overrides
 
 

@@ -33,7 +33,9 @@ def read_initial(node: Node, forced: tuple[int, ...]) -> InitialSpec:
         for i, k in enumerate(rate_keys):
             if node.has(k):
                 if i in forced:
-                    raise ScenarioError(node.sub(k), f"{DOF_NAMES[i]} is forced: its initial rate comes from the prescribed motion")
+                    raise ScenarioError(
+                        node.sub(k), f"{DOF_NAMES[i]} is forced: its initial rate comes from the prescribed motion"
+                    )
                 rates[k] = node.quantity(k, "speed" if i < 3 else "angular_speed")
     node.finish()
     return InitialSpec(dofs, velocity, rates)

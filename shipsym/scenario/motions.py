@@ -70,7 +70,8 @@ class Harmonic(Motion):
 
 @dataclass(frozen=True)
 class SmoothStep(Motion):
-    """From `start_value` to `end_value` over [start, start + duration], quintic (C², zero rate and acceleration at the ends)."""
+    """From `start_value` to `end_value` over [start, start + duration], quintic (C², zero rate and acceleration at
+    the ends)."""
 
     kind: ClassVar[str] = "smooth_step"
     start_value: float

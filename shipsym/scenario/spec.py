@@ -71,7 +71,9 @@ class VesselSpec(_Replaceable):
     def particular(self, key: str, path: str) -> float:
         """A main particular a force model needs: an error naming it when the vessel does not give it."""
         if key not in self.particulars:
-            raise ScenarioError(path, f"this force model needs the vessel particular {key!r} (vessel.particulars.{key})")
+            raise ScenarioError(
+                path, f"this force model needs the vessel particular {key!r} (vessel.particulars.{key})"
+            )
         return self.particulars[key]
 
 
@@ -155,7 +157,9 @@ class Scenario(_Replaceable):
         for f in self.forces:
             if f.name == name:
                 return f
-        raise ScenarioError("forces", f"no force model named {name!r} (models: {', '.join(f.name for f in self.forces)})")
+        raise ScenarioError(
+            "forces", f"no force model named {name!r} (models: {', '.join(f.name for f in self.forces)})"
+        )
 
     def with_force(self, model: "ForceModel") -> "Scenario":
         """A copy with the force model of the same name replaced by `model`."""

@@ -120,8 +120,9 @@ def finite(value: float, path: str, given: Any = None) -> float:
     if not np.isfinite(value):
         raise ScenarioError(path, f"expected a finite value; got {given if given is not None else value!r}")
     if abs(value) > LARGEST_SI:
-        raise ScenarioError(path, f"{given if given is not None else value!r} is out of range (more than {LARGEST_SI:g} "
-                            "in SI units)")
+        raise ScenarioError(
+            path, f"{given if given is not None else value!r} is out of range (more than {LARGEST_SI:g} in SI units)"
+        )
     return value
 
 

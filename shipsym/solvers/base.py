@@ -126,7 +126,9 @@ class SimulationResult:
     steps: int  #: RK4 or DOPRI5 steps taken (0 for CVODES, whose steps are internal)
     wall_time: float  #: integration and output evaluation, s (compilation and loading excluded)
     prepare_time: float = 0.0  #: building, compiling or loading the solver's loop, s
-    code: str = "interpreted"  #: what ran: "C -O2 (cached)", "C -O0 (optimised build in the background)", "interpreted", …
+    code: str = (
+        "interpreted"  #: what ran: "C -O2 (cached)", "C -O0 (optimised build in the background)", "interpreted", …
+    )
     options: dict[str, Any] = field(default_factory=dict)  #: the solver's settings (rtol, atol, …)
     #: the states alone, s (DOPRI5, CVODES: outputs are evaluated after; RK4 evaluates them in its loop)
     integration_time: float | None = None
@@ -151,7 +153,11 @@ class SimulationResult:
 
     def at(self, name: str, time: float) -> float:
         """The value of a variable at an output time (the nearest output, which must be within 1e-9 s)."""
-        if isinstance(time, bool) or not isinstance(time, (int, float, np.integer, np.floating)) or not np.isfinite(time):
+        if (
+            isinstance(time, bool)
+            or not isinstance(time, (int, float, np.integer, np.floating))
+            or not np.isfinite(time)
+        ):
             raise SolverError(f"at(): expected a finite time in s; got {time!r}")
         k = int(np.argmin(np.abs(self.t - time)))
         if abs(self.t[k] - time) > 1e-9 * max(1.0, abs(time)):

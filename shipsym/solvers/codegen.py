@@ -66,9 +66,14 @@ def write_standalone(model: ShipModel, directory: str | Path, name: str = "ships
         nnz=jac.sparsity_out(0).nnz(), nw=max(max(sizes), 1), niw=max(rhs.sz_iw(), jac.sz_iw(), 1),
     )
     (out / "example.c").write_text(example)
-    (out / "Makefile").write_text(f"example: example.c {name}.c {name}.h\n\t$(CC) -O2 -o example example.c {name}.c -lm\n")
+    (out / "Makefile").write_text(
+        f"example: example.c {name}.c {name}.h\n\t$(CC) -O2 -o example example.c {name}.c -lm\n"
+    )
     (out / "parameters.txt").write_text(
-        "".join(f"{k}\t{n}\t{v:.17g}\t{u}\n" for k, (n, v, u) in enumerate(zip(model.parameters.names, p, model.parameters.units)))
+        "".join(
+            f"{k}\t{n}\t{v:.17g}\t{u}\n"
+            for k, (n, v, u) in enumerate(zip(model.parameters.names, p, model.parameters.units))
+        )
     )
     paths += [out / "example.c", out / "Makefile", out / "parameters.txt"]
     return paths

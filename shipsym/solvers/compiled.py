@@ -84,7 +84,9 @@ def generate_source(functions: list[ca.Function], name: str, *, with_header: boo
 
 
 def _flags(flags: tuple[str, ...] | None, native: bool = False) -> list[str]:
-    return list(DEFAULT_FLAGS if flags is None else (*flags, "-fPIC", "-shared")) + (["-march=native"] if native else [])
+    return list(DEFAULT_FLAGS if flags is None else (*flags, "-fPIC", "-shared")) + (
+        ["-march=native"] if native else []
+    )
 
 
 def _library(name: str, source: str, flags: list[str], cc: str) -> Path:
@@ -303,9 +305,11 @@ class LoopBuild:
         now = ("CasADi's interpreter meanwhile" if quick == "interpreted" else
                f"a quick -O0 build now (about {SECONDS_PER_MB['-O0'] * size:.0f} s)")
         if announce is not None:
-            announce(f"compiling {name} ({size:.1f} MB of C): {now}, the optimised {level} build in the background "
-                     f"(about {SECONDS_PER_MB.get(level, 10.0) * size:.0f} s{'' if started else ', already under way'}; "
-                     f"cached in {cache_dir()}, used as soon as it is ready)")
+            announce(
+                f"compiling {name} ({size:.1f} MB of C): {now}, the optimised {level} build in the background "
+                f"(about {SECONDS_PER_MB.get(level, 10.0) * size:.0f} s{'' if started else ', already under way'}; "
+                f"cached in {cache_dir()}, used as soon as it is ready)"
+            )
         if quick == "interpreted":
             self.code = "interpreted (optimised build in the background)"
             return

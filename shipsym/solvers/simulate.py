@@ -14,7 +14,15 @@ from ..core.model import ShipModel, quaternion_gain
 from ..errors import SolverError
 from ..scenario.initial import parse_initial
 from ..scenario.spec import InitialSpec
-from .base import SimulationResult, Solver, TimeGrid, check_finite_start, memory_budget, solver_option, warn_on_envelopes
+from .base import (
+    SimulationResult,
+    Solver,
+    TimeGrid,
+    check_finite_start,
+    memory_budget,
+    solver_option,
+    warn_on_envelopes,
+)
 from .registry import SOLVER_NAMES, SOLVERS
 
 
@@ -33,7 +41,9 @@ def _parameter_vector(model: ShipModel, p: Any) -> np.ndarray:
     try:
         vector = np.array(p, dtype=float)
     except (TypeError, ValueError):
-        raise SolverError(f"p: expected {model.parameters.size} numbers (model.parameter_values()); got {p!r}") from None
+        raise SolverError(
+            f"p: expected {model.parameters.size} numbers (model.parameter_values()); got {p!r}"
+        ) from None
     if vector.shape != (model.parameters.size,):
         raise SolverError(f"p: expected a vector of {model.parameters.size} parameters; got shape {vector.shape}")
     if not np.all(np.isfinite(vector)):

@@ -200,12 +200,31 @@ def _peer_turning(ds, tol: float):
     k = 0.5 * rho * L**2 * d
     c = hull.coef
     basic = Mmg3DofBasicParams(
-        L_pp=L, B=v.particular("beam", "vessel"), d=d, x_G=float(v.cog[0]), D_p=prop.D, m=v.mass, I_zG=float(v.inertia[2, 2]),
-        A_R=rud.geom["area"], η=prop.D / rud.geom["span"], m_x=k * c["m_x"], m_y=k * c["m_y"],
-        J_z=k * L**2 * c["J_z"], f_α=rud.coef["f_alpha"], ϵ=rud.coef["epsilon"], t_R=rud.coef["t_R"],
-        x_R=rud.coef["x_R"] * L, a_H=rud.coef["a_H"], x_H=rud.coef["x_H"] * L, γ_R_minus=rud.coef["gamma_R_negative"],
-        γ_R_plus=rud.coef["gamma_R_positive"], l_R=rud.coef["l_R"], κ=rud.coef["kappa"], t_P=prop.t_P,
-        w_P0=prop.w_P0, x_P=prop.x_P,
+        L_pp=L,
+        B=v.particular("beam", "vessel"),
+        d=d,
+        x_G=float(v.cog[0]),
+        D_p=prop.D,
+        m=v.mass,
+        I_zG=float(v.inertia[2, 2]),
+        A_R=rud.geom["area"],
+        η=prop.D / rud.geom["span"],
+        m_x=k * c["m_x"],
+        m_y=k * c["m_y"],
+        J_z=k * L**2 * c["J_z"],
+        f_α=rud.coef["f_alpha"],
+        ϵ=rud.coef["epsilon"],
+        t_R=rud.coef["t_R"],
+        x_R=rud.coef["x_R"] * L,
+        a_H=rud.coef["a_H"],
+        x_H=rud.coef["x_H"] * L,
+        γ_R_minus=rud.coef["gamma_R_negative"],
+        γ_R_plus=rud.coef["gamma_R_positive"],
+        l_R=rud.coef["l_R"],
+        κ=rud.coef["kappa"],
+        t_P=prop.t_P,
+        w_P0=prop.w_P0,
+        x_P=prop.x_P,
     )
     man = Mmg3DofManeuveringParams(
         k_0=prop.kt[0], k_1=prop.kt[1], k_2=prop.kt[2], R_0_dash=hull.R0,
@@ -265,9 +284,12 @@ def run_turning_benchmark(tol: float = 1e-8) -> dict[str, float]:
         ratio = runs[peer][1] / runs["shipsym 3 DOF (forcing), dopri5"][1]
         ratio6 = runs[peer][1] / runs["shipsym 6 DOF, dopri5"][1]
         out = {"turning_speedup_3dof": ratio, "turning_speedup_6dof": ratio6}
-        print(f"  speed-up over shipmmg: {ratio:.0f}x (3 DOF; reference machine {REFERENCE['turning speed-up 3 DOF']:.0f}x), "
-              f"{ratio6:.0f}x (6 DOF). shipmmg uses the older wake w_P = w_P0 exp(-4 beta_P^2), so about 1 % "
-              "difference in the indices is expected")
+        print(
+            f"  speed-up over shipmmg: {ratio:.0f}x "
+            f"(3 DOF; reference machine {REFERENCE['turning speed-up 3 DOF']:.0f}x), "
+            f"{ratio6:.0f}x (6 DOF). shipmmg uses the older wake w_P = w_P0 exp(-4 beta_P^2), so about 1 % "
+            "difference in the indices is expected"
+        )
     return out
 
 
@@ -308,7 +330,11 @@ def run_sweep_benchmark(n_cases: int = 1000, dt: float = 0.5) -> dict[str, float
     start = time.perf_counter()
     out = sweep(S0, 0.0, dt, P).full()
     wall = time.perf_counter() - start
-    out = out.reshape(6, n_cases, n_out) if out.shape[1] == n_cases * n_out else out.reshape(6, n_out, n_cases).transpose(0, 2, 1)
+    out = (
+        out.reshape(6, n_cases, n_out)
+        if out.shape[1] == n_cases * n_out
+        else out.reshape(6, n_out, n_cases).transpose(0, 2, 1)
+    )
     y, q = out[1], out[2:]
     psi = np.unwrap(np.arctan2(2 * (q[1] * q[2] + q[0] * q[3]), 1 - 2 * (q[2] ** 2 + q[3] ** 2)), axis=1)
     td = np.full(n_cases, np.nan)

@@ -35,7 +35,9 @@ def _table(ident: Identification, other: Identification | None, labels: tuple[st
         head += f" {labels[1]} | diff. |"
         rule += " --- | --- |"
     lines = [head, rule]
-    names = [("mmg_hull", n) for n in ("m_x", "m_y", "J_z") + HULL_X + HULL_Y + HULL_N] + [("rudder", n) for n in RUDDER]
+    names = [("mmg_hull", n) for n in ("m_x", "m_y", "J_z") + HULL_X + HULL_Y + HULL_N] + [
+        ("rudder", n) for n in RUDDER
+    ]
     for block, name in names:
         ref = vessel[block][name]
         row = f"| {name} | {ref:g} |"
@@ -61,21 +63,33 @@ def captive_section(out: Path) -> list[str]:
     kinds = {k: int((ds["type"].values == k).sum()) for k in dict.fromkeys(ds["type"].values)}
     drift = ds.isel(test=np.nonzero((ds["type"].values == "static_drift"))[0])
     big = drift.isel(test=int(np.argmax(np.abs(drift["drift_angle"].values))))
-    lines = ["", "## Virtual towing tank: captive tests and identification", "",
-             f"`scenarios/kvlcc2_captive.yaml` (`kvlcc2_captive.png`): {ds.sizes['test']} captive tests of the KVLCC2 "
-             f"model (L = {spec.length:.2f} m) on the carriage by the forcing method — "
-             + ", ".join(f"{n} {k.replace('_', ' ')}" for k, n in kinds.items()) +
-             f" — heave and pitch free (at {np.degrees(float(big['drift_angle'])):.0f}° drift the model sinks "
-             f"{1e6 * float(big['sinkage']):.3g} µm — the MMG model has no vertical hydrodynamic force — and trims "
-             f"{np.degrees(float(big['trim'])):.4f}° under the moment of the lateral forces acting below G), roll held. The "
-             "hydrodynamic force is the rig force with the model's rigid-body inertia taken off; `shipsym identify` "
-             "fits the MMG coefficients back:", ""]
+    lines = [
+        "",
+        "## Virtual towing tank: captive tests and identification",
+        "",
+        f"`scenarios/kvlcc2_captive.yaml` (`kvlcc2_captive.png`): {ds.sizes['test']} captive tests of the KVLCC2 "
+        f"model (L = {spec.length:.2f} m) on the carriage by the forcing method — "
+        + ", ".join(f"{n} {k.replace('_', ' ')}" for k, n in kinds.items())
+        + f" — heave and pitch free (at {np.degrees(float(big['drift_angle'])):.0f}° drift the model sinks "
+        f"{1e6 * float(big['sinkage']):.3g} µm — the MMG model has no vertical hydrodynamic force — and trims "
+        f"{np.degrees(float(big['trim'])):.4f}° under the moment of the lateral forces acting below G), roll held. The "
+        "hydrodynamic force is the rig force with the model's rigid-body inertia taken off; `shipsym identify` "
+        "fits the MMG coefficients back:",
+        "",
+    ]
     lines += _table(ident, rad_ident, ("identified, model", "identified, full scale with radiation"))
-    worst = max(abs(c.value / _vessel_models()[b][n] - 1) for b, coefs in (("mmg_hull", ident.hull), ("rudder", ident.rudder))
-                for n, c in coefs.items())
-    lines += ["", f"At model scale every coefficient comes back within {100 * worst:.3f} % (the MMG model regularises U "
-                  f"by {U_REGULARISATION:g} sqrt(gL), which is what is left); the free heave and pitch change nothing because the MMG "
-                  "hull force does not depend on sinkage or trim. With the committed ship's turning circle:", ""]
+    worst = max(
+        abs(c.value / _vessel_models()[b][n] - 1)
+        for b, coefs in (("mmg_hull", ident.hull), ("rudder", ident.rudder))
+        for n, c in coefs.items()
+    )
+    lines += [
+        "",
+        f"At model scale every coefficient comes back within {100 * worst:.3f} % (the MMG model regularises U "
+        f"by {U_REGULARISATION:g} sqrt(gL), which is what is left); the free heave and pitch change nothing because the MMG "
+        "hull force does not depend on sinkage or trim. With the committed ship's turning circle:",
+        "",
+    ]
     path = scenarios_dir() / "yy2015" / "kvlcc2_turning_35_stbd.yaml"
     original = indices(simulate(ShipModel(load_scenario(path)), progress=False).to_dataset()).values
     values = ident.values()
@@ -84,18 +98,24 @@ def captive_section(out: Path) -> list[str]:
     again = indices(simulate(ShipModel(load_edited(path, add=add)), progress=False).to_dataset()).values
     lines += ["| 35° turn, 7 m model | vessel file | identified coefficients | diff. |", "| --- | --- | --- | --- |"]
     for key in ("advance", "tactical_diameter"):
-        lines.append(f"| {LABELS[key]} | {original[key]:.4f} | {again[key]:.4f} | {100 * (again[key] / original[key] - 1):+.4f} % |")
+        lines.append(
+            f"| {LABELS[key]} | {original[key]:.4f} | {again[key]:.4f} | {100 * (again[key] / original[key] - 1):+.4f} % |"
+        )
     m_y = rad_ident.hull["m_y"].value
     shift = rad_ident.hull["X_vr"].value - _vessel_models()["mmg_hull"]["X_vr"]
-    lines += ["", f"`scenarios/kvlcc2_captive_radiation.yaml` (`kvlcc2_captive_radiation.png`): the full-scale ship of "
-                  "`kvlcc2_radiation_calm.yaml`, whose sway and yaw added masses come from the Capytaine database "
-                  "(A(∞) and the state-space memory; the MMG m_y and J_z set to 0), heave and pitch free. The hull "
-                  f"and rudder coefficients come back as before except X'_vr, off by {shift:+.4f} = −m'_y "
-                  f"({-m_y:+.4f}): the radiation model, without forward-speed terms, exerts no added-mass Coriolis force "
-                  "+m_y v_m r, which the MMG model has and the identification takes off. The added masses now depend "
-                  "on the PMM frequency, as the BEM added mass does:", "",
-                  "| w' | w [rad/s] | m'_y (PMM) | m'_y (BEM A22) | J'_z (PMM) | J'_z (BEM A66) |",
-                  "| --- | --- | --- | --- | --- | --- |"]
+    lines += [
+        "",
+        f"`scenarios/kvlcc2_captive_radiation.yaml` (`kvlcc2_captive_radiation.png`): the full-scale ship of "
+        "`kvlcc2_radiation_calm.yaml`, whose sway and yaw added masses come from the Capytaine database "
+        "(A(∞) and the state-space memory; the MMG m_y and J_z set to 0), heave and pitch free. The hull "
+        f"and rudder coefficients come back as before except X'_vr, off by {shift:+.4f} = −m'_y "
+        f"({-m_y:+.4f}): the radiation model, without forward-speed terms, exerts no added-mass Coriolis force "
+        "+m_y v_m r, which the MMG model has and the identification takes off. The added masses now depend "
+        "on the PMM frequency, as the BEM added mass does:",
+        "",
+        "| w' | w [rad/s] | m'_y (PMM) | m'_y (BEM A22) | J'_z (PMM) | J'_z (BEM A66) |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
     db = xr.open_dataset(scenarios_dir() / "hydrodb" / "kvlcc2.nc")
     L, d, rho = rad.attrs["lpp"], rad.attrs["draught"], rad.attrs["water_density"]
     U = float(rad["speed"][0])
@@ -135,12 +155,15 @@ def _heel(spec, ident: Identification) -> list[str]:
     worst = max(change, key=change.get)
     linear = max(change[n] for n in ("Y_v", "Y_r", "N_v", "N_r"))
     worst_name = worst.replace("_", "'_", 1)  # Y_rrr -> Y'_rrr
-    return [f"With roll free as well (the {ds.sizes['test']} steady tests again), the model heels "
-            f"{np.degrees(float(ds['heel'][k_drift])):.2f}° at {np.degrees(float(ds['drift_angle'][k_drift])):.0f}° drift "
-            f"and {np.degrees(float(ds['heel'][k_cmt])):.2f}° in the circular motion at r' = "
-            f"{float(ds['yaw_rate'][k_cmt]):g}, β = {np.degrees(float(ds['drift_angle'][k_cmt])):.0f}° (the lateral forces "
-            "act below G, `force_depth`). The identified hull coefficients move from the roll-held ones by at most "
-            f"{100 * change[worst]:.2f} % ({worst_name}, a small one), the linear ones by "
-            f"{100 * linear:.3f} % or less: the MMG hull and rudder forces have no heel terms, but in heeled body axes "
-            "the carriage's yaw rate and drift are not exactly the body's (r = ψ̇ cos φ), which the identification, "
-            "written in the carriage's β and r', absorbs.", ""]
+    return [
+        f"With roll free as well (the {ds.sizes['test']} steady tests again), the model heels "
+        f"{np.degrees(float(ds['heel'][k_drift])):.2f}° at {np.degrees(float(ds['drift_angle'][k_drift])):.0f}° drift "
+        f"and {np.degrees(float(ds['heel'][k_cmt])):.2f}° in the circular motion at r' = "
+        f"{float(ds['yaw_rate'][k_cmt]):g}, β = {np.degrees(float(ds['drift_angle'][k_cmt])):.0f}° (the lateral forces "
+        "act below G, `force_depth`). The identified hull coefficients move from the roll-held ones by at most "
+        f"{100 * change[worst]:.2f} % ({worst_name}, a small one), the linear ones by "
+        f"{100 * linear:.3f} % or less: the MMG hull and rudder forces have no heel terms, but in heeled body axes "
+        "the carriage's yaw rate and drift are not exactly the body's (r = ψ̇ cos φ), which the identification, "
+        "written in the carriage's β and r', absorbs.",
+        "",
+    ]

@@ -9,8 +9,18 @@ import xarray as xr
 
 from ..analysis.manoeuvres import LABELS, indices
 from ..io.plotting import save_figure
-from .common import (PAPER_PSI_1200, PAPER_PSI_300, PAPER_RUDDER_AREA_RATIO, degrees_text, paper_rudder_area, heading_deg, mean_over, run_case, scenario,
-                     value_at)
+from .common import (
+    PAPER_PSI_1200,
+    PAPER_PSI_300,
+    PAPER_RUDDER_AREA_RATIO,
+    degrees_text,
+    paper_rudder_area,
+    heading_deg,
+    mean_over,
+    run_case,
+    scenario,
+    value_at,
+)
 from .figures import forces_figure, motions_figure, trajectory_figure, zigzag_figure
 from ..scenario.units import KNOT
 from ..core.forcing import FORCE_COMPONENTS
@@ -36,16 +46,28 @@ def calm_water_section(out: Path) -> list[str]:
     free = run_case("forced_heading_free", out)
     yaw = run_case("forced_heading_yaw_moment", out)
     rud = run_case("forced_heading_perfect_rudder", out)
-    save_figure(motions_figure({"oblique towing (1/110)": ot}, "Oblique towing: motions (cf. paper Fig. 3)", prescribed=True),
-                out / "fig3_oblique_towing_motions.png")
+    save_figure(
+        motions_figure({"oblique towing (1/110)": ot}, "Oblique towing: motions (cf. paper Fig. 3)", prescribed=True),
+        out / "fig3_oblique_towing_motions.png",
+    )
     save_figure(forces_figure({"full model": ot, "bare hull": bare}, "Oblique towing: extra force (cf. paper Fig. 4)"),
                 out / "fig4_oblique_towing_extra_force.png")
-    save_figure(motions_figure({"heading free": free, "heading forced (yaw moment)": yaw},
-                               "Heading free vs forced to 0° (cf. paper Fig. 5, no waves)"), out / "fig5_heading_free_vs_forced.png")
+    save_figure(
+        motions_figure(
+            {"heading free": free, "heading forced (yaw moment)": yaw},
+            "Heading free vs forced to 0° (cf. paper Fig. 5, no waves)",
+        ),
+        out / "fig5_heading_free_vs_forced.png",
+    )
     save_figure(motions_figure({"pure yaw moment": yaw, "perfect rudder (χ_rd = −170 m)": rud},
                                "Forced heading: two T_τμ (cf. paper Fig. 6)"), out / "fig6_forced_heading_motions.png")
-    save_figure(forces_figure({"pure yaw moment": yaw, "perfect rudder (χ_rd = −170 m)": rud},
-                              "Forced heading: extra force (cf. paper Fig. 7)"), out / "fig7_forced_heading_extra_force.png")
+    save_figure(
+        forces_figure(
+            {"pure yaw moment": yaw, "perfect rudder (χ_rd = −170 m)": rud},
+            "Forced heading: extra force (cf. paper Fig. 7)",
+        ),
+        out / "fig7_forced_heading_extra_force.png",
+    )
     man = {}
     for name in MANOEUVRES:
         six = run_case(name, out)

@@ -39,9 +39,21 @@ def setup_sensitivity() -> list[tuple[str, str, tuple[float, float, float]]]:
         ("without the added-mass Coriolis terms", "no_coriolis", _psi(no_cor)),
         (f"rudder {area:.1f} m² (paper Table 1)", "rudder", _psi(std, std.parameter_values(big))),
         ("both", "both", _psi(no_cor, no_cor.parameter_values(big))),
-        ("both and the MMG R'_0 resistance: the paper set-up", "paper", _psi(ShipModel(scenario("forced_heading_free_paper_setup")))),
-        ("with the ORC induced drag (h_eff 50 m): the committed set-up", "induced", _psi(ShipModel(scenario("forced_heading_free")))),
-        ("sails flattened to 0.62 (sails with the table's drag)", "flat", _psi(std, std.parameter_values({"sails.flat": 0.62}))),
+        (
+            "both and the MMG R'_0 resistance: the paper set-up",
+            "paper",
+            _psi(ShipModel(scenario("forced_heading_free_paper_setup"))),
+        ),
+        (
+            "with the ORC induced drag (h_eff 50 m): the committed set-up",
+            "induced",
+            _psi(ShipModel(scenario("forced_heading_free"))),
+        ),
+        (
+            "sails flattened to 0.62 (sails with the table's drag)",
+            "flat",
+            _psi(std, std.parameter_values({"sails.flat": 0.62})),
+        ),
         ("starting at 19.6 kn (sails with the table's drag)", "fast", _psi(std, initial=fast)),
     ]
 
@@ -52,12 +64,17 @@ def paper_setup_section() -> list[str]:
     u0 = sc.initial.velocity["u"]
     rpm = sc.force("propeller").speed.constant * 30 / np.pi
     trim = self_propulsion_speed(ShipModel(sc), u0) * 30 / np.pi
-    lines = ["", "## §3.3 as the authors' code most likely ran it", "",
-             "`forced_heading_*_paper_setup.yaml` (the key-numbers table's 'paper set-up' column): no MMG added-mass "
-             f"Coriolis terms (the authors' xdyn of 2023 had none), the rudder area of the paper's Table 1 "
-             f"({paper_rudder_area(sc):.1f} m²), the MMG R'_0 resistance (its self-propulsion speed at {u0 / KNOT:g} kn with the "
-             f"sails is {trim:.2f} rpm, the paper's {rpm:g} rpm: a hypothesis, not a fact) and the sails' table drag "
-             "without induced drag; each choice and its evidence are in the scenarios' descriptions.", ""]
+    lines = [
+        "",
+        "## §3.3 as the authors' code most likely ran it",
+        "",
+        "`forced_heading_*_paper_setup.yaml` (the key-numbers table's 'paper set-up' column): no MMG added-mass "
+        f"Coriolis terms (the authors' xdyn of 2023 had none), the rudder area of the paper's Table 1 "
+        f"({paper_rudder_area(sc):.1f} m²), the MMG R'_0 resistance (its self-propulsion speed at {u0 / KNOT:g} kn with the "
+        f"sails is {trim:.2f} rpm, the paper's {rpm:g} rpm: a hypothesis, not a fact) and the sails' table drag "
+        "without induced drag; each choice and its evidence are in the scenarios' descriptions.",
+        "",
+    ]
     rows = setup_sensitivity()
     lines += ["### What each set-up choice does to the free-heading drift (no waves)", "",
               "| set-up | ψ at 300 s | ψ at 600 s | ψ at 1200 s | independent check (300 / 600 / 1200 s) |",
@@ -67,9 +84,13 @@ def paper_setup_section() -> list[str]:
         lines.append(f"| {label} | {a:.1f}° | {b:.1f}° | {c:.1f}° | {i[0]:g}° / {i[1]:g}° / {i[2]:g}° |")
     worst = max(abs(r[2][k] - INDEPENDENT[r[1]][k]) for r in rows for k in range(3))
     paper_row = next(r for r in rows if r[1] == "paper")[2]
-    lines += ["", f"shipsym and the independent check (its own 3-DOF MMG, Holtrop-Mennen and sail code) agree "
-              f"within {worst:.1f}° on every row. No single choice reaches the paper's {degrees_text(PAPER_PSI_1200)} at "
-              f"1200 s; the paper set-up gives {paper_row[2]:.0f}° ({paper_row[0]:.1f}° at 300 s against the paper's "
-              f"{degrees_text(PAPER_PSI_300)}). The independent check finds the ship course-unstable to port with the rudder "
-              "fixed, so that small differences in the yaw balance grow: the drift is a sensitive measure of the set-up.", ""]
+    lines += [
+        "",
+        f"shipsym and the independent check (its own 3-DOF MMG, Holtrop-Mennen and sail code) agree "
+        f"within {worst:.1f}° on every row. No single choice reaches the paper's {degrees_text(PAPER_PSI_1200)} at "
+        f"1200 s; the paper set-up gives {paper_row[2]:.0f}° ({paper_row[0]:.1f}° at 300 s against the paper's "
+        f"{degrees_text(PAPER_PSI_300)}). The independent check finds the ship course-unstable to port with the rudder "
+        "fixed, so that small differences in the yaw balance grow: the drift is a sensitive measure of the set-up.",
+        "",
+    ]
     return lines

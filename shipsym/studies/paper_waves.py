@@ -25,15 +25,23 @@ def waves_section(out: Path) -> list[str]:
                 out / "fig7_waves_forced_heading_extra_force.png")
     psi = heading_deg(free).to_dataset(name="psi")
     waves = scenario("forced_heading_waves_free").environment.waves
-    H, T, direction = 2 * float(waves.amplitude[0]), 2 * np.pi / float(waves.omega[0]), np.degrees(float(waves.direction[0]))
+    H, T, direction = (
+        2 * float(waves.amplitude[0]),
+        2 * np.pi / float(waves.omega[0]),
+        np.degrees(float(waves.direction[0])),
+    )
     panels = int(value_at(free, "nonlinear_hydrostatics_panels", 0.0))
     late = dict(time=slice(600, 1200))
     return [
-        "", f"## §3.3 in wind and waves (regular wave T = {T:g} s, H = {H:g} m towards {direction:g}°)", "",
+        "",
+        f"## §3.3 in wind and waves (regular wave T = {T:g} s, H = {H:g} m towards {direction:g}°)",
+        "",
         f"Nonlinear hydrostatics and Froude-Krylov on the parametric hull mesh ({panels} triangles), radiation "
         "(state space fitted to the committed Capytaine database) and diffraction (Eq. 36), plus a viscous roll "
-        "damping (the radiation roll damping of a ship is small).", "",
-        "| quantity | paper | shipsym |", "| --- | --- | --- |",
+        "damping (the radiation roll damping of a ship is small).",
+        "",
+        "| quantity | paper | shipsym |",
+        "| --- | --- | --- |",
         f"| ψ at 300 s, heading free | {degrees_text(PAPER_PSI_300)} | {value_at(psi, 'psi', 300.0):.1f}° |",
         f"| ψ at 1200 s, heading free | {degrees_text(PAPER_PSI_1200)} | {value_at(psi, 'psi', 1200.0):.1f}° |",
         f"| max \\|ψ\\| with the heading forced | 0 | {np.degrees(np.abs(yaw.psi).max()):.1e}° |",
@@ -43,8 +51,10 @@ def waves_section(out: Path) -> list[str]:
         f"| mean yaw moment 600–1200 s (pure yaw moment) | Fig. 7 | {mean_over(yaw, 'extra_force_N', 600, 1200) / 1e6:.2f} MN m |",
         f"| mean side force μ 600–1200 s (perfect rudder) | Fig. 7 | {mean_over(rud, 'mu_psi', 600, 1200) / 1e3:.1f} kN |",
         f"| max \\|y\\| difference, yaw moment vs perfect rudder | hardly visible | {float(np.abs(yaw.y - rud.y).max()):.1f} m |",
-        "", "As without waves, the free heading drifts towards the wind faster than in the paper; the wave adds the "
+        "",
+        "As without waves, the free heading drifts towards the wind faster than in the paper; the wave adds the "
         "first-order heave, roll and pitch motions but little mean yaw moment. The departures listed above (hull "
         "lines and resistance, sail height, initial speed) explain the difference; the hull mesh here is the "
-        "parametric KVLCC2-like form, not the model's lines.", "",
+        "parametric KVLCC2-like form, not the model's lines.",
+        "",
     ]

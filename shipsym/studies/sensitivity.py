@@ -55,14 +55,18 @@ def sensitivity_section() -> list[str]:
              "| assumption | ψ at 300 s | ψ at 1200 s |", "| --- | --- | --- |"]
     lines += [f"| {name} | {a:.1f}° | {b:.1f}° |" for name, a, b in rows]
     heights = rows[:3]
-    lines += ["", f"Paper: {degrees_text(PAPER_PSI_300)} at 300 s and {degrees_text(PAPER_PSI_1200)} at 1200 s. The "
-              f"sail height moves the 1200 s heading by {max(h[2] for h in heights) - min(h[2] for h in heights):.1f}° "
-              "over 30–50 m: it changes the heel, not the yaw balance; the sails' longitudinal position, the initial "
-              f"speed and the resistance set-up move the drift markedly (the MMG R'_0 of the 7 m model gives "
-              f"{ratio:.1f} times the full-scale Holtrop-Mennen resistance at {sc.initial.velocity['u'] / KNOT:g} kn: the "
-              "ship is slower and, as the initial-speed rows show, a slower ship drifts less). None of these alone "
-              f"brings the 1200 s heading to the paper's {degrees_text(PAPER_PSI_1200)}. One compiled model serves the "
-              "first sweeps (the centres of effort are parameters).", ""]
+    lines += [
+        "",
+        f"Paper: {degrees_text(PAPER_PSI_300)} at 300 s and {degrees_text(PAPER_PSI_1200)} at 1200 s. The "
+        f"sail height moves the 1200 s heading by {max(h[2] for h in heights) - min(h[2] for h in heights):.1f}° "
+        "over 30–50 m: it changes the heel, not the yaw balance; the sails' longitudinal position, the initial "
+        f"speed and the resistance set-up move the drift markedly (the MMG R'_0 of the 7 m model gives "
+        f"{ratio:.1f} times the full-scale Holtrop-Mennen resistance at {sc.initial.velocity['u'] / KNOT:g} kn: the "
+        "ship is slower and, as the initial-speed rows show, a slower ship drifts less). None of these alone "
+        f"brings the 1200 s heading to the paper's {degrees_text(PAPER_PSI_1200)}. One compiled model serves the "
+        "first sweeps (the centres of effort are parameters).",
+        "",
+    ]
     return lines
 
 
@@ -80,13 +84,20 @@ def waves_sensitivity_section() -> list[str]:
     def row(label: str, model: ShipModel, p=None) -> tuple:
         return (label, *drift(model, p))
 
-    rows = [row(f"as committed ({mesh_node['stations']} stations x {mesh_node['levels']} levels, "
-                f"{len(mesh.faces)} panels, roll damping {b_roll:.0e} N m s, Holtrop-Mennen)".replace("e+0", "e"), base)]
+    rows = [
+        row(
+            f"as committed ({mesh_node['stations']} stations x {mesh_node['levels']} levels, "
+            f"{len(mesh.faces)} panels, roll damping {b_roll:.0e} N m s, Holtrop-Mennen)".replace("e+0", "e"),
+            base,
+        )
+    ]
     for f in (0.5, 2.0):
         p = base.parameter_values()
         p[i_roll] = f * b_roll
         rows.append(row(f"viscous roll damping x {f:g}", base, p))
-    fine = scenario(name, set={"forces.nonlinear_hydrostatics.mesh.stations": 45, "forces.nonlinear_hydrostatics.mesh.levels": 9})
+    fine = scenario(
+        name, set={"forces.nonlinear_hydrostatics.mesh.stations": 45, "forces.nonlinear_hydrostatics.mesh.levels": 9}
+    )
     rows.append(row("finer hull mesh (45 stations x 9 levels)", ShipModel(fine)))
     rows.append(row("resistance: MMG R'_0 instead of Holtrop-Mennen", ShipModel(with_mmg_resistance(name))))
     lines = ["", "### Sensitivity of the wave case to its assumptions (heading free)", "",

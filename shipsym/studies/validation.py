@@ -43,22 +43,30 @@ def validation_section(out: Path) -> list[str]:
     full = load_scenario(scenarios_dir() / "kvlcc2_turning_35_stbd.yaml").force("propeller").speed.constant
     model = load_scenario(scenarios_dir() / "yy2015" / "kvlcc2_turning_35_stbd.yaml")
     scale = model.vessel.scaling.scale
-    lines = ["", "## Validation: the MMG standard method's manoeuvres at model scale (Yasukawa & Yoshimura 2015)", "",
-             f"`scenarios/yy2015/`: the KVLCC2 model, L = {model.vessel.particular('lpp', 'vessel'):.1f} m (1/{scale:.1f}), "
-             f"U0 = {model.initial.velocity['u']:.3f} m/s, propeller at that paper's "
-             f"{model.force('propeller').speed.constant / (2 * np.pi):.1f} rps (the full-scale scenarios' self-propulsion "
-             f"speed, {full * 30 / np.pi:.0f} rpm, would be {full / (2 * np.pi) * np.sqrt(scale):.1f} rps here), MMG R'_0 "
-             "resistance, rudder 2.34°/s full scale Froude-scaled, basin water. The published values are transcribed "
-             "second-hand and not verified against the paper.", "",
-             "| manoeuvre | index | shipsym 6 DOF | shipsym 3 DOF | YY2015 simulation | free running (MARIN) | "
-             "6 DOF vs YY2015 sim. |", "| --- | --- | --- | --- | --- | --- | --- |"]
+    lines = [
+        "",
+        "## Validation: the MMG standard method's manoeuvres at model scale (Yasukawa & Yoshimura 2015)",
+        "",
+        f"`scenarios/yy2015/`: the KVLCC2 model, L = {model.vessel.particular('lpp', 'vessel'):.1f} m (1/{scale:.1f}), "
+        f"U0 = {model.initial.velocity['u']:.3f} m/s, propeller at that paper's "
+        f"{model.force('propeller').speed.constant / (2 * np.pi):.1f} rps (the full-scale scenarios' self-propulsion "
+        f"speed, {full * 30 / np.pi:.0f} rpm, would be {full / (2 * np.pi) * np.sqrt(scale):.1f} rps here), MMG R'_0 "
+        "resistance, rudder 2.34°/s full scale Froude-scaled, basin water. The published values are transcribed "
+        "second-hand and not verified against the paper.",
+        "",
+        "| manoeuvre | index | shipsym 6 DOF | shipsym 3 DOF | YY2015 simulation | free running (MARIN) | "
+        "6 DOF vs YY2015 sim. |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
     large, overshoot_gap, second = [], [], {}
     for name, published in PUBLISHED.items():
         six, three = _run(name, out, False), _run(name, out, True)
         for key, (sim, free) in published.items():
             d6, d3 = six[key] / sim - 1, three[key] / sim - 1
-            lines.append(f"| {name.replace('_', ' ')} | {LABELS[key]} | {six[key]:.2f} | {three[key]:.2f} | {sim:g} | {free:g} | "
-                         f"{100 * d6:+.1f} % |")
+            lines.append(
+                f"| {name.replace('_', ' ')} | {LABELS[key]} | {six[key]:.2f} | {three[key]:.2f} | {sim:g} | {free:g} | "
+                f"{100 * d6:+.1f} % |"
+            )
             if abs(d6) > THRESHOLD:
                 large.append((name, key, d6, d3))
             if name.startswith("zigzag_10"):
@@ -67,25 +75,33 @@ def validation_section(out: Path) -> list[str]:
                 second[name] = six[key]
     lines += [""]
     if large:
-        items = "; ".join(f"{name.replace('_', ' ')} {LABELS[key].split(' [')[0]} {100 * d6:+.1f} % (3 DOF {100 * d3:+.1f} %)"
-                          for name, key, d6, d3 in large)
+        items = "; ".join(
+            f"{name.replace('_', ' ')} {LABELS[key].split(' [')[0]} {100 * d6:+.1f} % (3 DOF {100 * d3:+.1f} %)"
+            for name, key, d6, d3 in large
+        )
         heel = max(abs(abs(d6) - abs(d3)) for _, _, d6, d3 in large)
-        lines += [f"Differences to the published simulation larger than {100 * THRESHOLD:.0f} %: {items}. The 3-DOF runs "
-                  f"differ from the 6-DOF ones by at most {100 * heel:.1f} points, so heel (absent from the published 3-DOF "
-                  "simulation) does not explain them. An independent implementation at the same propeller speed gives "
-                  "shipsym's turning indices (3.23 L and 3.22 L for +35°), so they are not an integration "
-                  "matter; what remains is in the published simulation's exact inputs (rudder rate, wake and propeller "
-                  "data, the values themselves), which could not be checked without the paper. These differences are "
-                  "left open, not explained.", ""]
+        lines += [
+            f"Differences to the published simulation larger than {100 * THRESHOLD:.0f} %: {items}. The 3-DOF runs "
+            f"differ from the 6-DOF ones by at most {100 * heel:.1f} points, so heel (absent from the published 3-DOF "
+            "simulation) does not explain them. An independent implementation at the same propeller speed gives "
+            "shipsym's turning indices (3.23 L and 3.22 L for +35°), so they are not an integration "
+            "matter; what remains is in the published simulation's exact inputs (rudder rate, wake and propeller "
+            "data, the values themselves), which could not be checked without the paper. These differences are "
+            "left open, not explained.",
+            "",
+        ]
     from ..analysis.trim import self_propulsion_speed
 
     n_sp = self_propulsion_speed(ShipModel(model), model.initial.velocity["u"]) / (2 * np.pi)
     moved = max(abs(_run(name, None, False, round(n_sp, 3))["second_overshoot"] - value)
                 for name, value in second.items())
-    lines += [f"With the R'_0 resistance the model's self-propulsion point at U0 is {n_sp:.2f} rps: at 10.4 rps it is under-propelled "
-              "on a straight course (in a tank test at the ship's self-propulsion point a skin-friction correction force "
-              f"makes up such a difference); run at that point instead, the second overshoots move by {moved:.1f}° at most, "
-              "so the propeller speed does not explain them either.", ""]
+    lines += [
+        f"With the R'_0 resistance the model's self-propulsion point at U0 is {n_sp:.2f} rps: at 10.4 rps it is under-propelled "
+        "on a straight course (in a tank test at the ship's self-propulsion point a skin-friction correction force "
+        f"makes up such a difference); run at that point instead, the second overshoots move by {moved:.1f}° at most, "
+        "so the propeller speed does not explain them either.",
+        "",
+    ]
     lines += [f"Against the free-running tests, shipsym (like the published simulation) under-predicts the 10°/10° "
               f"overshoots, by {min(overshoot_gap):.1f}° to {max(overshoot_gap):.1f}°.", ""]
     return lines

@@ -72,7 +72,9 @@ def test_heading_forced_by_option_is_the_yaw_moment_scenario():
 
     free = shipsym.load_scenario(SCENARIOS / "forced_heading_free.yaml")
     forced = solve_equilibrium(shipsym.ShipModel(with_heading_forced(free)))
-    committed = solve_equilibrium(shipsym.ShipModel(shipsym.load_scenario(SCENARIOS / "forced_heading_yaw_moment.yaml")))
+    committed = solve_equilibrium(
+        shipsym.ShipModel(shipsym.load_scenario(SCENARIOS / "forced_heading_yaw_moment.yaml"))
+    )
     assert forced["mu_psi"] == pytest.approx(committed["mu_psi"], rel=1e-9)
     assert abs(forced["mu_psi"]) > 1e6  # N m: the sails' unbalanced yaw moment
     with pytest.raises(AnalysisError, match="not both"):

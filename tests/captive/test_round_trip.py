@@ -102,11 +102,30 @@ def test_measured_csv_identifies_the_same(three_dof, tmp_path):
     lines = ["# measured elsewhere: " + ds.attrs["title"], ",".join(header)]
     for k in range(ds.sizes["test"]):
         t = ds.isel(test=k)
-        row = [str(t["type"].values), t["speed"], np.degrees(t["drift_angle"]), t["yaw_rate"], np.degrees(t["rudder_angle"]),
-               t["X"], t["Y"], t["N"], ds.attrs["lpp"], ds.attrs["draught"], ds.attrs["water_density"],
-               t["propeller_surge_force"], t["rudder_normal_force"], t["rudder_inflow_speed"], ds.attrs["rudder_area"],
-               ds.attrs["rudder_f_alpha"], ds.attrs["rudder_x_R"], t["frequency"], t["X_quadrature"], t["Y_quadrature"],
-               t["N_quadrature"], t["acceleration_amplitude"]]
+        row = [
+            str(t["type"].values),
+            t["speed"],
+            np.degrees(t["drift_angle"]),
+            t["yaw_rate"],
+            np.degrees(t["rudder_angle"]),
+            t["X"],
+            t["Y"],
+            t["N"],
+            ds.attrs["lpp"],
+            ds.attrs["draught"],
+            ds.attrs["water_density"],
+            t["propeller_surge_force"],
+            t["rudder_normal_force"],
+            t["rudder_inflow_speed"],
+            ds.attrs["rudder_area"],
+            ds.attrs["rudder_f_alpha"],
+            ds.attrs["rudder_x_R"],
+            t["frequency"],
+            t["X_quadrature"],
+            t["Y_quadrature"],
+            t["N_quadrature"],
+            t["acceleration_amplitude"],
+        ]
         lines.append(",".join(v if isinstance(v, str) else ("" if np.isnan(float(v)) else repr(float(v))) for v in row))
     path = tmp_path / "measured.csv"
     path.write_text("\n".join(lines) + "\n")
@@ -121,10 +140,18 @@ def test_missing_columns_and_too_few_tests_are_clear_errors(tmp_path):
     path.write_text("type,U,beta,delta,X,Y\nstatic_drift,1.0,5,0,1,2\n")
     with pytest.raises(ScenarioError, match="missing columns: r_prime, N, L, d, rho"):
         read_measured(path)
-    spec = load_captive_spec(programme(tmp_path, {"free": []}, [{"type": "static_drift", "drift_angle": ["4 deg", "8 deg"]},
-                                                               {"type": "pure_sway", "amplitude": 0.02, "frequency": [1.0]},
-                                                               {"type": "pure_surge", "amplitude": 0.02, "frequency": [1.0]}],
-                                       name="few.yaml"))
+    spec = load_captive_spec(
+        programme(
+            tmp_path,
+            {"free": []},
+            [
+                {"type": "static_drift", "drift_angle": ["4 deg", "8 deg"]},
+                {"type": "pure_sway", "amplitude": 0.02, "frequency": [1.0]},
+                {"type": "pure_surge", "amplitude": 0.02, "frequency": [1.0]},
+            ],
+            name="few.yaml",
+        )
+    )
     ds = run_programme(spec, workers=1)
     with pytest.raises(AnalysisError, match="static_rudder"):
         identify(ds)

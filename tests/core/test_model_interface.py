@@ -23,8 +23,17 @@ def test_controls_are_the_declared_inputs_that_are_parameters(sailing):
     assert sailing.control("rudder", "command_angle").unit == "rad"
     assert sailing.control("rudder", "command_rate") is None  # only the rate actuator has it
     # a tabulated command is no parameter, hence no control
-    table = shipsym.ShipModel(shipsym.load_scenario(SCENARIOS / "forced_heading_free.yaml", overrides={
-        "forces.rudder.command": {"type": "table", "angle": {"file": str(DATA / "psi_table.csv"), "value_unit": "deg"}}}))
+    table = shipsym.ShipModel(
+        shipsym.load_scenario(
+            SCENARIOS / "forced_heading_free.yaml",
+            overrides={
+                "forces.rudder.command": {
+                    "type": "table",
+                    "angle": {"file": str(DATA / "psi_table.csv"), "value_unit": "deg"},
+                }
+            },
+        )
+    )
     assert table.control("rudder", "command_angle") is None
     assert [c.name for c in table.controls] == ["propeller.speed", "wind.speed", "wind.direction"]
 

@@ -21,7 +21,9 @@ def small_vessel(**particulars: float) -> VesselSpec:
 
 def make_force(kind: str, data: dict, vessel: VesselSpec | None = None, name: str | None = None) -> ForceModel:
     """A force model from its YAML mapping (values with units), as the scenario loader makes it."""
-    return REGISTRY[kind].from_node(name or kind, Node(dict(data), f"forces.{kind}", Path(".")), vessel or small_vessel())
+    return REGISTRY[kind].from_node(
+        name or kind, Node(dict(data), f"forces.{kind}", Path(".")), vessel or small_vessel()
+    )
 
 
 def evaluate_force(model: ForceModel, *, position=(0.0, 0.0, 0.0), euler=(0.0, 0.0, 0.0), velocity=(0.0,) * 6,

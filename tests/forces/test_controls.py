@@ -14,9 +14,16 @@ def _with_rudder(command: dict):
 
 
 def test_pid_autopilot_holds_the_heading_in_the_wind_where_the_free_ship_turns_away():
-    free = simulation_dataset(simulate(ShipModel(load_scenario(SCENARIOS / "forced_heading_free.yaml")), t_end=600.0, progress=False))
-    auto = simulation_dataset(simulate(_with_rudder({"type": "autopilot", "heading": "0 deg", "kp": 3.0, "ki": "0.01 1/s", "kd": "20 s"}),
-                               t_end=600.0, progress=False))
+    free = simulation_dataset(
+        simulate(ShipModel(load_scenario(SCENARIOS / "forced_heading_free.yaml")), t_end=600.0, progress=False)
+    )
+    auto = simulation_dataset(
+        simulate(
+            _with_rudder({"type": "autopilot", "heading": "0 deg", "kp": 3.0, "ki": "0.01 1/s", "kd": "20 s"}),
+            t_end=600.0,
+            progress=False,
+        )
+    )
     assert abs(np.degrees(free.psi[-1])) > 20
     late = auto.sel(time=slice(400, 600))
     assert np.degrees(np.abs(late.psi).max()) < 0.5

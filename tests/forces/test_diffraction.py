@@ -51,9 +51,13 @@ def test_encounter_frequency_selects_the_coefficient_and_position_sets_the_phase
     k = w**2 / 9.81
     out = _outputs(180.0, 0.0, U, 0.0, x=100.0)  # head seas, ship heading North at 5 m/s
     we = w + k * U
-    coef = np.array([np.interp(we, DB.omega, DB.diffraction[:, int(np.argmin(np.abs(DB.heading - np.pi))), i].real)
-                     + 1j * np.interp(we, DB.omega, DB.diffraction[:, int(np.argmin(np.abs(DB.heading - np.pi))), i].imag)
-                     for i in range(6)])
+    coef = np.array(
+        [
+            np.interp(we, DB.omega, DB.diffraction[:, int(np.argmin(np.abs(DB.heading - np.pi))), i].real)
+            + 1j * np.interp(we, DB.omega, DB.diffraction[:, int(np.argmin(np.abs(DB.heading - np.pi))), i].imag)
+            for i in range(6)
+        ]
+    )
     expected = np.real(coef * np.exp(1j * k * 100.0 * np.cos(np.pi)))
     assert out["diffraction_at_origin_Z"] == pytest.approx(expected[2], rel=1e-9)
     assert out["diffraction_at_origin_X"] == pytest.approx(expected[0], rel=1e-9)

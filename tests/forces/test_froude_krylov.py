@@ -88,7 +88,8 @@ def test_small_motions_match_the_linear_stiffness_of_the_mesh(tmp_path):
 
 
 def test_froude_krylov_heave_force_of_a_box_in_a_long_wave(tmp_path):
-    """Long wave (kL << 1): the wave part of the vertical force is the bottom pressure rho g a e^{-k d} L B cos(theta)."""
+    """Long wave (kL << 1): the wave part of the vertical force is the bottom pressure
+    rho g a e^{-k d} L B cos(theta)."""
     Lb, Bb, d = 20.0, 10.0, 4.0
     extra = "environment:\n  waves: {type: regular, height: 1 m, period: 30 s, direction: 0 deg}\n"
     mesh = box_mesh(Lb, Bb, d, 3.0, n=4)
@@ -195,5 +196,7 @@ def test_a_run_that_leaves_the_envelope_warns(tmp_path):
     mesh = box_mesh(L, B, D, FREEBOARD)
     # a 1000 t box (0.49 m draught) released at 0 m: it shoots up and its 'always wet' bottom leaves the water
     model = _model(tmp_path, mesh, 1000.0, 0.0, extra="    always_wet_below: 6 m")
-    with pytest.warns(RuntimeWarning, match=r"nonlinear_hydrostatics: from t = [0-9.]+ s a vertex is on the wrong side"):
+    with pytest.warns(
+        RuntimeWarning, match=r"nonlinear_hydrostatics: from t = [0-9.]+ s a vertex is on the wrong side"
+    ):
         simulate(model, t_end=3.0, progress=False)

@@ -20,7 +20,13 @@ def mmg_hull_force(u, v_m, r, rho, L, d, resistance=True, eps=0.0):
     U = np.sqrt(u**2 + v_m**2 + eps**2)
     v, rp = v_m / U, r * L / U
     c = HULL
-    X = (-c["R_0"] if resistance else 0) + c["X_vv"] * v**2 + c["X_vr"] * v * rp + c["X_rr"] * rp**2 + c["X_vvvv"] * v**4
+    X = (
+        (-c["R_0"] if resistance else 0)
+        + c["X_vv"] * v**2
+        + c["X_vr"] * v * rp
+        + c["X_rr"] * rp**2
+        + c["X_vvvv"] * v**4
+    )
     Y = (c["Y_v"] * v + c["Y_r"] * rp + c["Y_vvv"] * v**3 + c["Y_vvr"] * v**2 * rp + c["Y_vrr"] * v * rp**2
          + c["Y_rrr"] * rp**3)
     N = (c["N_v"] * v + c["N_r"] * rp + c["N_vvv"] * v**3 + c["N_vvr"] * v**2 * rp + c["N_vrr"] * v * rp**2
@@ -123,7 +129,9 @@ def test_turning_scenarios_run_at_the_self_propulsion_rpm():
 def test_zigzag_switches_the_rudder_at_the_heading_threshold():
     from shipsym.io.results import simulation_dataset
 
-    ds = simulation_dataset(simulate(ShipModel(load_scenario(SCENARIOS / "kvlcc2_zigzag_10_stbd.yaml")), progress=False))
+    ds = simulation_dataset(
+        simulate(ShipModel(load_scenario(SCENARIOS / "kvlcc2_zigzag_10_stbd.yaml")), progress=False)
+    )
     cmd = np.sign(ds["rudder_delta_command"].values)
     psi = np.degrees(ds["psi"].values)
     switches = np.nonzero(np.diff(cmd) != 0)[0][1:]  # the first change is the execute from 0
@@ -154,7 +162,9 @@ def test_the_paper_setup_scenario_reproduces_the_independent_check():
     import shipsym
     from shipsym.studies.common import heading_deg, value_at
 
-    sc = shipsym.load_scenario(SCENARIOS / "forced_heading_free_paper_setup.yaml", overrides={"simulation.t_end": "600 s"})
+    sc = shipsym.load_scenario(
+        SCENARIOS / "forced_heading_free_paper_setup.yaml", overrides={"simulation.t_end": "600 s"}
+    )
     assert sc.force("rudder").geom["area"] == pytest.approx(0.00133 * 320**2, rel=1e-3)
     psi = heading_deg(shipsym.simulate(shipsym.ShipModel(sc), progress=False).to_dataset()).to_dataset(name="psi")
     assert value_at(psi, "psi", 300.0) == pytest.approx(-4.7, abs=2.0)
@@ -162,7 +172,7 @@ def test_the_paper_setup_scenario_reproduces_the_independent_check():
 
 
 def test_model_scale_turning_matches_the_independent_run_at_the_same_propeller_speed():
-    """The YY2015 model (7 m, 10.4 rps): +35 deg advance 3.23 L, tactical diameter 3.22 L (issue 11's independent run)."""
+    """The YY2015 model (7 m, 10.4 rps): +35 deg advance 3.23 L, tactical diameter 3.22 L (an independent run)."""
     import shipsym
     from shipsym.analysis.manoeuvres import turning_indices
 

@@ -61,11 +61,13 @@ def test_propeller_thrust_and_rudder_normal_force_follow_mmg():
     FN = 0.5 * rho * 112.5 * uR**2 * 2.747 * np.sin(np.radians(10))
     assert out["rudder_normal_force"] == pytest.approx(FN, rel=1e-9)
     assert out["rudder_Y_R"] == pytest.approx(-(1 + 0.312) * FN * np.cos(np.radians(10)), rel=1e-9)
-    assert out["rudder_N_R_midship"] == pytest.approx(-(-0.5 + 0.312 * -0.464) * 320 * FN * np.cos(np.radians(10)), rel=1e-9)
+    assert out["rudder_N_R_midship"] == pytest.approx(
+        -(-0.5 + 0.312 * -0.464) * 320 * FN * np.cos(np.radians(10)), rel=1e-9
+    )
 
 
 def test_wageningen_series_thrust_is_close_to_the_mmg_quadratic_at_self_propulsion():
-    """Same geometry (Z 4, P/D 0.721, AE/A0 0.431): the two K_T curves agree within 15 % around the self-propulsion J."""
+    """Same geometry (Z 4, P/D 0.721, AE/A0 0.431): the two K_T curves agree within 15 % near the self-propulsion J."""
     J = np.linspace(0.25, 0.45, 5)  # self-propulsion: J = 0.6 u / (n D) = 0.28
     kt_b, kq_b = wageningen_kt_kq(J, 0.721, 0.431, 4)
     kt_mmg = 0.2931 - 0.2753 * J - 0.1385 * J**2

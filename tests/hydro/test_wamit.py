@@ -34,8 +34,12 @@ def test_hand_written_records_are_dimensionalised_and_conjugated(tmp_path):
     assert float(B.sel(influenced_dof="Heave", radiating_dof="Heave")) == pytest.approx(0.25 * rho * L**3 * 1.0)
     assert float(A.sel(influenced_dof="Roll", radiating_dof="Sway")) == pytest.approx(0.1 * rho * L**4)
     assert float(B.sel(influenced_dof="Pitch", radiating_dof="Pitch")) == pytest.approx(0.05 * rho * L**5)
-    assert float(ds.added_mass.sel(omega=0.0, influenced_dof="Heave", radiating_dof="Heave")) == pytest.approx(0.9 * rho * L**3)
-    assert float(ds.added_mass.sel(omega=np.inf, influenced_dof="Heave", radiating_dof="Heave")) == pytest.approx(0.4 * rho * L**3)
+    assert float(ds.added_mass.sel(omega=0.0, influenced_dof="Heave", radiating_dof="Heave")) == pytest.approx(
+        0.9 * rho * L**3
+    )
+    assert float(ds.added_mass.sel(omega=np.inf, influenced_dof="Heave", radiating_dof="Heave")) == pytest.approx(
+        0.4 * rho * L**3
+    )
     fk = ds.Froude_Krylov_force.sel(omega=1.0).isel(wave_direction=0)
     # WAMIT's i (e^{+i omega t}) is Capytaine's -i; moments carry one more L
     assert complex(fk.sel(influenced_dof="Heave")) == pytest.approx(-1j * rho * g * L**2)
@@ -96,7 +100,9 @@ def test_a_total_only_wamit_run_is_refused_with_the_reason(tmp_path, capsys):
 def test_convert_command_writes_a_database_the_force_models_read(tmp_path, capsys):
     _write(tmp_path, "d.1", "0.0 3 3 0.4\n6.283185307179586 3 3 0.5 0.25\n3.141592653589793 3 3 0.45 0.3\n")
     for ext in (".3fk", ".3sc"):
-        _write(tmp_path, "d" + ext, "6.283185307179586 0.0 3 1.0 0.0 1.0 0.0\n3.141592653589793 0.0 3 0.8 0.0 0.8 0.0\n")
+        _write(
+            tmp_path, "d" + ext, "6.283185307179586 0.0 3 1.0 0.0 1.0 0.0\n3.141592653589793 0.0 3 0.8 0.0 0.8 0.0\n"
+        )
     out = tmp_path / "d.nc"
     assert main(["hydrodb", "convert", str(tmp_path / "d"), "-o", str(out), "--ulen", "10 m"]) == 0
     db = read_database(out)

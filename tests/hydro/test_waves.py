@@ -27,7 +27,9 @@ def test_dispersion_pressure_and_kinematic_conditions(depth):
     assert omega**2 == pytest.approx(9.81 * k * np.tanh(k * depth if np.isfinite(depth) else 1e9), rel=1e-12)
     x, y, t = 12.0, -4.0, np.linspace(0, 8, 17)
     # at the mean free surface the dynamic pressure is rho g eta, and w_up = d eta / dt
-    np.testing.assert_allclose(w.dynamic_pressure(x, y, 0.0, t, rho=1025.0), 1025 * 9.81 * w.elevation(x, y, t), rtol=1e-12)
+    np.testing.assert_allclose(
+        w.dynamic_pressure(x, y, 0.0, t, rho=1025.0), 1025 * 9.81 * w.elevation(x, y, t), rtol=1e-12
+    )
     h = 1e-6
     deta = (w.elevation(x, y, t + h) - w.elevation(x, y, t - h)) / (2 * h)
     np.testing.assert_allclose(-w.velocity(x, y, 0.0, t)[2], deta, atol=1e-7)

@@ -45,8 +45,11 @@ def test_resimulating_the_optimal_rudder_reproduces_the_states(solved, tmp_path)
     (tmp_path / "delta.csv").write_text("time,delta\n" + "".join(f"{t:.6f},{d:.17g}\n" for t, d in zip(res.t, delta)))
     model = scenario_with(
         "forced_heading_free.yaml",
-        set={"forces.rudder.command": {"type": "table", "angle": {"file": f"{tmp_path}/delta.csv", "value_unit": "rad"}}},
-        add={"forces.rudder.servo_time_constant": "0.005 s"})
+        set={
+            "forces.rudder.command": {"type": "table", "angle": {"file": f"{tmp_path}/delta.csv", "value_unit": "rad"}}
+        },
+        add={"forces.rudder.servo_time_constant": "0.005 s"},
+    )
     sim = simulate(model, t_end=res.t[-1], solver="cvodes", rtol=1e-9, atol=1e-9, progress=False)
     idx = np.searchsorted(sim.t, res.t)
     names = [c.name for c in model.channels]
@@ -73,8 +76,11 @@ def test_optimal_rudder_force_converges_to_the_perfect_rudder_forcing_force():
 
 
 def test_failed_solve_names_the_binding_constraint(tmp_path, capsys):
-    data = edit_mapping(read_yaml((SCENARIOS / "forced_heading_free.yaml").read_text()),
-                        {"vessel.file": str(SCENARIOS / "vessels" / "kvlcc2.yaml"), "forces.rudder.area": "0.2 m^2"}, add=True)
+    data = edit_mapping(
+        read_yaml((SCENARIOS / "forced_heading_free.yaml").read_text()),
+        {"vessel.file": str(SCENARIOS / "vessels" / "kvlcc2.yaml"), "forces.rudder.area": "0.2 m^2"},
+        add=True,
+    )
     (tmp_path / "ship.yaml").write_text(yaml.safe_dump(data, sort_keys=False))
     (tmp_path / "ocp.yaml").write_text(f"""
 name: too_small_rudder

@@ -50,7 +50,9 @@ def test_scaled_vessel_quantities_follow_froude_similarity():
 def test_model_scale_turn_is_the_full_scale_turn_scaled():
     """Same density: positions scale by lambda at times scaled by sqrt(lambda), angles are equal."""
     full = simulation_dataset(simulate(ShipModel(parse_scenario(_turn(1, 1025), SCENARIOS / "x.yaml")), progress=False))
-    small = simulation_dataset(simulate(ShipModel(parse_scenario(_turn(LAM, 1025), SCENARIOS / "x.yaml")), progress=False))
+    small = simulation_dataset(
+        simulate(ShipModel(parse_scenario(_turn(LAM, 1025), SCENARIOS / "x.yaml")), progress=False)
+    )
     np.testing.assert_allclose(small.time.values * np.sqrt(LAM), full.time.values, rtol=1e-12)
     np.testing.assert_allclose(small.psi.values, full.psi.values, atol=1e-9)
     np.testing.assert_allclose(small.x.values * LAM, full.x.values, atol=1e-8 * 1000)

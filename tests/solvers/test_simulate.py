@@ -22,7 +22,9 @@ def test_forcing_that_becomes_singular_during_the_run_is_stopped():
         add={"forcing.dofs.theta": {"motion": "smooth_step", "from": "0 deg", "to": "90 deg", "start": "1 s",
                                     "duration": "10 s"}},
         remove=("forcing.dofs.phi", "forcing.dofs.psi"))
-    with pytest.raises(ForcingError, match=r"forcing became singular at t = [0-9.]+ s: the motion of forced DOF\(s\) theta"):
+    with pytest.raises(
+        ForcingError, match=r"forcing became singular at t = [0-9.]+ s: the motion of forced DOF\(s\) theta"
+    ):
         simulate(model, progress=False)
 
 
