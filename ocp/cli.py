@@ -99,6 +99,6 @@ def run_rudder_design(args: argparse.Namespace) -> int:
               f"{np.degrees(r.ocp_max_heading_error):>18.3f}")
     best = smallest_area(results)
     print("smallest area holding |psi| <= 1 deg: " + (f"{best:g} m^2" if best else "none of those given"))
-    plot_design(results, fig, rudder.max_angle)
+    plot_design(results, fig, rudder.inputs.max_angle)
     print(f"wrote {fig}")
     return 0

@@ -54,7 +54,7 @@ def required_angle_from_forcing(forcing_scenario: Path, area: float, horizon: fl
     Y = model.outputs(0.0, s_d, p)[iY]
     g = ca.Function("g", [delta, s], [Y, ca.jacobian(Y, delta)]).map(len(res.t))
     d = np.zeros(len(res.t))
-    limit = model.forces[[f.kind for f in model.forces].index("rudder")].max_angle
+    limit = model.forces[[f.kind for f in model.forces].index("rudder")].inputs.max_angle
     for _ in range(40):  # Newton on all times at once, within the stall-free range +-60 deg
         y, dy = (v.full().ravel() for v in g(d, res.states.T))
         step = (y - target) / np.where(np.abs(dy) > 1e-9, dy, np.nan)

@@ -223,7 +223,7 @@ class HeadingOCP:
     def initial_guess(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """States and rudder rates at the nodes from a simulation with a PID heading autopilot."""
         autopilot = AutopilotCommand(self.spec.heading, kp=3.0, ki=0.0, kd=20.0)  # a PID that holds it roughly
-        servo = self.rudder.T_servo or GUESS_SERVO_TIME_CONSTANT  # an ideal actuator cannot follow a PID
+        servo = self.rudder.inputs.T_servo or GUESS_SERVO_TIME_CONSTANT  # an ideal actuator cannot follow a PID
         sc = self.model.scenario.with_force(self.rudder.with_command(autopilot, servo))
         every = max(1, int(round(self.h / sc.simulation.dt)))
         sim = sc.simulation.replace(output_every=every, dt=self.h / every)
@@ -234,7 +234,7 @@ class HeadingOCP:
                 pg[m.parameters.index(name)] = value
         res = simulate(m, p=pg, t_end=sim.t_start + self.spec.horizon, progress=False)
         X = res.states[: self.N + 1, : self.model.n_states]
-        U = np.clip(np.diff(X[:, self.i_delta]) / self.h, -self.rudder.rate, self.rudder.rate)
+        U = np.clip(np.diff(X[:, self.i_delta]) / self.h, -self.rudder.inputs.rate, self.rudder.inputs.rate)
         return X, U
 
     def solve(self, p: np.ndarray | None = None) -> OCPResult:
@@ -246,8 +246,8 @@ class HeadingOCP:
         opti.set_value(self.P, p)
         opti.set_value(self.D, model.derived(p).full().ravel())
         opti.set_value(self.t0, model.simulation.t_start)
-        opti.set_value(self.rate_max, self.rudder.rate)
-        opti.set_value(self.angle_max, self.rudder.max_angle)
+        opti.set_value(self.rate_max, self.rudder.inputs.rate)
+        opti.set_value(self.angle_max, self.rudder.inputs.max_angle)
         Xg, Ug = self.initial_guess(p)
         opti.set_initial(self.Xs, (Xg / self.scale).T)
         opti.set_initial(self.U, Ug)
@@ -282,15 +282,17 @@ class HeadingOCP:
     def diagnose(self, res: OCPResult) -> str:
         """Which constraint binds in a failed solve, in words."""
         tol = 1e-3
-        at_angle = np.abs(res.states[:, self.i_delta]) >= self.rudder.max_angle * (1 - tol)
-        at_rate = np.abs(res.rate) >= self.rudder.rate * (1 - tol)
+        at_angle = np.abs(res.states[:, self.i_delta]) >= self.rudder.inputs.max_angle * (1 - tol)
+        at_rate = np.abs(res.rate) >= self.rudder.inputs.rate * (1 - tol)
         parts = [f"IPOPT: {res.status}"]
         if at_angle.any():
-            parts.append(f"rudder angle limit ±{self.rudder.max_angle / DEGREE:.3g}° binds at {int(at_angle.sum())} of "
-                         f"{len(at_angle)} nodes (from t = {res.t[np.argmax(at_angle)]:.0f} s)")
+            parts.append(
+                f"rudder angle limit ±{self.rudder.inputs.max_angle / DEGREE:.3g}° binds at {int(at_angle.sum())} of "
+                f"{len(at_angle)} nodes (from t = {res.t[np.argmax(at_angle)]:.0f} s)"
+            )
         if at_rate.any():
             parts.append(
-                f"rudder rate limit ±{self.rudder.rate / DEGREE:.3g}°/s binds on {int(at_rate.sum())} intervals"
+                f"rudder rate limit ±{self.rudder.inputs.rate / DEGREE:.3g}°/s binds on {int(at_rate.sum())} intervals"
             )
         nxt = np.array([self.F(res.states[k], res.rate[k], res.t[k], res.p, self.model.derived(res.p)).full().ravel()
                         for k in range(self.N)])

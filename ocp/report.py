@@ -17,8 +17,8 @@ def _signed(value: float) -> str:
 
 def effective_lever_arm(rudder, x_G: float) -> float:
     """The rudder's yaw moment about G over its side force: [(x_R + a_H x_H) L − x_G (1 + a_H)] / (1 + a_H), m."""
-    c = rudder.coef
-    return ((c["x_R"] + c["a_H"] * c["x_H"]) * rudder.L - x_G * (1 + c["a_H"])) / (1 + c["a_H"])
+    c = rudder.inputs.coef
+    return ((c["x_R"] + c["a_H"] * c["x_H"]) * rudder.inputs.L - x_G * (1 + c["a_H"])) / (1 + c["a_H"])
 
 
 def _comparison_figure(c, horizon: float) -> Figure:
@@ -92,19 +92,23 @@ def ocp_section(out: Path) -> list[str]:
     ]
     areas = [1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 112.5]
     results = rudder_design(scenarios_dir() / "ocp_heading_wind.yaml", areas)
-    save_figure(design_figure(results, rudder.max_angle), out / "rudder_design.png")
+    save_figure(design_figure(results, rudder.inputs.max_angle), out / "rudder_design.png")
     best = smallest_area(results)
     lines += [f"## Rudder design study ({spec.horizon:.0f} s, `shipsym rudder-design`)", "",
               "| area [m²] | (a) forcing: max \\|δ\\| [deg] | (b) OCP: max \\|δ\\| [deg] | OCP: max \\|ψ\\| [deg] |",
               "| --- | --- | --- | --- |"]
     for r in results:
         need = (f"{np.degrees(r.forcing_max_delta):.2f}" if np.isfinite(r.forcing_max_delta)
-                else f"> {np.degrees(rudder.max_angle):.0f} (cannot deliver μ)")
+                else f"> {np.degrees(rudder.inputs.max_angle):.0f} (cannot deliver μ)")
         lines.append(f"| {r.area:g} | {need} | {np.degrees(r.ocp_max_delta):.2f} | "
                      f"{np.degrees(r.ocp_max_heading_error):.3f} |")
-    both = [r for r in results if np.isfinite(r.forcing_max_delta) and r.ocp_max_delta < rudder.max_angle * (1 - 1e-3)]
+    both = [
+        r
+        for r in results
+        if np.isfinite(r.forcing_max_delta) and r.ocp_max_delta < rudder.inputs.max_angle * (1 - 1e-3)
+    ]
     gap = max((abs(np.degrees(r.forcing_max_delta - r.ocp_max_delta)) for r in both), default=float("nan"))
-    limits = f"±{np.degrees(rudder.max_angle):.0f}° and {np.degrees(rudder.rate):.2f}°/s"
+    limits = f"±{np.degrees(rudder.inputs.max_angle):.0f}° and {np.degrees(rudder.inputs.rate):.2f}°/s"
     lines += ["", f"Smallest area holding |ψ| ≤ 1° within {limits}: {best:g} m² (of those studied)." if best
               else "No studied area holds |ψ| ≤ 1°.", "",
               "Method (a) asks the rudder to deliver the forcing force exactly at every instant, heading error zero, "

@@ -213,7 +213,7 @@ def _stability(args: argparse.Namespace) -> int:
     spiral_range = parse_quantity(args.spiral_range, "angle", "--spiral-range")
     hold = parse_quantity(args.hold, "time", "--hold") if args.hold else None
     rudder = next((f for f in scenario.forces if f.kind == "rudder"), None)
-    largest = rudder.max_angle if rudder is not None else np.pi
+    largest = rudder.inputs.max_angle if rudder is not None else np.pi
     if not 0 < spiral_range <= largest:
         raise ScenarioError("--spiral-range", f"expected an angle in (0, {np.degrees(largest):.3g}] deg (the rudder's "
                                               f"limit); got {np.degrees(spiral_range):.3g} deg")

@@ -143,14 +143,14 @@ def check_ship(ship: Scenario) -> None:
     for kind in ("wind", "sails", "rudder", "propeller"):
         if kind not in kinds:
             raise ScenarioError("ship.file", f"the polar's ship needs a {kind} model")
-    if kinds["propeller"].kt_model != "wageningen":
+    if kinds["propeller"].inputs.kt_model != "wageningen":
         raise ScenarioError("ship.file", "the delivered power needs the propeller's torque: the propeller must be "
                                          "kt_model: wageningen (B-series K_T and K_Q); e.g. ship.add: "
                                          "{forces.propeller.kt_model: wageningen}")
-    if kinds["rudder"].command.kind != "constant":
+    if kinds["rudder"].inputs.command.kind != "constant":
         raise ScenarioError("ship.file", f"the polar solves the rudder angle: give the rudder a constant command "
-                                         f"(got {kinds['rudder'].command.kind})")
-    if kinds["propeller"].speed.table is not None:
+                                         f"(got {kinds['rudder'].inputs.command.kind})")
+    if kinds["propeller"].inputs.speed.table is not None:
         raise ScenarioError("ship.file", "the polar holds or solves the propeller speed: give it a constant speed")
     if ship.forcing is not None:
         raise ScenarioError("ship.file", "the polar's ship must be free (no forcing): its rudder balances it")
@@ -261,7 +261,7 @@ def polar_row(ship: PolarShip, condition: tuple[str, float], tws: float, twas: n
             out.append((NO_STEADY_STATE, {}, (str(exc),)))
             continue
         values = point_values(ship, eq)
-        if abs(values["rudder_angle"]) > ship.rudder.max_angle:
+        if abs(values["rudder_angle"]) > ship.rudder.inputs.max_angle:
             out.append((RUDDER_LIMIT, {"rudder_angle": values["rudder_angle"]}, ()))
             continue
         warnings = eq.warnings + bare.warnings

@@ -230,7 +230,7 @@ def with_fixed_rudder(scenario: Scenario, angle: float | None = None) -> Scenari
     if rudder is None:
         raise AnalysisError("the course-stability analysis needs a rudder model")
     if angle is None:
-        angle = float(getattr(rudder.command, "value", 0.0))
+        angle = float(getattr(rudder.inputs.command, "value", 0.0))
     return scenario.with_force(rudder.with_command(ConstantCommand(angle)))
 
 
@@ -319,7 +319,7 @@ def course_stability(eq: Equilibrium, linear: LinearModel, e: np.ndarray) -> Cou
     M_sy = M[np.ix_([1, 5], [1, 5])]
     # the rudder angle itself as the input: its actuator state, or (ideal actuator) its command
     delta_state = state_variable_name(rudder.name, "delta")
-    if rudder.T_servo > 0 and delta_state in linear.states:
+    if rudder.inputs.T_servo > 0 and delta_state in linear.states:
         b = M[[1, 5], :] @ A[4:10, linear.states.index(delta_state)]
     else:
         _, B = linear.jacobians(e, eq.p)

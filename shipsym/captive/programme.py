@@ -181,11 +181,11 @@ def load_captive_spec(path: str | Path) -> CaptiveSpec:
     c = top.node("carriage")
     speed = c.quantity("speed", "speed", positive=True)
     propeller = next((f for f in ship.forces if f.kind == "propeller"), None)
-    if propeller is not None and propeller.speed.table is not None:
+    if propeller is not None and propeller.inputs.speed.table is not None:
         raise ScenarioError("ship.file", f"the propeller's speed is a table ({propeller.name}.speed): each captive "
                                          "test holds it constant; give the ship a constant speed (carriage."
                                          "propeller_speed or a test's propeller_speed then sets it)")
-    ship_rpm = propeller.speed.constant if propeller is not None else 0.0
+    ship_rpm = propeller.inputs.speed.constant if propeller is not None else 0.0
     rpm = c.quantity("propeller_speed", "angular_speed", ship_rpm, nonnegative=True)
     free = tuple(c.list("free", ["heave", "pitch"]))
     for k, dof in enumerate(free):
@@ -221,11 +221,11 @@ def load_captive_spec(path: str | Path) -> CaptiveSpec:
     for test in tests:
         if test.rudder_angle and rudder is None:
             raise ScenarioError("tests", "rudder angles need a rudder model in the ship scenario")
-        if rudder is not None and abs(test.rudder_angle) > rudder.max_angle:
+        if rudder is not None and abs(test.rudder_angle) > rudder.inputs.max_angle:
             raise ScenarioError(
                 "tests",
                 f"a {test.kind} test at {np.degrees(test.rudder_angle):g} deg of rudder: beyond "
-                f"the rudder's limit of ±{np.degrees(rudder.max_angle):g} deg",
+                f"the rudder's limit of ±{np.degrees(rudder.inputs.max_angle):g} deg",
             )
     return CaptiveSpec(name, text, ship, tuple(tests), tuple(dof_names[d] for d in free), rig, settle, transient,
                        periods, samples, path)

@@ -304,8 +304,8 @@ def captive_dataset(spec: CaptiveSpec, rig: CaptiveRig,
                             "inertia, sign as a force on the model)",
     })
     if rudder is not None:
-        attrs.update({"rudder_area": rudder.geom["area"], "rudder_f_alpha": rudder.coef["f_alpha"],
-                      "rudder_x_R": rudder.coef["x_R"]})
+        attrs.update({"rudder_area": rudder.inputs.geom["area"], "rudder_f_alpha": rudder.inputs.coef["f_alpha"],
+                      "rudder_x_R": rudder.inputs.coef["x_R"]})
     ds.attrs.update(attrs)
     return ds
 

@@ -142,7 +142,7 @@ class ForceModel(ABC):
     values, nothing symbolic yet), kept as `inputs`; `build` then makes its symbolic force. The model is
     immutable (`replace` returns a new one) and never changes another model's data nor the vessel's: what
     it brings into the model assembly (added mass, the added-mass DOFs it replaces, states) it returns or
-    declares. Attributes not found on the model are looked up in `inputs` (`self.D` in `build`).
+    declares. Its inputs are read as `self.inputs.D` (each subclass annotates `inputs` with its record type).
     """
 
     kind: ClassVar[str]
@@ -172,14 +172,6 @@ class ForceModel(ABC):
     def from_node(cls, name: str, node: Node, vessel: "VesselSpec") -> "ForceModel":
         inputs = cls.parse(node, vessel)
         return cls(name, inputs, node.ranges, node.defaults_taken)
-
-    def __getattr__(self, key: str) -> Any:
-        if key in ("inputs", "admissible", "defaults_taken") or key.startswith("__"):
-            raise AttributeError(key)
-        try:
-            return getattr(self.inputs, key)
-        except AttributeError:
-            raise AttributeError(f"{type(self).__name__} {self.name!r} has no attribute {key!r}") from None
 
     def __setattr__(self, key: str, value: Any) -> None:
         raise AttributeError(f"a force model is immutable (tried to set {key!r}); use replace()")

@@ -19,6 +19,7 @@ class ConstantForceInputs:
 class ConstantForce(ForceModel):
     kind = "constant_force"
     Inputs = ConstantForceInputs
+    inputs: ConstantForceInputs  #: the model's inputs, typed
 
     @classmethod
     def parse(cls, node, vessel) -> ConstantForceInputs:
@@ -38,8 +39,8 @@ class ConstantForce(ForceModel):
         return inputs
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
-        F = scope.vector("force", self.force, "N")
-        M = scope.vector("moment", self.moment, "N*m")
-        P = scope.vector("point", self.point, "m")
-        F_body = ca.mtimes(ctx.R.T, F) if self.frame == "ned" else F
+        F = scope.vector("force", self.inputs.force, "N")
+        M = scope.vector("moment", self.inputs.moment, "N*m")
+        P = scope.vector("point", self.inputs.point, "m")
+        F_body = ca.mtimes(ctx.R.T, F) if self.inputs.frame == "ned" else F
         return ForceResult(ctx.at_G(F_body, P, M))

@@ -72,6 +72,7 @@ class DampingInputs:
 class LinearDamping(ForceModel):
     kind = "linear_damping"
     Inputs = DampingInputs
+    inputs: DampingInputs  #: the model's inputs, typed
     exclusive_keys = (frozenset({"critical_fraction", "diagonal", "matrix_si"}),)
 
     @classmethod
@@ -83,12 +84,13 @@ class LinearDamping(ForceModel):
         return DampingInputs(read_matrix_6x6(node, "linear_damping_force", "linear_damping_moment", nonnegative=True))
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
-        return ForceResult(-ca.mtimes(scope.matrix("B", self.B), ctx.V))
+        return ForceResult(-ca.mtimes(scope.matrix("B", self.inputs.B), ctx.V))
 
 
 class QuadraticDamping(ForceModel):
     kind = "quadratic_damping"
     Inputs = DampingInputs
+    inputs: DampingInputs  #: the model's inputs, typed
 
     @classmethod
     def parse(cls, node, vessel) -> DampingInputs:
@@ -97,4 +99,4 @@ class QuadraticDamping(ForceModel):
         )
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
-        return ForceResult(-ca.mtimes(scope.matrix("B", self.B), ca.fabs(ctx.V) * ctx.V))
+        return ForceResult(-ca.mtimes(scope.matrix("B", self.inputs.B), ca.fabs(ctx.V) * ctx.V))

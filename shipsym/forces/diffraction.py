@@ -39,6 +39,7 @@ class DiffractionInputs:
 class Diffraction(ForceModel):
     kind = "diffraction"
     Inputs = DiffractionInputs
+    inputs: DiffractionInputs  #: the model's inputs, typed
 
     @classmethod
     def parse(cls, node, vessel) -> DiffractionInputs:
@@ -54,20 +55,20 @@ class Diffraction(ForceModel):
         return DiffractionInputs(vessel.waves, forward_speed, beta, db.omega, db.diffraction[:, order, :])
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
-        U = scope.scalar("forward_speed", self.forward_speed, "m/s")
+        U = scope.scalar("forward_speed", self.inputs.forward_speed, "m/s")
         psi = ctx.euler[2]
-        grid = [self.omega, self.beta]
+        grid = [self.inputs.omega, self.inputs.beta]
         interp = []
         for k in range(6):
             for part in (np.real, np.imag):
-                values = part(self.table[:, :, k]).ravel(order="F")  # casadi: first grid dimension fastest
+                values = part(self.inputs.table[:, :, k]).ravel(order="F")  # casadi: first grid dimension fastest
                 interp.append(ca.interpolant(f"{scope.prefix}_dif{k}{part.__name__}", "linear", grid, values))
         F = ca.SX.zeros(6)
-        w = self.waves
+        w = self.inputs.waves
         for a, om, kk, gam, ph in zip(w.amplitude, w.omega, w.k, w.direction, w.phase):
             rel = ca.atan2(ca.sin(gam - psi), ca.cos(gam - psi))
             we = om - kk * U * ca.cos(gam - psi)
-            we_c = ca.fmin(ca.fmax(we, self.omega[0]), self.omega[-1])
+            we_c = ca.fmin(ca.fmax(we, self.inputs.omega[0]), self.inputs.omega[-1])
             b = ca.fabs(rel)
             theta = kk * (ctx.X[0] * np.cos(gam) + ctx.X[1] * np.sin(gam)) - om * ctx.t + ph
             c, s = ca.cos(theta), ca.sin(theta)

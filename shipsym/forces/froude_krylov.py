@@ -160,6 +160,7 @@ class NonlinearHydrostatics(ForceModel):
 
     kind = "nonlinear_hydrostatics"
     Inputs = NonlinearHydrostaticsInputs
+    inputs: NonlinearHydrostaticsInputs  #: the model's inputs, typed
 
     @classmethod
     def parse(cls, node, vessel) -> NonlinearHydrostaticsInputs:
@@ -173,23 +174,23 @@ class NonlinearHydrostatics(ForceModel):
         return NonlinearHydrostaticsInputs(mesh, wet, dry, vessel.waves if use_waves else None)
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
-        tri, nrm = triangles(self.mesh)
-        V = self.mesh.vertices
+        tri, nrm = triangles(self.inputs.mesh)
+        V = self.inputs.mesh.vertices
         deep = np.zeros(len(tri), dtype=bool)
-        if self.always_wet_below is not None:
-            deep = np.all(V[tri, 2] > self.always_wet_below, axis=1)
+        if self.inputs.always_wet_below is not None:
+            deep = np.all(V[tri, 2] > self.inputs.always_wet_below, axis=1)
         dry = np.zeros(len(tri), dtype=bool)
-        if self.always_dry_above is not None:
-            dry = np.all(V[tri, 2] < self.always_dry_above, axis=1)
+        if self.inputs.always_dry_above is not None:
+            dry = np.all(V[tri, 2] < self.inputs.always_dry_above, axis=1)
         P = ca.repmat(ctx.X[0:3], 1, V.shape[0]) + ca.mtimes(ctx.R, ca.DM(V.T))  # NED positions of the vertices
         z = P[2, :]
-        if self.waves is not None:
-            eta = self.waves.elevation(P[0, :], P[1, :], ctx.t)
+        if self.inputs.waves is not None:
+            eta = self.inputs.waves.elevation(P[0, :], P[1, :], ctx.t)
             depth = z + eta
             # Wheeler stretching: the decay is evaluated at the depth below the incident surface
             p = (
                 ctx.rho * ctx.g * z
-                + self.waves.dynamic_pressure(P[0, :], P[1, :], ca.fmax(depth, 0), ctx.t, 1.0) * ctx.rho
+                + self.inputs.waves.dynamic_pressure(P[0, :], P[1, :], ca.fmax(depth, 0), ctx.t, 1.0) * ctx.rho
             )
         else:
             depth = z

@@ -16,6 +16,7 @@ class GravityInputs:
 class Gravity(ForceModel):
     kind = "gravity"
     Inputs = GravityInputs
+    inputs: GravityInputs  #: the model's inputs, typed
 
     @classmethod
     def parse(cls, node, vessel) -> GravityInputs:

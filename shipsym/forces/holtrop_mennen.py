@@ -139,6 +139,7 @@ HOLTROP_FROUDE_LIMIT = 0.4  # 1
 class HoltropMennen(ForceModel):
     kind = "holtrop_mennen"
     Inputs = HoltropMennenInputs
+    inputs: HoltropMennenInputs  #: the model's inputs, typed
 
     @classmethod
     def parse(cls, node, vessel) -> HoltropMennenInputs:
@@ -163,11 +164,11 @@ class HoltropMennen(ForceModel):
         return HoltropMennenInputs(hull, nu)
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
-        nu = 1.18831e-6 if self.nu is None else self.nu
+        nu = 1.18831e-6 if self.inputs.nu is None else self.inputs.nu
         u = ctx.V[0]
-        V = ca.sqrt(u**2 + (1e-3 * ca.sqrt(ctx.g * self.hull.L)) ** 2)
+        V = ca.sqrt(u**2 + (1e-3 * ca.sqrt(ctx.g * self.inputs.hull.L)) ** 2)
         # rho and g as numbers: the method's coefficients are fitted, not a parameter sweep target
-        comp = holtrop_mennen_components(self.hull, V, ctx.rho, nu, ctx.g)
+        comp = holtrop_mennen_components(self.inputs.hull, V, ctx.rho, nu, ctx.g)
         X = -comp["R_T"] * u / V
         outputs = {k: (comp[k], "N") for k in ("R_F", "R_APP", "R_W", "R_B", "R_TR", "R_A", "R_T")}
         # the wave-resistance formula implemented is the method's Fn < 0.4 branch

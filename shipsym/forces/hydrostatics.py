@@ -56,6 +56,7 @@ class LinearHydrostaticsInputs:
 class LinearHydrostatics(ForceModel):
     kind = "linear_hydrostatics"
     Inputs = LinearHydrostaticsInputs
+    inputs: LinearHydrostaticsInputs  #: the model's inputs, typed
     exclusive_keys = (frozenset({"stiffness_matrix_si", "waterplane_area", "gm_transverse", "gm_longitudinal",
                                  "centre_of_flotation_x", "mesh"}),)
 
@@ -102,16 +103,16 @@ class LinearHydrostatics(ForceModel):
 
     def stiffness_numeric(self, rho: float, g: float, mass: float) -> np.ndarray:
         """K as numbers (for derived inputs such as a fraction of critical damping)."""
-        if self.K is not None:
-            return self.K
-        vol = mass / rho if self.volume is None else self.volume
-        return waterplane_stiffness(np.zeros((6, 6)), rho, g, vol, *self.waterplane)
+        if self.inputs.K is not None:
+            return self.inputs.K
+        vol = mass / rho if self.inputs.volume is None else self.inputs.volume
+        return waterplane_stiffness(np.zeros((6, 6)), rho, g, vol, *self.inputs.waterplane)
 
     def stiffness(self, scope: Scope, rho: ca.SX, g: ca.SX, volume: ca.SX) -> ca.SX:
         """The 6x6 stiffness matrix K about the reference point."""
-        if self.K is not None:
-            return scope.matrix("K", self.K)
-        awp_v, gmt_v, gml_v, xf_v = self.waterplane
+        if self.inputs.K is not None:
+            return scope.matrix("K", self.inputs.K)
+        awp_v, gmt_v, gml_v, xf_v = self.inputs.waterplane
         awp = scope.scalar("waterplane_area", awp_v, "m^2")
         gmt = scope.scalar("gm_transverse", gmt_v, "m")
         gml = scope.scalar("gm_longitudinal", gml_v, "m")
@@ -119,11 +120,15 @@ class LinearHydrostatics(ForceModel):
         return waterplane_stiffness(ca.SX.zeros(6, 6), rho, g, volume, awp, gmt, gml, xf)
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
-        volume = ctx.mass / ctx.rho if self.volume is None else scope.scalar("displacement_volume", self.volume, "m^3")
-        P = scope.vector("reference_point", self.reference, "m")
-        z_eq = scope.scalar("equilibrium_z", self.z_eq, "m")
-        phi_eq = scope.scalar("equilibrium_phi", self.phi_eq, "rad")
-        theta_eq = scope.scalar("equilibrium_theta", self.theta_eq, "rad")
+        volume = (
+            ctx.mass / ctx.rho
+            if self.inputs.volume is None
+            else scope.scalar("displacement_volume", self.inputs.volume, "m^3")
+        )
+        P = scope.vector("reference_point", self.inputs.reference, "m")
+        z_eq = scope.scalar("equilibrium_z", self.inputs.z_eq, "m")
+        phi_eq = scope.scalar("equilibrium_phi", self.inputs.phi_eq, "rad")
+        theta_eq = scope.scalar("equilibrium_theta", self.inputs.theta_eq, "rad")
         K = self.stiffness(scope, ctx.rho, ctx.g, volume)
         delta = ca.vertcat(ctx.position_of(P)[2] - z_eq, ctx.euler[0] - phi_eq, ctx.euler[1] - theta_eq)
         restoring = -ca.mtimes(K[:, 2:5], delta)

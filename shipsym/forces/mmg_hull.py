@@ -94,6 +94,7 @@ def _froude_range(node) -> tuple[float, float] | None:
 class MMGHull(ForceModel):
     kind = "mmg_hull"
     Inputs = MMGHullInputs
+    inputs: MMGHullInputs  #: the model's inputs, typed
 
     @classmethod
     def parse(cls, node, vessel) -> MMGHullInputs:
@@ -110,24 +111,24 @@ class MMGHull(ForceModel):
         return dataclasses.replace(inputs, R0=R0)
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
-        L = scope.scalar("lpp", self.L, "m")
-        d = scope.scalar("draught", self.d, "m")
-        c = {k: scope.scalar(k, v) for k, v in self.coef.items()}
+        L = scope.scalar("lpp", self.inputs.L, "m")
+        d = scope.scalar("draught", self.inputs.d, "m")
+        c = {k: scope.scalar(k, v) for k, v in self.inputs.coef.items()}
         u, v_m, r, U, beta = midship_kinematics(ctx, L)
         vp, rp = v_m / U, r * L / U
         Xp, Yp, Np = hull_coefficients_XYN(c, vp, rp)
-        if self.resistance == "mmg":
-            Xp = Xp - scope.scalar("R_0", self.R0)
+        if self.inputs.resistance == "mmg":
+            Xp = Xp - scope.scalar("R_0", self.inputs.R0)
         q_force = 0.5 * ctx.rho * L * d * U**2
         X_H, Y_H, N_H = q_force * Xp, q_force * Yp, q_force * L * Np
         mass_scale = 0.5 * ctx.rho * L**2 * d
         m_x, m_y, J_z = mass_scale * c["m_x"], mass_scale * c["m_y"], mass_scale * L**2 * c["J_z"]
-        if self.added_mass_coriolis:
+        if self.inputs.added_mass_coriolis:
             X = X_H + m_y * v_m * r
             Y = Y_H - m_x * u * r
         else:
             X, Y = X_H, Y_H
-        z = ctx.r_G[2] if self.force_depth is None else scope.scalar("force_depth", self.force_depth, "m")
+        z = ctx.r_G[2] if self.inputs.force_depth is None else scope.scalar("force_depth", self.inputs.force_depth, "m")
         midship = ca.vertcat(0, 0, z)
         tau = ctx.at_G(ca.vertcat(X, Y, 0), midship, ca.vertcat(0, 0, N_H))
         xG = ctx.r_G[0]
@@ -141,7 +142,7 @@ class MMGHull(ForceModel):
             "drift_angle": (beta, "rad"), "speed": (U, "m/s"), "v_midship": (v_m, "m/s"),
         }
         validity = ()
-        if self.froude_range is not None:
-            validity = (Validity("Froude number U/sqrt(g Lpp)", U / ca.sqrt(ctx.g * L), *self.froude_range, "",
+        if self.inputs.froude_range is not None:
+            validity = (Validity("Froude number U/sqrt(g Lpp)", U / ca.sqrt(ctx.g * L), *self.inputs.froude_range, "",
                                  "the Froude numbers its coefficients hold for (the vessel file's froude_range)"),)
         return ForceResult(tau, outputs, added_mass=A, validity=validity)

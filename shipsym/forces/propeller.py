@@ -66,6 +66,7 @@ class PropellerInputs:
 class Propeller(ForceModel):
     kind = "propeller"
     Inputs = PropellerInputs
+    inputs: PropellerInputs  #: the model's inputs, typed
 
     @classmethod
     def parse(cls, node, vessel) -> PropellerInputs:
@@ -101,14 +102,14 @@ class Propeller(ForceModel):
         return {"speed": ("rad/s", "propeller speed")}
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
-        L = scope.scalar("lpp", self.L, "m")
-        D = scope.scalar("diameter", self.D, "m")
-        t_P = scope.scalar("thrust_deduction", self.t_P)
-        w_P0 = scope.scalar("wake_fraction", self.w_P0)
-        x_P = scope.scalar("x_position", self.x_P)
-        C1 = scope.scalar("wake_C1", self.C1)
-        C2p, C2n = scope.scalar("wake_C2_positive", self.C2p), scope.scalar("wake_C2_negative", self.C2n)
-        n = self.speed.expression(ctx.t, scope, "speed", "rad/s") / (2 * ca.pi)
+        L = scope.scalar("lpp", self.inputs.L, "m")
+        D = scope.scalar("diameter", self.inputs.D, "m")
+        t_P = scope.scalar("thrust_deduction", self.inputs.t_P)
+        w_P0 = scope.scalar("wake_fraction", self.inputs.w_P0)
+        x_P = scope.scalar("x_position", self.inputs.x_P)
+        C1 = scope.scalar("wake_C1", self.inputs.C1)
+        C2p, C2n = scope.scalar("wake_C2_positive", self.inputs.C2p), scope.scalar("wake_C2_negative", self.inputs.C2n)
+        n = self.inputs.speed.expression(ctx.t, scope, "speed", "rad/s") / (2 * ca.pi)
         u, v_m, r, U, beta = midship_kinematics(ctx, L)
         beta_P = beta - x_P * r * L / U
         C2 = ca.if_else(beta_P > 0, C2p, C2n)
@@ -116,8 +117,8 @@ class Propeller(ForceModel):
         u_P = one_minus_w * u
         u_eps2 = (1e-3 * ca.sqrt(ctx.g * L)) ** 2
         outputs = {}
-        if self.kt_model == "mmg_quadratic":
-            k0, k1, k2 = (scope.scalar(f"kt{i}", k) for i, k in enumerate(self.kt))
+        if self.inputs.kt_model == "mmg_quadratic":
+            k0, k1, k2 = (scope.scalar(f"kt{i}", k) for i, k in enumerate(self.inputs.kt))
             poly = k0 * (n * D) ** 2 + k1 * n * D * u_P + k2 * u_P**2  # = (n D)^2 K_T(J)
             thrust = ctx.rho * D**2 * poly
             kt_over_j2 = poly / (u_P**2 + u_eps2)
@@ -125,8 +126,11 @@ class Propeller(ForceModel):
             KT = k0 + k1 * J + k2 * J**2
             source = "the open-water K_T quadratic: 0 <= J <= J(K_T = 0)"
         else:
-            Z = scope.scalar("blades", self.blades)
-            PD, AEA0 = scope.scalar("pitch_ratio", self.pitch_ratio), scope.scalar("area_ratio", self.area_ratio)
+            Z = scope.scalar("blades", self.inputs.blades)
+            PD, AEA0 = (
+                scope.scalar("pitch_ratio", self.inputs.pitch_ratio),
+                scope.scalar("area_ratio", self.inputs.area_ratio),
+            )
             n_reg = ca.sqrt(n**2 + 1e-6 * ctx.g / L)
             J = u_P / (n_reg * D)
             KT, KQ = wageningen_kt_kq(J, PD, AEA0, Z)
@@ -136,7 +140,7 @@ class Propeller(ForceModel):
             outputs["KQ"] = (KQ, "1")
             source = "Wageningen B-series open-water data (Oosterveld & van Oossanen 1975): 0 <= J <= J(K_T = 0)"
         X_P = (1 - t_P) * thrust
-        z = ctx.r_G[2] if self.shaft_depth is None else scope.scalar("shaft_depth", self.shaft_depth, "m")
+        z = ctx.r_G[2] if self.inputs.shaft_depth is None else scope.scalar("shaft_depth", self.inputs.shaft_depth, "m")
         tau = ctx.at_G(ca.vertcat(X_P, 0, 0), ca.vertcat(x_P * L, 0, z))
         outputs.update({
             "thrust": (thrust, "N"), "X_P": (X_P, "N"), "advance_ratio": (J, "1"), "rps": (n, "1/s"),
@@ -151,4 +155,4 @@ class Propeller(ForceModel):
         if "KQ" in outputs:
             validity.append(Validity("torque coefficient K_Q", outputs["KQ"][0], 0.0, np.inf, "", source))
         outputs["KT"] = (KT, "1")
-        return ForceResult(tau, outputs, breakpoints=self.speed.breakpoints, validity=tuple(validity))
+        return ForceResult(tau, outputs, breakpoints=self.inputs.speed.breakpoints, validity=tuple(validity))

@@ -39,6 +39,7 @@ class RadiationInputs:
 class Radiation(ForceModel):
     kind = "radiation"
     Inputs = RadiationInputs
+    inputs: RadiationInputs  #: the model's inputs, typed
 
     @classmethod
     def parse(cls, node, vessel) -> RadiationInputs:
@@ -70,58 +71,62 @@ class Radiation(ForceModel):
     @property
     def fit_quality(self) -> dict[tuple[int, int], tuple[float, float]]:
         """R^2 of the fitted added mass and damping, per DOF pair."""
-        return {(i, j): (ss.r2_added_mass, ss.r2_damping) for i, j, ss in self.pairs}
+        return {(i, j): (ss.r2_added_mass, ss.r2_damping) for i, j, ss in self.inputs.pairs}
 
     @property
     def forward_speed(self) -> bool:
-        return any(self.mean_velocity)
+        return any(self.inputs.mean_velocity)
 
     @property
     def state_names(self) -> tuple[str, ...]:
         # the K_B part of every pair, then (with a mean velocity) the K_A part of every pair
         parts = ("B", "A") if self.forward_speed else ("B",)
-        return tuple(f"x{part}{i}{j}_{k}" for part in parts for i, j, ss in self.pairs for k in range(len(ss.A)))
+        return tuple(f"x{part}{i}{j}_{k}" for part in parts for i, j, ss in self.inputs.pairs for k in range(len(ss.A)))
 
     @property
     def state_units(self) -> tuple[str, ...]:
         parts = ("B", "A") if self.forward_speed else ("B",)
-        return tuple("m*s" if j < 3 else "rad*s" for _ in parts for i, j, ss in self.pairs for _ in range(len(ss.A)))
+        return tuple(
+            "m*s" if j < 3 else "rad*s" for _ in parts for i, j, ss in self.inputs.pairs for _ in range(len(ss.A))
+        )
 
     def replaced_added_mass_dofs(self) -> tuple[int, ...]:
         """The database's A(inf) replaces the vessel's own added-mass estimates of the radiating DOFs."""
-        return tuple(self.dofs)
+        return tuple(self.inputs.dofs)
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
         # V at the body origin: v_O = v_G + r_G x omega
         T = ctx.origin_transform()
         V_O = ca.mtimes(T, ctx.V)
-        u_bar = scope.scalar("mean_velocity_u", self.mean_velocity[0], "m/s")
-        v_bar = scope.scalar("mean_velocity_v", self.mean_velocity[1], "m/s")
+        u_bar = scope.scalar("mean_velocity_u", self.inputs.mean_velocity[0], "m/s")
+        v_bar = scope.scalar("mean_velocity_v", self.inputs.mean_velocity[1], "m/s")
         dV = V_O - ca.vertcat(u_bar, v_bar, 0, 0, 0, 0)
         p, q, r = dV[3], dV[4], dV[5]
         LS_dV = ca.vertcat(-v_bar * r, u_bar * r, v_bar * p - u_bar * q, 0, 0, 0)  # ERRATA item 7
         F = ca.SX.zeros(6)
         rates = []
         k = 0
-        for i, j, ss in self.pairs:
+        for i, j, ss in self.inputs.pairs:
             n = len(ss.A)
             x = states[k:k + n]
             rates.append(ca.mtimes(ca.DM(ss.A), x) + ca.DM(ss.B) * dV[j])
             F[i] -= ca.mtimes(ca.DM(ss.C), x)
             k += n
         if self.forward_speed:
-            for i, j, ss in self.pairs:
+            for i, j, ss in self.inputs.pairs:
                 n = len(ss.A)
                 x = states[k:k + n]
                 C_A = np.append(ss.C.ravel()[1:], 0.0)[None, :]  # H(s) / s: the numerator shifted by one power
                 rates.append(ca.mtimes(ca.DM(ss.A), x) + ca.DM(ss.B) * LS_dV[j])
                 F[i] += ca.mtimes(ca.DM(C_A), x)
                 k += n
-        A_inf = ca.DM(self.A_inf)
+        A_inf = ca.DM(self.inputs.A_inf)
         F += ca.mtimes(A_inf, LS_dV)
         tau = ca.mtimes(T.T, F)  # generalised force at O -> at G
         A_G = ca.mtimes(T.T, ca.mtimes(A_inf, T))
         outputs = {
-            f"memory_{c}": (F[d], "N" if d < 3 else "N*m") for c, d in zip(FORCE_COMPONENTS, range(6)) if d in self.dofs
+            f"memory_{c}": (F[d], "N" if d < 3 else "N*m")
+            for c, d in zip(FORCE_COMPONENTS, range(6))
+            if d in self.inputs.dofs
         }
         return ForceResult(tau, outputs, state_rates=ca.vertcat(*rates), added_mass=A_G)

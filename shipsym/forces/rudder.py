@@ -215,6 +215,7 @@ class RudderInputs:
 class Rudder(ForceModel):
     kind = "rudder"
     Inputs = RudderInputs
+    inputs: RudderInputs  #: the model's inputs, typed
 
     @classmethod
     def parse(cls, node, vessel) -> RudderInputs:
@@ -255,15 +256,15 @@ class Rudder(ForceModel):
 
     @property
     def ideal(self) -> bool:
-        return self.T_servo == 0
+        return self.inputs.T_servo == 0
 
     @property
     def state_names(self) -> tuple[str, ...]:
-        return ("delta",) + tuple(n for n, _ in self.command.extra_states)
+        return ("delta",) + tuple(n for n, _ in self.inputs.command.extra_states)
 
     @property
     def state_units(self) -> tuple[str, ...]:
-        return ("rad",) + tuple(u for _, u in self.command.extra_states)
+        return ("rad",) + tuple(u for _, u in self.inputs.command.extra_states)
 
     def controls(self) -> dict[str, tuple[str, str]]:
         return {"command_angle": ("rad", "rudder command angle (positive to starboard)"),
@@ -271,49 +272,58 @@ class Rudder(ForceModel):
 
     def with_command(self, command: RudderCommand, servo_time_constant: float | None = None) -> "Rudder":
         """This rudder with another command (and servo time constant); the original is left as it is."""
-        T = self.T_servo if servo_time_constant is None else servo_time_constant
+        T = self.inputs.T_servo if servo_time_constant is None else servo_time_constant
         if T == 0 and not command.ideal_capable:
             raise ScenarioError(self.name, f"the ideal actuator cannot follow a {command.kind} command")
         return self.replace(command=command, T_servo=T)
 
     def dependencies(self) -> dict[str, tuple[str, tuple[str, ...]]]:
-        return {"propeller": (self.propeller, ("propeller",))}
+        return {"propeller": (self.inputs.propeller, ("propeller",))}
 
     def dataset_attributes(self) -> dict[str, object]:
-        return {"rudder_command": self.command.kind, **self.command.attributes()}
+        return {"rudder_command": self.inputs.command.kind, **self.inputs.command.attributes()}
 
     def initial_states(self) -> list[float]:
-        return [self.initial_angle] + self.command.initial_extra()
+        return [self.inputs.initial_angle] + self.inputs.command.initial_extra()
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
-        if isinstance(self.command, RateCommand):
-            return self._forces(ctx, scope, states[0], scope.scalar("command_rate", self.command.rate, "rad/s"),
+        if isinstance(self.inputs.command, RateCommand):
+            return self._forces(ctx, scope, states[0], scope.scalar("command_rate", self.inputs.command.rate, "rad/s"),
                                 states[0], [], None)
-        max_angle = scope.scalar("max_angle", self.max_angle, "rad")
-        rate = scope.scalar("rate_limit", self.rate, "rad/s")
+        max_angle = scope.scalar("max_angle", self.inputs.max_angle, "rad")
+        rate = scope.scalar("rate_limit", self.inputs.rate, "rad/s")
         if self.ideal:
             delta_c, delta, delta_dot, times = self._ideal_angle(ctx, scope, max_angle, rate)
             return self._forces(ctx, scope, delta, delta_dot, delta_c, [], None, times, steady=delta_c - states[0])
-        delta_c_raw, extra_rates, extra_update = self.command.angle(ctx, scope, states)
-        T_servo = scope.scalar("servo_time_constant", self.T_servo, "s")
+        delta_c_raw, extra_rates, extra_update = self.inputs.command.angle(ctx, scope, states)
+        T_servo = scope.scalar("servo_time_constant", self.inputs.T_servo, "s")
         delta = states[0]
         delta_c = ca.fmin(ca.fmax(delta_c_raw, -max_angle), max_angle)
         delta_dot = ca.fmin(ca.fmax((delta_c - delta) / T_servo, -rate), rate)
         update = ca.vertcat(delta, *extra_update) if extra_update is not None else None
         # steady: the angle at its (clipped) command; the rate limit's clip would make this row flat
-        return self._forces(ctx, scope, delta, delta_dot, delta_c, extra_rates, update, self.command.breakpoints(scope),
-                            steady=ca.vertcat((delta_c - delta) / T_servo, *extra_rates))
+        return self._forces(
+            ctx,
+            scope,
+            delta,
+            delta_dot,
+            delta_c,
+            extra_rates,
+            update,
+            self.inputs.command.breakpoints(scope),
+            steady=ca.vertcat((delta_c - delta) / T_servo, *extra_rates),
+        )
 
     def _ideal_angle(self, ctx: ForceContext, scope: Scope, max_angle, rate):
         """(delta_c, delta, delta_dot) of the ideal actuator: from the angle before the step (a constant
         command: from the initial angle at t = 0) to the command at exactly the rate limit."""
         clip = lambda a: ca.fmin(ca.fmax(a, -max_angle), max_angle)  # noqa: E731
-        cmd = self.command
+        cmd = self.inputs.command
         if isinstance(cmd, StepCommand):
             t0 = scope.scalar("command_time", cmd.time, "s")
             before = clip(scope.scalar("command_before", cmd.before, "rad"))
         else:
-            t0, before = 0.0, clip(scope.scalar("initial_angle", self.initial_angle, "rad"))
+            t0, before = 0.0, clip(scope.scalar("initial_angle", self.inputs.initial_angle, "rad"))
         target = clip(scope.scalar("command_angle", cmd.value, "rad"))
         change = target - before
         tau = ca.fmax(ctx.t - t0, 0)
@@ -323,15 +333,15 @@ class Rudder(ForceModel):
         return delta_c, delta, ca.if_else(moving, ca.sign(change) * rate, 0), (t0, t0 + ca.fabs(change) / rate)
 
     def _forces(self, ctx, scope, delta, delta_dot, delta_c, extra_rates, update, times=(), steady=None) -> ForceResult:
-        L = scope.scalar("lpp", self.L, "m")
-        A_R = scope.scalar("area", self.geom["area"], "m^2")
-        H_R = scope.scalar("span", self.geom["span"], "m")
-        k = {name: scope.scalar(name, v) for name, v in self.coef.items()}
+        L = scope.scalar("lpp", self.inputs.L, "m")
+        A_R = scope.scalar("area", self.inputs.geom["area"], "m^2")
+        H_R = scope.scalar("span", self.inputs.geom["span"], "m")
+        k = {name: scope.scalar(name, v) for name, v in self.inputs.coef.items()}
 
         u, v_m, r, U, beta = midship_kinematics(ctx, L)
-        D_P = ctx.output_of(self.propeller, "diameter")
-        u_P = ctx.output_of(self.propeller, "inflow_speed")
-        kt_j2 = ctx.output_of(self.propeller, "kt_over_j2")
+        D_P = ctx.output_of(self.inputs.propeller, "diameter")
+        u_P = ctx.output_of(self.inputs.propeller, "inflow_speed")
+        kt_j2 = ctx.output_of(self.inputs.propeller, "kt_over_j2")
         eta = D_P / H_R
         jet = ca.sqrt(ca.fmax(1 + 8 * kt_j2 / ca.pi, 0))
         u_R = k["epsilon"] * u_P * ca.sqrt(eta * (1 + k["kappa"] * (jet - 1)) ** 2 + (1 - eta))
@@ -343,7 +353,7 @@ class Rudder(ForceModel):
         X_R = -(1 - k["t_R"]) * F_N * ca.sin(delta)
         Y_R = -(1 + k["a_H"]) * F_N * ca.cos(delta)
         N_R = -(k["x_R"] + k["a_H"] * k["x_H"]) * L * F_N * ca.cos(delta)
-        z = ctx.r_G[2] if self.force_depth is None else scope.scalar("force_depth", self.force_depth, "m")
+        z = ctx.r_G[2] if self.inputs.force_depth is None else scope.scalar("force_depth", self.inputs.force_depth, "m")
         tau = ctx.at_G(ca.vertcat(X_R, Y_R, 0), ca.vertcat(0, 0, z), ca.vertcat(0, 0, N_R))
         outputs = {
             "delta": (delta, "rad"), "delta_command": (delta_c, "rad"), "normal_force": (F_N, "N"),

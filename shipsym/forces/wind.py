@@ -48,6 +48,7 @@ class WindInputs:
 class Wind(ForceModel):
     kind = "wind"
     Inputs = WindInputs
+    inputs: WindInputs  #: the model's inputs, typed
 
     @classmethod
     def parse(cls, node, vessel) -> WindInputs:
@@ -62,8 +63,8 @@ class Wind(ForceModel):
         }
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
-        V = scope.scalar("speed", self.speed, "m/s")
-        beta = scope.scalar("direction", self.direction, "rad")
+        V = scope.scalar("speed", self.inputs.speed, "m/s")
+        beta = scope.scalar("direction", self.inputs.direction, "rad")
         outputs = {"north": (V * ca.cos(beta), "m/s"), "east": (V * ca.sin(beta), "m/s")}
         return ForceResult(ca.SX.zeros(6), outputs)
 
@@ -90,6 +91,7 @@ class SailsInputs:
 class Sails(ForceModel):
     kind = "sails"
     Inputs = SailsInputs
+    inputs: SailsInputs  #: the model's inputs, typed
 
     @classmethod
     def parse(cls, node, vessel) -> SailsInputs:
@@ -128,20 +130,24 @@ class Sails(ForceModel):
         return SailsInputs(wind, air_density, tuple(sails), orc_soft_sail_table(), induced, h_eff, k_pp, flat)
 
     def dependencies(self) -> dict[str, tuple[str, tuple[str, ...]]]:
-        return {"wind": (self.wind, ("wind",))}
+        return {"wind": (self.inputs.wind, ("wind",))}
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
-        awa_grid, cl, cd = self.table
+        awa_grid, cl, cd = self.inputs.table
         Cl = ca.interpolant(f"{scope.prefix}_cl", "bspline", [awa_grid], cl)
         Cd = ca.interpolant(f"{scope.prefix}_cd", "bspline", [awa_grid], cd)
-        rho_air = scope.scalar("air_density", self.air_density, "kg/m^3")
-        wind_ned = ca.vertcat(ctx.output_of(self.wind, "north"), ctx.output_of(self.wind, "east"), 0)
+        rho_air = scope.scalar("air_density", self.inputs.air_density, "kg/m^3")
+        wind_ned = ca.vertcat(ctx.output_of(self.inputs.wind, "north"), ctx.output_of(self.inputs.wind, "east"), 0)
         wind_body = ca.mtimes(ctx.R.T, wind_ned)
         tau = ca.SX.zeros(6)
         outputs = {}
-        K_PP = scope.scalar("parasitic_drag_factor", self.parasitic_drag_factor) if self.induced_drag else 0.0
-        flat = scope.scalar("flat", self.flat)
-        for k, sail in enumerate(self.sails, start=1):
+        K_PP = (
+            scope.scalar("parasitic_drag_factor", self.inputs.parasitic_drag_factor)
+            if self.inputs.induced_drag
+            else 0.0
+        )
+        flat = scope.scalar("flat", self.inputs.flat)
+        for k, sail in enumerate(self.inputs.sails, start=1):
             area_v, point_v = sail.area, list(sail.position)
             A = scope.scalar(f"sail{k}.area", area_v, "m^2")
             P = scope.vector(f"sail{k}.position", point_v, "m")
@@ -156,8 +162,10 @@ class Sails(ForceModel):
             lift_dir = side * ca.vertcat(-a_y * inv, a_x * inv)
             abs_awa = ca.fabs(awa)
             C_l, C_d = flat * Cl(abs_awa), Cd(abs_awa)
-            if self.induced_drag:
-                h = scope.scalar(f"sail{k}.effective_height", sail.effective_height or self.effective_height, "m")
+            if self.inputs.induced_drag:
+                h = scope.scalar(
+                    f"sail{k}.effective_height", sail.effective_height or self.inputs.effective_height, "m"
+                )
                 C_E = K_PP + A / (ca.pi * h**2)
                 C_d = C_d + C_E * C_l**2
                 outputs[f"sail{k}_induced_drag_coefficient"] = (C_E * C_l**2, "1")

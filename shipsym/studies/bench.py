@@ -95,6 +95,7 @@ def run_benchmarks(quick: bool = False) -> dict[str, float]:
           f"({res.t[-1] / res.wall_time:,.0f}× real time)")
     print(f"reference machine: compiled {REFERENCE['forced rhs C vs numpy']:.0f}× numpy (forced), "
           f"{REFERENCE['rk4 steps/s']:,.0f} RK4 steps/s")
+    results.update(run_startup_benchmark(quick))
     results.update(run_cold_start_benchmark(quick))
     results.update(run_turning_benchmark())
     results.update(run_sweep_benchmark(200 if quick else 1000))
@@ -196,38 +197,38 @@ def _peer_turning(ds, tol: float):
     f = {type(m): m for m in model.forces}
     hull, prop, rud = f[MMGHull], f[Propeller], f[Rudder]
     v = model.scenario.vessel
-    rho, L, d = 1025.0, hull.L, hull.d
+    rho, L, d = 1025.0, hull.inputs.L, hull.inputs.d
     k = 0.5 * rho * L**2 * d
-    c = hull.coef
+    c = hull.inputs.coef
     basic = Mmg3DofBasicParams(
         L_pp=L,
         B=v.particular("beam", "vessel"),
         d=d,
         x_G=float(v.cog[0]),
-        D_p=prop.D,
+        D_p=prop.inputs.D,
         m=v.mass,
         I_zG=float(v.inertia[2, 2]),
-        A_R=rud.geom["area"],
-        η=prop.D / rud.geom["span"],
+        A_R=rud.inputs.geom["area"],
+        η=prop.inputs.D / rud.inputs.geom["span"],
         m_x=k * c["m_x"],
         m_y=k * c["m_y"],
         J_z=k * L**2 * c["J_z"],
-        f_α=rud.coef["f_alpha"],
-        ϵ=rud.coef["epsilon"],
-        t_R=rud.coef["t_R"],
-        x_R=rud.coef["x_R"] * L,
-        a_H=rud.coef["a_H"],
-        x_H=rud.coef["x_H"] * L,
-        γ_R_minus=rud.coef["gamma_R_negative"],
-        γ_R_plus=rud.coef["gamma_R_positive"],
-        l_R=rud.coef["l_R"],
-        κ=rud.coef["kappa"],
-        t_P=prop.t_P,
-        w_P0=prop.w_P0,
-        x_P=prop.x_P,
+        f_α=rud.inputs.coef["f_alpha"],
+        ϵ=rud.inputs.coef["epsilon"],
+        t_R=rud.inputs.coef["t_R"],
+        x_R=rud.inputs.coef["x_R"] * L,
+        a_H=rud.inputs.coef["a_H"],
+        x_H=rud.inputs.coef["x_H"] * L,
+        γ_R_minus=rud.inputs.coef["gamma_R_negative"],
+        γ_R_plus=rud.inputs.coef["gamma_R_positive"],
+        l_R=rud.inputs.coef["l_R"],
+        κ=rud.inputs.coef["kappa"],
+        t_P=prop.inputs.t_P,
+        w_P0=prop.inputs.w_P0,
+        x_P=prop.inputs.x_P,
     )
     man = Mmg3DofManeuveringParams(
-        k_0=prop.kt[0], k_1=prop.kt[1], k_2=prop.kt[2], R_0_dash=hull.R0,
+        k_0=prop.inputs.kt[0], k_1=prop.inputs.kt[1], k_2=prop.inputs.kt[2], R_0_dash=hull.inputs.R0,
         **{f"{name}_dash": value for name, value in c.items() if name[0] in "XYN"},
     )
     t = ds["time"].values
@@ -371,6 +372,61 @@ def _builds_settle(cache: Path, timeout: float = 600.0) -> None:
     deadline = time.monotonic() + timeout
     while list(cache.glob("*.building")) and time.monotonic() < deadline:
         time.sleep(0.5)
+
+
+#: start-up goals, as ratios to `python -c "import casadi"` on the same machine (the figure: its extra time)
+STARTUP_GOALS = {"import shipsym": 1.5, "shipsym --help": 1.5, "run --no-plot (warm)": 3.0, "figure (extra)": 1.0}
+
+
+def _best_command(argv: list[str], cache: Path, repeat: int) -> float:
+    """The best wall time of a command in fresh interpreters (the compile cache given)."""
+    import os
+    import subprocess
+
+    env = dict(os.environ, SHIPSYM_CACHE=str(cache))
+    best = np.inf
+    for _ in range(repeat):
+        start = time.perf_counter()
+        proc = subprocess.run(argv, env=env, capture_output=True, text=True)
+        best = min(best, time.perf_counter() - start)
+        if proc.returncode != 0:
+            raise RuntimeError(f"{' '.join(argv)} failed: {proc.stderr.strip()[-300:]}")
+    return best
+
+
+def run_startup_benchmark(quick: bool = False) -> dict[str, float]:
+    """What a user waits for at the door, against `python -c "import casadi"` on this machine: importing
+    shipsym, `shipsym --help`, a warm `shipsym run` of the KVLCC2 35° turn without and with its figure."""
+    import sys
+    import tempfile
+
+    repeat = 2 if quick else 5
+    turn = str(_scenario_path("kvlcc2_turning_35_stbd.yaml"))
+    with tempfile.TemporaryDirectory() as tmp:
+        cache, out = Path(tmp) / "cache", Path(tmp) / "turn.nc"
+        run = [sys.executable, "-m", "shipsym.cli", "run", turn, "-o", str(out)]
+        _best_command([*run, "--no-plot"], cache, 1)  # the compile cache filled: a warm start is timed
+        _builds_settle(cache)
+        times = {
+            "python -c 'import casadi'": _best_command([sys.executable, "-c", "import casadi"], cache, repeat),
+            "import shipsym": _best_command([sys.executable, "-c", "import shipsym"], cache, repeat),
+            "shipsym --help": _best_command([sys.executable, "-m", "shipsym.cli", "--help"], cache, repeat),
+            "run --no-plot (warm)": _best_command([*run, "--no-plot"], cache, repeat),
+        }
+        times["figure (extra)"] = max(_best_command(run, cache, repeat) - times["run --no-plot (warm)"], 0.0)
+    base = times["python -c 'import casadi'"]
+    print(f"\nstart-up (best of {repeat}, fresh interpreters), as multiples of python -c 'import casadi' "
+          f"({base:.2f} s)")
+    print(f"  {'':<28}{'time [s]':>10}{'ratio':>8}{'goal':>7}")
+    results = {}
+    for label, seconds in times.items():
+        goal = STARTUP_GOALS.get(label)
+        ratio = seconds / base
+        verdict = "" if goal is None else ("" if ratio <= goal else "  over the goal")
+        print(f"  {label:<28}{seconds:>10.2f}{ratio:>8.2f}{'' if goal is None else f'{goal:>7.1f}'}{verdict}")
+        if goal is not None:
+            results[f"startup {label} ratio"] = ratio
+    return results
 
 
 def run_cold_start_benchmark(quick: bool = False) -> dict[str, float]:

@@ -30,7 +30,7 @@ MANOEUVRES = ("kvlcc2_turning_35_stbd", "kvlcc2_turning_35_port", "kvlcc2_zigzag
 
 
 def _rpm(sc) -> float:
-    return sc.force("propeller").speed.constant * 30 / np.pi
+    return sc.force("propeller").inputs.speed.constant * 30 / np.pi
 
 
 def _bare_hull_check(bare: xr.Dataset) -> float:
@@ -87,7 +87,7 @@ def calm_water_section(out: Path) -> list[str]:
     paper = {k: run_case(f"forced_heading_{k}_paper_setup", out) for k in ("free", "yaw_moment", "perfect_rudder")}
     psi_paper = heading_deg(paper["free"]).to_dataset(name="psi")
     sc_free = scenario("forced_heading_free")
-    sail_height = -np.mean([s.position[2] for s in sc_free.force("sails").sails])
+    sail_height = -np.mean([s.position[2] for s in sc_free.force("sails").inputs.sails])
     u0 = sc_free.initial.velocity["u"] / KNOT
     sc_turn = scenario(MANOEUVRES[0])
     lines = [
@@ -121,13 +121,13 @@ def calm_water_section(out: Path) -> list[str]:
         "",
         "- Hull lines: the MMG coefficients of Yasukawa & Yoshimura (2015) with R'_0 = 0 and Holtrop-Mennen resistance "
         "(bulb area and C_M assumed); the paper's exact resistance set-up is not given.",
-        f"- Rudder area: the MMG model's movable area {sc_free.force('rudder').geom['area']:.1f} m², where the paper's "
+        f"- Rudder area: the MMG model's movable area {sc_free.force('rudder').inputs.geom['area']:.1f} m², where the paper's "
         f"Table 1 gives A_R/L² = {PAPER_RUDDER_AREA_RATIO} ({paper_rudder_area(sc_free):.1f} m², "
         "including the horn).",
         "- MMG added-mass Coriolis terms (+m_y v_m r in X, −m_x u r in Y) are included, as the MMG standard requires; the "
         "authors' xdyn of 2023 most likely left them out (its public MMG hull model had only the rigid-body terms).",
         f"- Sails: the ORC induced drag C_E C_l² is included with an effective height h_eff = "
-        f"{sc_free.force('sails').effective_height:.0f} m (assumed; the paper's sail model most likely used the table's "
+        f"{sc_free.force('sails').inputs.effective_height:.0f} m (assumed; the paper's sail model most likely used the table's "
         "drag alone).",
         f"- Sails: centre of effort assumed {sail_height:.0f} m above the waterline (the paper does not give it; the height "
         "changes the heel, not the yaw drift: see the sensitivity table); ORC soft-sail table.",

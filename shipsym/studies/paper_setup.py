@@ -62,7 +62,7 @@ def paper_setup_section() -> list[str]:
     """The set-up's description and what each of its choices does (its runs sit in the key-numbers table)."""
     sc = scenario("forced_heading_free_paper_setup")
     u0 = sc.initial.velocity["u"]
-    rpm = sc.force("propeller").speed.constant * 30 / np.pi
+    rpm = sc.force("propeller").inputs.speed.constant * 30 / np.pi
     trim = self_propulsion_speed(ShipModel(sc), u0) * 30 / np.pi
     lines = [
         "",

@@ -33,7 +33,7 @@ def sensitivity_section() -> list[str]:
     sc = scenario("forced_heading_free")
     model = ShipModel(sc)
     names = [n for n in model.parameters.names if n.startswith("sails.sail") and n.endswith("position[2]")]
-    base_height = -np.mean([s.position[2] for s in sc.force("sails").sails])
+    base_height = -np.mean([s.position[2] for s in sc.force("sails").inputs.sails])
 
     def row(label: str, p=None, of: ShipModel = model, initial=None) -> tuple[str, float, float]:
         return (label, *drift(of, p, initial)[:2])
@@ -77,7 +77,7 @@ def waves_sensitivity_section() -> list[str]:
     base = ShipModel(sc)
     i_roll = base.parameters.index("linear_damping.B[3,3]")
     b_roll = base.parameter_values()[i_roll]
-    mesh = sc.force("nonlinear_hydrostatics").mesh
+    mesh = sc.force("nonlinear_hydrostatics").inputs.mesh
     given = read_yaml((scenarios_dir() / f"{name}.yaml").read_text())
     mesh_node = next(f for f in given["forces"] if f.get("model") == "nonlinear_hydrostatics")["mesh"]
 

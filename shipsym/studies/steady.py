@@ -142,7 +142,7 @@ def _calm_spirals(out: Path) -> list[str]:
     rows = []
     analyses = {}
     for factor in (1.0, 2.0):
-        edited = sc.with_force(rudder.replace(geom={**rudder.geom, "area": rudder.geom["area"] * factor}))
+        edited = sc.with_force(rudder.replace(geom={**rudder.inputs.geom, "area": rudder.inputs.geom["area"] * factor}))
         a = analyses[factor] = analyse_stability(edited, spiral=True)
         sides = {lin.side: lin for lin in a.linearisations}
         rows.append((factor, sides, a))
@@ -167,7 +167,7 @@ def _calm_spirals(out: Path) -> list[str]:
             nd = lin.course.nondimensional()
             K_nd, T_nd = nd["K'"], nd["T'"]
             course = max((m for m in lin.modes if "sway" in m.name), key=lambda m: m.growth_rate)
-            lines.append(f"| {factor:g} × {rudder.geom['area']:.1f} m² | {side} | {lin.course.C_prime:+.5f} | "
+            lines.append(f"| {factor:g} × {rudder.inputs.geom['area']:.1f} m² | {side} | {lin.course.C_prime:+.5f} | "
                          f"{course.growth_rate:+.5f} | {K_nd:.2f} | {T_nd:.2f} | "
                          f"{np.degrees(a.reverse.loop_width):.3f} | {np.degrees(a.dieudonne.loop_width):.3f} |")
     a1 = rows[0][2]
@@ -177,8 +177,8 @@ def _calm_spirals(out: Path) -> list[str]:
                (" only" if len(unstable) == 1 else ""))
     lines += [
         "",
-        f"The KVLCC2 is {verdict} (C' < 0 on the unstable side; γ_R is {rudder.coef['gamma_R_negative']:g} "
-        f"for β_R < 0 against {rudder.coef['gamma_R_positive']:g}): a hysteresis loop of "
+        f"The KVLCC2 is {verdict} (C' < 0 on the unstable side; γ_R is {rudder.inputs.coef['gamma_R_negative']:g} "
+        f"for β_R < 0 against {rudder.inputs.coef['gamma_R_positive']:g}): a hysteresis loop of "
         f"{np.degrees(a1.reverse.loop_width):.2f}° in the reverse spiral (exact, from steady states) and "
         f"{np.degrees(a1.dieudonne.loop_width):.2f}° in the simulated Dieudonné spiral ({DIEUDONNE_FINE_STEP:g}° "
         "steps, so its jumps overshoot the loop's edges). With twice the rudder area "

@@ -40,7 +40,7 @@ def _run(name: str, out: Path | None, three_dof: bool, rps: float | None = None)
 def validation_section(out: Path) -> list[str]:
     import numpy as np
 
-    full = load_scenario(scenarios_dir() / "kvlcc2_turning_35_stbd.yaml").force("propeller").speed.constant
+    full = load_scenario(scenarios_dir() / "kvlcc2_turning_35_stbd.yaml").force("propeller").inputs.speed.constant
     model = load_scenario(scenarios_dir() / "yy2015" / "kvlcc2_turning_35_stbd.yaml")
     scale = model.vessel.scaling.scale
     lines = [
@@ -49,7 +49,7 @@ def validation_section(out: Path) -> list[str]:
         "",
         f"`scenarios/yy2015/`: the KVLCC2 model, L = {model.vessel.particular('lpp', 'vessel'):.1f} m (1/{scale:.1f}), "
         f"U0 = {model.initial.velocity['u']:.3f} m/s, propeller at that paper's "
-        f"{model.force('propeller').speed.constant / (2 * np.pi):.1f} rps (the full-scale scenarios' self-propulsion "
+        f"{model.force('propeller').inputs.speed.constant / (2 * np.pi):.1f} rps (the full-scale scenarios' self-propulsion "
         f"speed, {full * 30 / np.pi:.0f} rpm, would be {full / (2 * np.pi) * np.sqrt(scale):.1f} rps here), MMG R'_0 "
         "resistance, rudder 2.34°/s full scale Froude-scaled, basin water. The published values are transcribed "
         "second-hand and not verified against the paper.",

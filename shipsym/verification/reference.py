@@ -74,34 +74,36 @@ class NumpyShip:
             if kind == "gravity":
                 tau[:3] += R.T @ np.array([0, 0, self.m * self.g])
             elif kind == "linear_damping":
-                tau -= model.B @ V
+                tau -= model.inputs.B @ V
             elif kind == "quadratic_damping":
-                tau -= model.B @ (np.abs(V) * V)
+                tau -= model.inputs.B @ (np.abs(V) * V)
             elif kind == "linear_hydrostatics":
-                vol = self.m / self.rho if model.volume is None else model.volume
-                if model.K is not None:
-                    K = model.K
+                vol = self.m / self.rho if model.inputs.volume is None else model.inputs.volume
+                if model.inputs.K is not None:
+                    K = model.inputs.K
                 else:
-                    awp, gmt, gml, xf = model.waterplane
+                    awp, gmt, gml, xf = model.inputs.waterplane
                     rg = self.rho * self.g
                     K = np.zeros((6, 6))
                     K[2, 2] = rg * awp
                     K[2, 4] = K[4, 2] = -rg * awp * xf
                     K[3, 3] = rg * vol * gmt
                     K[4, 4] = rg * vol * gml + rg * awp * xf**2
-                P = np.array(model.reference)
+                P = np.array(model.inputs.reference)
                 zP = X[2] + (R @ P)[2]
-                f = -K[:, 2:5] @ np.array([zP - model.z_eq, phi - model.phi_eq, theta - model.theta_eq])
+                f = -K[:, 2:5] @ np.array(
+                    [zP - model.inputs.z_eq, phi - model.inputs.phi_eq, theta - model.inputs.theta_eq]
+                )
                 c, s = np.cos(psi), np.sin(psi)
                 Rz = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
                 F = R.T @ f[:3]
                 tau[:3] += F + R.T @ np.array([0, 0, -self.rho * self.g * vol])
                 tau[3:] += np.cross(P - self.rg, F) + R.T @ (Rz @ f[3:])
             elif kind == "constant_force":
-                F = np.array(model.force)
-                F = R.T @ F if model.frame == "ned" else F
+                F = np.array(model.inputs.force)
+                F = R.T @ F if model.inputs.frame == "ned" else F
                 tau[:3] += F
-                tau[3:] += np.cross(np.array(model.point) - self.rg, F) + np.array(model.moment)
+                tau[3:] += np.cross(np.array(model.inputs.point) - self.rg, F) + np.array(model.inputs.moment)
             else:
                 raise NotImplementedError(f"no numpy reference for force model {kind!r}")
         return tau

@@ -37,8 +37,11 @@ def calm_kvlcc2(rudder_area_factor: float = 1.0) -> shipsym.ShipModel:
     """The full-scale KVLCC2 in calm water at 15.5 kn (the turning-circle scenario), rudder held."""
     sc = with_fixed_rudder(shipsym.load_scenario(SCENARIOS / "kvlcc2_turning_35_stbd.yaml"))
     rudder = sc.force("rudder")
-    return shipsym.ShipModel(sc.with_force(rudder.replace(geom={**rudder.geom,
-                                                                "area": rudder.geom["area"] * rudder_area_factor})))
+    return shipsym.ShipModel(
+        sc.with_force(
+            rudder.replace(geom={**rudder.inputs.geom, "area": rudder.inputs.geom["area"] * rudder_area_factor})
+        )
+    )
 
 
 def test_jacobian_equals_central_differences_of_the_compiled_rhs(sailing):

@@ -68,7 +68,7 @@ def test_turning_circle_with_identified_coefficients(three_dof, tmp_path):
     add = {f"forces.mmg_hull.{k}": float(v) for k, v in values["mmg_hull"].items()}
     add.update({f"forces.rudder.{k}": float(v) for k, v in values["rudder"].items()})
     identified = load_edited(path, add=add)
-    assert identified.force("mmg_hull").coef["Y_v"] == pytest.approx(values["mmg_hull"]["Y_v"])
+    assert identified.force("mmg_hull").inputs.coef["Y_v"] == pytest.approx(values["mmg_hull"]["Y_v"])
     again = indices(shipsym.simulate(shipsym.ShipModel(identified), progress=False).to_dataset())
     for key in ("advance", "tactical_diameter"):
         assert again.values[key] == pytest.approx(original.values[key], rel=5e-3), key

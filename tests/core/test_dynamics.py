@@ -42,14 +42,16 @@ def test_floating_box_decay_matches_damped_oscillator(dof):
     rho, g = sc.environment.rho, sc.environment.g
     hydro = next(f for f in sc.forces if f.kind == "linear_hydrostatics")
     damp = next(f for f in sc.forces if f.kind == "linear_damping")
-    awp, gmt, _, _ = hydro.waterplane
+    awp, gmt, _, _ = hydro.inputs.waterplane
     A, m = sc.vessel.added_mass, sc.vessel.mass
     if dof == "heave":
         sim, x0 = res.states[:, 2], sc.initial.dofs["z"]
-        exact = damped_oscillator(res.t, x0, m + A[2, 2], damp.B[2, 2], rho * g * awp)
+        exact = damped_oscillator(res.t, x0, m + A[2, 2], damp.inputs.B[2, 2], rho * g * awp)
     else:
         sim = res.outputs[:, [c.name for c in model.channels].index("phi")]
         x0 = sc.initial.dofs["phi"]
-        exact = damped_oscillator(res.t, x0, sc.vessel.inertia[0, 0] + A[3, 3], damp.B[3, 3], rho * g * (m / rho) * gmt)
+        exact = damped_oscillator(
+            res.t, x0, sc.vessel.inertia[0, 0] + A[3, 3], damp.inputs.B[3, 3], rho * g * (m / rho) * gmt
+        )
     assert np.max(np.abs(sim - exact)) <= 1e-6 * abs(x0)
     assert abs(sim[-1]) < 0.05 * abs(x0)  # it does decay over the run

@@ -24,8 +24,8 @@ def test_towed_box_steady_extra_force_balances_other_forces(towed_box):
     np.testing.assert_allclose(tau_hat[-1], -others[-1], atol=1e-6 * scale)
     # the towing force balances damping, drag and the wind load at U (body axes, psi = 15 deg);
     # the steady trim (~5e-4 rad) tilts the hydrostatic force, hence rtol 1e-4
-    B_lin = towed_box.forces[2].B
-    B_quad = towed_box.forces[3].B
+    B_lin = towed_box.forces[2].inputs.B
+    B_quad = towed_box.forces[3].inputs.B
     u, v = U * np.cos(np.radians(15)), -U * np.sin(np.radians(15))
     np.testing.assert_allclose(tau_hat[-1, 0], B_lin[0, 0] * u + B_quad[0, 0] * abs(u) * u + 5e3, rtol=1e-4)
     np.testing.assert_allclose(tau_hat[-1, 1], B_lin[1, 1] * v + B_quad[1, 1] * abs(v) * v - 20e3, rtol=1e-4)

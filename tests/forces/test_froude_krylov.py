@@ -135,8 +135,8 @@ simulation: {t_end: 1 s, dt: 0.1 s}
     model = ShipModel(parse_scenario(text, tmp_path / "lin.yaml"))
     hydro = model.forces[0]
     V, BM, KG = L * B * D, B**2 / (12 * D), D + 1.0
-    assert hydro.volume == pytest.approx(V, rel=1e-12)
-    awp, gmt, gml, xf = hydro.waterplane
+    assert hydro.inputs.volume == pytest.approx(V, rel=1e-12)
+    awp, gmt, gml, xf = hydro.inputs.waterplane
     assert awp == pytest.approx(L * B, rel=1e-12)
     assert gmt == pytest.approx(D / 2 + BM - KG, rel=1e-9)
     assert gml == pytest.approx(D / 2 + L**2 / (12 * D) - KG, rel=1e-9)

@@ -46,11 +46,11 @@ def test_a_froude_scaled_model_has_no_correlation_allowance_unless_given():
     formula's 0.81e-3 for the 2.9 m model, 13 % of R_T); an explicit value is used as given."""
     auto, sc = _resistance_at_start()
     assert auto["R_A"] == 0.0
-    k1 = sc.force("holtrop_mennen").hull.geometry_coefficients()["k1"]
+    k1 = sc.force("holtrop_mennen").inputs.hull.geometry_coefficients()["k1"]
     assert auto["R_T"] == pytest.approx(auto["R_F"] * k1 + sum(auto[k] for k in ("R_APP", "R_W", "R_B", "R_TR")),
                                         rel=1e-12)
     given, sc = _resistance_at_start({"forces.holtrop_mennen.correlation_allowance": 0.00081})
-    hull = sc.force("holtrop_mennen").hull
+    hull = sc.force("holtrop_mennen").inputs.hull
     import numpy as np
 
     u = 0.763 * np.cos(np.radians(15.0))  # m/s: the towing speed (15 kn full scale) along the hull at 15 deg drift

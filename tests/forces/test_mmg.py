@@ -165,7 +165,7 @@ def test_the_paper_setup_scenario_reproduces_the_independent_check():
     sc = shipsym.load_scenario(
         SCENARIOS / "forced_heading_free_paper_setup.yaml", overrides={"simulation.t_end": "600 s"}
     )
-    assert sc.force("rudder").geom["area"] == pytest.approx(0.00133 * 320**2, rel=1e-3)
+    assert sc.force("rudder").inputs.geom["area"] == pytest.approx(0.00133 * 320**2, rel=1e-3)
     psi = heading_deg(shipsym.simulate(shipsym.ShipModel(sc), progress=False).to_dataset()).to_dataset(name="psi")
     assert value_at(psi, "psi", 300.0) == pytest.approx(-4.7, abs=2.0)
     assert value_at(psi, "psi", 600.0) == pytest.approx(-19.0, abs=2.0)

@@ -44,5 +44,7 @@ def test_a_force_model_is_immutable_and_replace_returns_a_new_one():
     f = make_force("wind", {"speed": "10 m/s", "direction": "0 deg"})
     with pytest.raises(AttributeError):
         f.speed = 5.0
+    with pytest.raises(AttributeError):
+        f.inputs.speed = 5.0
     g = f.replace(speed=5.0)
-    assert (f.speed, g.speed, g.name) == (10.0, 5.0, "wind")
+    assert (f.inputs.speed, g.inputs.speed, g.name) == (10.0, 5.0, "wind")

@@ -34,7 +34,7 @@ def test_overrides_edit_the_parsed_mapping_by_yaml_path():
     sc = shipsym.load_scenario(TURN, overrides={"simulation.t_end": "100 s", "forces.rudder.area": "136.2 m^2",
                                                 "initial.u": "10 kn"})
     assert sc.simulation.t_end == 100.0
-    assert sc.force("rudder").geom["area"] == pytest.approx(136.2)
+    assert sc.force("rudder").inputs.geom["area"] == pytest.approx(136.2)
     assert sc.initial.velocity["u"] == pytest.approx(10 * 1852 / 3600)
     assert "with overrides" in sc.text  # what a result file records as its source
 

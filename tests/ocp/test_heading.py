@@ -34,8 +34,8 @@ def test_solution_satisfies_dynamics_and_constraints(solved):
     for k in range(problem.N):  # integrate the shooting intervals from x0 with the optimal controls
         x = problem.F(x, res.rate[k], res.t[k], p, d).full().ravel()
         np.testing.assert_allclose(x / problem.scale, res.states[k + 1] / problem.scale, atol=1e-6)
-    assert np.all(np.abs(res.rate) <= problem.rudder.rate * (1 + 1e-6))
-    assert np.all(np.abs(res.states[:, problem.i_delta]) <= problem.rudder.max_angle * (1 + 1e-6))
+    assert np.all(np.abs(res.rate) <= problem.rudder.inputs.rate * (1 + 1e-6))
+    assert np.all(np.abs(res.states[:, problem.i_delta]) <= problem.rudder.inputs.max_angle * (1 + 1e-6))
     assert np.max(np.abs(res.psi())) < 0.05 * DEG
 
 

@@ -41,10 +41,10 @@ def test_scaled_vessel_quantities_follow_froude_similarity():
     np.testing.assert_allclose(np.diag(model.vessel.added_mass), np.diag(full.vessel.added_mass) * factors, rtol=1e-12)
     assert model.vessel.particulars["lpp"] == pytest.approx(320 / LAM)
     rud_f, rud_m = full.forces[-1], model.forces[-1]
-    assert rud_m.rate == pytest.approx(rud_f.rate * np.sqrt(LAM))
-    assert rud_m.geom["area"] == pytest.approx(rud_f.geom["area"] / LAM**2)
-    assert model.forces[-2].D == pytest.approx(9.86 / LAM)
-    assert rud_m.max_angle == rud_f.max_angle
+    assert rud_m.inputs.rate == pytest.approx(rud_f.inputs.rate * np.sqrt(LAM))
+    assert rud_m.inputs.geom["area"] == pytest.approx(rud_f.inputs.geom["area"] / LAM**2)
+    assert model.forces[-2].inputs.D == pytest.approx(9.86 / LAM)
+    assert rud_m.inputs.max_angle == rud_f.inputs.max_angle
 
 
 def test_model_scale_turn_is_the_full_scale_turn_scaled():

@@ -23,7 +23,9 @@ def test_heave_decay_matches_the_damped_oscillator_to_the_tolerance():
     hydro = next(f for f in sc.forces if f.kind == "linear_hydrostatics")
     damp = next(f for f in sc.forces if f.kind == "linear_damping")
     m = sc.vessel.mass + sc.vessel.added_mass[2, 2]
-    exact = damped_oscillator(res.t, 0.05, m, damp.B[2, 2], sc.environment.rho * sc.environment.g * hydro.waterplane[0])
+    exact = damped_oscillator(
+        res.t, 0.05, m, damp.inputs.B[2, 2], sc.environment.rho * sc.environment.g * hydro.inputs.waterplane[0]
+    )
     # outputs between the steps come from the continuous extension (2400 outputs, about 1000 steps)
     assert res.steps < len(res.t) / 2
     assert np.max(np.abs(res.states[:, 2] - exact)) <= 1e-8 * 0.05
