@@ -60,7 +60,7 @@ def _run_outputs(args: argparse.Namespace, name: str) -> dict[str, Path]:
 def _run(args: argparse.Namespace) -> int:
     from .core.model import ShipModel
     from .io.files import write_all
-    from .io.results import csv_writer, netcdf_writer
+    from .io.results import csv_writer, simulation_netcdf_writer
     from .loading.scenario_file import load_scenario
     from .solvers.simulate import simulate
 
@@ -72,14 +72,15 @@ def _run(args: argparse.Namespace) -> int:
     outputs = _run_outputs(args, scenario.name)
     model = ShipModel(scenario)
     result = simulate(model, t_end=args.t_end, dt=args.dt, solver=args.solver, compiled=not args.interpreted)
-    ds = result.to_dataset()
-    items = [(outputs["nc"], netcdf_writer(ds))]
-    if "csv" in outputs:
-        items.append((outputs["csv"], csv_writer(ds)))
-    if "png" in outputs:
-        from .io.plotting import figure_writer, run_figure
+    items = [(outputs["nc"], simulation_netcdf_writer(result))]  # without xarray: a short run starts faster
+    if "csv" in outputs or "png" in outputs:
+        ds = result.to_dataset()
+        if "csv" in outputs:
+            items.append((outputs["csv"], csv_writer(ds)))
+        if "png" in outputs:
+            from .io.plotting import figure_writer, run_figure
 
-        items.append((outputs["png"], figure_writer(run_figure(ds))))
+            items.append((outputs["png"], figure_writer(run_figure(ds))))
     written = write_all(items)  # all or none
     rate = ""
     if result.wall_time > 0:

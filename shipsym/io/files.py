@@ -14,6 +14,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from ..errors import ShipsymError
+from ..cachedir import probe_write
 
 #: a temporary file older than this beside a target was left by a killed process
 STALE_SECONDS = 600.0
@@ -52,14 +53,6 @@ def checked_output(path: str | Path, option: str, suffix: str | None = None) -> 
     except OSError as exc:
         raise OutputError(f"{option}: cannot write in {parent} ({exc.strerror})") from None
     return path
-
-
-def probe_write(folder: Path) -> None:
-    """Create and remove a file in the folder: the one reliable test of writability (permissions, read-only and
-    special file systems); raises OSError."""
-    fd, probe = tempfile.mkstemp(prefix=".probe.", dir=folder)
-    os.close(fd)
-    os.unlink(probe)
 
 
 def _remove_stale(path: Path) -> None:

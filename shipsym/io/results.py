@@ -5,12 +5,13 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from ..version import __version__
 from .files import atomic_write
 
 if TYPE_CHECKING:
+    import xarray as xr
+
     from ..solvers.base import SimulationResult
 
 _LONG_NAMES = {
@@ -36,8 +37,9 @@ def result_attributes(kind: str, name: str, scenario_text: str, **more: object) 
             **more}
 
 
-def simulation_dataset(result: SimulationResult) -> xr.Dataset:
-    """The dataset of a run: coordinate `time`, states, Euler angles, forces, extra force and mu."""
+def simulation_variables(result: SimulationResult) -> tuple[dict, dict, dict]:
+    """The contents of a run's result, without xarray: (coordinates, variables, attributes), each variable as
+    (dimension, values, attributes) — what `simulation_dataset` and the direct NetCDF writer both take."""
     model = result.model
     states = result.states.copy()
     q = model.states.attitude.indices
@@ -61,15 +63,45 @@ def simulation_dataset(result: SimulationResult) -> xr.Dataset:
     for key, value in result.options.items():
         if value is not None:
             attrs[f"solver_{key}"] = value
-    return xr.Dataset(data, coords={"time": ("time", result.t, {"units": "s", "long_name": "time"})}, attrs=attrs)
+    coords = {"time": ("time", np.asarray(result.t, float), {"units": "s", "long_name": "time"})}
+    return coords, data, attrs
 
 
-def netcdf_writer(ds: xr.Dataset):
+def simulation_dataset(result: SimulationResult) -> "xr.Dataset":
+    """The dataset of a run: coordinate `time`, states, Euler angles, forces, extra force and mu."""
+    import xarray as xr
+
+    coords, data, attrs = simulation_variables(result)
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def simulation_netcdf_writer(result: SimulationResult):
+    """A writer (tmp path -> None) of a run's result as NetCDF straight from its arrays, for `write_all`: the
+    file xarray writes for `simulation_dataset(result)` (a test reads both back identical), without importing
+    xarray and pandas (or dask, where it is installed) — the larger part of a short run's start-up."""
+    coords, data, attrs = simulation_variables(result)
+
+    def writer(tmp: str) -> None:
+        import netCDF4
+
+        with netCDF4.Dataset(tmp, "w", format="NETCDF4") as nc:
+            nc.createDimension("time", len(coords["time"][1]))
+            for name, (dim, values, var_attrs) in {**coords, **data}.items():
+                # xarray's default encoding of a float variable: NaN as its fill value
+                var = nc.createVariable(name, "f8", (dim,), fill_value=np.nan)
+                var.setncatts(var_attrs)
+                var[:] = np.asarray(values, float)
+            nc.setncatts(attrs)
+
+    return writer
+
+
+def netcdf_writer(ds: "xr.Dataset"):
     """A writer (tmp path -> None) of the dataset as NetCDF, for `write_all`."""
     return lambda tmp: ds.to_netcdf(tmp)
 
 
-def csv_writer(ds: xr.Dataset):
+def csv_writer(ds: "xr.Dataset"):
     """A writer of the time series as CSV (header: name [unit]), for `write_all`."""
     def writer(tmp: str) -> None:
         names = [n for n in ds.data_vars]
@@ -80,13 +112,15 @@ def csv_writer(ds: xr.Dataset):
     return writer
 
 
-def write_netcdf(ds: xr.Dataset, path: str | Path) -> None:
+def write_netcdf(ds: "xr.Dataset", path: str | Path) -> None:
     """Write NetCDF through a temporary file renamed into place (no half-written output)."""
     atomic_write(Path(path), netcdf_writer(ds))
 
 
-def read_results(path: str | Path, option: str = "results") -> xr.Dataset:
+def read_results(path: str | Path, option: str = "results") -> "xr.Dataset":
     """A shipsym results file, loaded; anything else (a missing file, another NetCDF) is a one-line error."""
+    import xarray as xr
+
     from .files import OutputError
 
     path = Path(path)

@@ -1,8 +1,13 @@
 """Quantities with units in scenario files ('15 kn', '15 deg', '1000 t'), converted to SI with pint."""
 from __future__ import annotations
 
+import atexit
+import json
+import os
+import tempfile
 from dataclasses import dataclass
 from functools import lru_cache
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -73,8 +78,87 @@ def _a(dimension: str) -> str:
     return f"{'an' if words[0] in 'aeiou' else 'a'} {words}"
 
 
+class QuantityMemo:
+    """The SI values pint gave for (text, dimension) pairs already read, kept in the cache folder so that a warm
+    start reads a scenario without importing pint (a third of a short run's start-up). Only pint's successful
+    conversions are kept; the file is named by the shipsym and pint versions, written atomically at exit, and
+    ignored if it cannot be read."""
+
+    def __init__(self) -> None:
+        self.values: dict[str, float] | None = None
+        self.added = False
+
+    @staticmethod
+    def path() -> Path:
+        from importlib.metadata import version
+
+        from ..cachedir import cache_dir
+        from ..version import __version__
+
+        return cache_dir() / f"quantities-{__version__}-pint{version('pint')}.json"
+
+    def _load(self) -> dict[str, float]:
+        if self.values is None:
+            self.values = {}
+            try:
+                loaded = json.loads(self.path().read_text())
+                if isinstance(loaded, dict):
+                    self.values = {k: float(v) for k, v in loaded.items()
+                                   if isinstance(k, str) and isinstance(v, (int, float))}
+            except (OSError, ValueError):
+                pass
+        return self.values
+
+    def get(self, text: str, dimension: str) -> float | None:
+        return self._load().get(f"{dimension}|{text}")
+
+    def put(self, text: str, dimension: str, value: float) -> None:
+        values = self._load()
+        if len(values) < MEMO_SIZE and f"{dimension}|{text}" not in values:
+            values[f"{dimension}|{text}"] = value
+            if not self.added:
+                atexit.register(self.save)
+            self.added = True
+
+    def save(self) -> None:
+        """Merge this process's new values into the file (another process may have written it meanwhile)."""
+        if not self.added or self.values is None:
+            return
+        try:
+            path = self.path()
+            try:
+                on_disk = json.loads(path.read_text())
+            except (OSError, ValueError):
+                on_disk = {}
+            merged = {**(on_disk if isinstance(on_disk, dict) else {}), **self.values}
+            fd, tmp = tempfile.mkstemp(prefix=".quantities.", suffix=".tmp", dir=path.parent)
+            with os.fdopen(fd, "w") as out:
+                json.dump(merged, out)
+            os.replace(tmp, path)
+            self.added = False
+        except OSError:
+            pass  # a cache that cannot be written costs a slower start, nothing else
+
+
+#: at most this many remembered quantities (a sweep writing distinct values must not grow the file for ever)
+MEMO_SIZE = 20_000
+_MEMO = QuantityMemo()
+
+
 def parse_quantity(value: Any, dimension: str, path: str) -> float:
     """A scenario value with units as an SI float; a bare number (other than 0) is refused."""
+    if isinstance(value, str) and dimension in DIMENSIONS:
+        remembered = _MEMO.get(value.strip(), dimension)
+        if remembered is not None:
+            return remembered
+    result = _parse_with_pint(value, dimension, path)
+    if isinstance(value, str):
+        _MEMO.put(value.strip(), dimension, result)
+    return result
+
+
+def _parse_with_pint(value: Any, dimension: str, path: str) -> float:
+    """`parse_quantity` by pint: every check, every error message."""
     expected_dim, si_unit = DIMENSIONS[dimension]
     example = _EXAMPLES.get(dimension, f"a value in {si_unit}")
     if isinstance(value, bool) or value is None:

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import casadi as ca
 
-from ..io.files import probe_write
+from ..cachedir import cache_dir
 
 DEFAULT_FLAGS = ("-O2", "-fPIC", "-shared")
 QUICK_FLAGS = ("-O0",)
@@ -35,36 +35,6 @@ _BACKGROUND: list[subprocess.Popen] = []
 #: pid -> (lock file, work folder) of each background build
 _BACKGROUND_FILES: dict[int, tuple[Path, Path]] = {}
 _WARNED_NO_COMPILER = False
-
-
-_WARNED_CACHE: set[str] = set()
-_WRITABLE_CACHE: set[str] = set()  #: cache folders already probed (cache_dir is asked at every build)
-
-
-def _writable_dir(path: Path) -> bool:
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-        if str(path) not in _WRITABLE_CACHE:
-            probe_write(path)
-            _WRITABLE_CACHE.add(str(path))
-        return True
-    except OSError:
-        return False
-
-
-def cache_dir() -> Path:
-    """Where compiled libraries are kept: $SHIPSYM_CACHE, else ~/.cache/shipsym; a place that cannot be
-    written (a file, no permission) falls back to a temporary cache, with one warning."""
-    root = Path(os.environ.get("SHIPSYM_CACHE") or Path.home() / ".cache" / "shipsym")
-    if _writable_dir(root):
-        return root
-    fallback = Path(tempfile.gettempdir()) / f"shipsym-cache-{os.getuid()}"
-    if str(root) not in _WARNED_CACHE:
-        _WARNED_CACHE.add(str(root))
-        warnings.warn(f"the compile cache {root} cannot be written; using {fallback} for this run",
-                      RuntimeWarning, stacklevel=2)
-    fallback.mkdir(parents=True, exist_ok=True)
-    return fallback
 
 
 def compiler() -> str | None:

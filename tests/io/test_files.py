@@ -8,7 +8,8 @@ import pytest
 import xarray as xr
 
 from shipsym.io.files import OutputError, checked_output, write_all
-from shipsym.io.results import csv_writer, read_results, result_attributes, simulation_dataset
+from shipsym.io.results import (csv_writer, read_results, result_attributes, simulation_dataset,
+                                simulation_netcdf_writer)
 
 
 def test_write_all_writes_all_or_none(tmp_path):
@@ -55,6 +56,28 @@ def test_a_run_round_trips_through_netcdf_and_csv(towed_box, tmp_path):
     assert header[0] == "time [s]" and "u [m/s]" in header
     rows = np.loadtxt(tmp_path / "r.csv", delimiter=",", skiprows=1)
     np.testing.assert_allclose(rows[:, header.index("u [m/s]")], res["u"], rtol=1e-9)
+
+
+def test_the_direct_netcdf_writer_writes_the_file_xarray_writes(towed_box, tmp_path):
+    """`shipsym run` writes its NetCDF without xarray: read back, it is identical to the dataset written by xarray
+    (values, NaN as NaN, units, long names, every global attribute, the parameter vector), with each variable's
+    attributes (the fill value too) as xarray writes them."""
+    import netCDF4
+
+    from shipsym.solvers.simulate import simulate
+
+    res = simulate(towed_box, t_end=1.0, progress=False)
+    res.outputs[3, 0] = np.nan  # a missing value must come back as one
+    write_all([(tmp_path / "direct.nc", simulation_netcdf_writer(res)),
+               (tmp_path / "xarray.nc", lambda tmp: simulation_dataset(res).to_netcdf(tmp))])
+    with xr.open_dataset(tmp_path / "direct.nc") as direct, xr.open_dataset(tmp_path / "xarray.nc") as reference:
+        xr.testing.assert_identical(direct.load(), reference.load())
+        assert np.isnan(direct[res.model.channels[0].name].values[3])
+        np.testing.assert_array_equal(direct.attrs["parameter_values"], res.p)
+    with netCDF4.Dataset(tmp_path / "direct.nc") as a, netCDF4.Dataset(tmp_path / "xarray.nc") as b:
+        assert set(a.variables) == set(b.variables) and a.data_model == b.data_model
+        for name in a.variables:
+            assert a[name].ncattrs() == b[name].ncattrs(), name
 
 
 def test_reading_a_netcdf_that_is_not_a_result_names_it(tmp_path):

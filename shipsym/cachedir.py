@@ -1,0 +1,48 @@
+"""Where shipsym keeps what it can rebuild: compiled libraries, the quantities already read with pint.
+
+$SHIPSYM_CACHE, else ~/.cache/shipsym; a place that cannot be written falls back to a temporary folder, with one
+warning. Nothing here imports the rest of shipsym (every layer may ask for the cache)."""
+from __future__ import annotations
+
+import os
+import tempfile
+import warnings
+from pathlib import Path
+
+
+def probe_write(folder: Path) -> None:
+    """Create and remove a file in the folder: the one reliable test of writability (permissions, read-only and
+    special file systems); raises OSError."""
+    fd, probe = tempfile.mkstemp(prefix=".probe.", dir=folder)
+    os.close(fd)
+    os.unlink(probe)
+
+
+_WARNED_CACHE: set[str] = set()
+_WRITABLE_CACHE: set[str] = set()  #: cache folders already probed (cache_dir is asked at every build)
+
+
+def _writable_dir(path: Path) -> bool:
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        if str(path) not in _WRITABLE_CACHE:
+            probe_write(path)
+            _WRITABLE_CACHE.add(str(path))
+        return True
+    except OSError:
+        return False
+
+
+def cache_dir() -> Path:
+    """Where compiled libraries are kept: $SHIPSYM_CACHE, else ~/.cache/shipsym; a place that cannot be
+    written (a file, no permission) falls back to a temporary cache, with one warning."""
+    root = Path(os.environ.get("SHIPSYM_CACHE") or Path.home() / ".cache" / "shipsym")
+    if _writable_dir(root):
+        return root
+    fallback = Path(tempfile.gettempdir()) / f"shipsym-cache-{os.getuid()}"
+    if str(root) not in _WARNED_CACHE:
+        _WARNED_CACHE.add(str(root))
+        warnings.warn(f"the compile cache {root} cannot be written; using {fallback} for this run",
+                      RuntimeWarning, stacklevel=2)
+    fallback.mkdir(parents=True, exist_ok=True)
+    return fallback
