@@ -10,27 +10,35 @@ The public API is what this module exports::
     ds = res.to_dataset()                                                   # xarray.Dataset
     psi = res["psi"]                                                        # numpy array, by name
 
-The studies on the same model are exported too (imported when first used, so `import shipsym` stays
-quick): `manoeuvre_indices(res)` (turning circle and zig-zag, IMO criteria), `solve_equilibrium(model, …)`,
-`linearise(eq)`, `analyse_stability(scenario, …)`, `load_polar_spec(path)` and `compute_polar(spec)`,
-`load_captive_spec(path)` and `run_captive(spec)`, `read_measured(path)` and `identify(ds)`.
+Every name but the errors is imported when first used, so that `import shipsym` stays quick. The studies
+on the same model are exported too: `manoeuvre_indices(res)` (turning circle and zig-zag, IMO criteria),
+`solve_equilibrium(model, …)`, `linearise(eq)`, `analyse_stability(scenario, …)`, `load_polar_spec(path)`
+and `compute_polar(spec)`, `load_captive_spec(path)` and `run_captive(spec)`, `read_measured(path)` and
+`identify(ds)`.
 
-Everything else (subpackages `core`, `scenario`, `forces`, `hydro`, `solvers`, `io`, `analysis`,
-`studies`, `verification`) is reachable for those who need it, but only these names are the contract.
+Everything else (subpackages `scenario`, `core`, `io`, `hydro`, `forces`, `solvers`, `loading`, `analysis`,
+`captive`, `studies`, `verification`) is reachable for those who need it, but only these names are the contract.
 """
 from __future__ import annotations
 
-from . import solvers
-from .core.model import ShipModel
-from .lazy import lazy_exports
 from .errors import (AnalysisError, DivergenceError, ForcingError, ParameterError, ScenarioError, ShipsymError,
                      SolverError, VariableError)
-from .loading.scenario_file import load_scenario, parse_scenario
-from .scenario.spec import Scenario
-from .solvers.base import SimulationResult
-from .solvers.simulate import PreparedRun, prepare, simulate
+from .lazy import lazy_exports
 from .version import __version__
 
+#: the core of the API, imported on first use too (`import shipsym` does not load CasADi: `shipsym --help` and
+#: an extension's command registration stay quick)
+_CORE = {
+    "ShipModel": ("shipsym.core.model", "ShipModel"),
+    "Scenario": ("shipsym.scenario.spec", "Scenario"),
+    "load_scenario": ("shipsym.loading.scenario_file", "load_scenario"),
+    "parse_scenario": ("shipsym.loading.scenario_file", "parse_scenario"),
+    "SimulationResult": ("shipsym.solvers.base", "SimulationResult"),
+    "PreparedRun": ("shipsym.solvers.simulate", "PreparedRun"),
+    "prepare": ("shipsym.solvers.simulate", "prepare"),
+    "simulate": ("shipsym.solvers.simulate", "simulate"),
+    "solvers": ("shipsym.solvers", None),
+}
 #: exported names imported on first use: name -> (module, attribute)
 _STUDIES = {
     "manoeuvre_indices": ("shipsym.analysis.manoeuvres", "indices"),
@@ -46,7 +54,7 @@ _STUDIES = {
 }
 
 
-__getattr__ = lazy_exports("shipsym", globals(), _STUDIES)
+__getattr__ = lazy_exports("shipsym", globals(), {**_CORE, **_STUDIES})
 
 
 __all__ = [

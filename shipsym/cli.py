@@ -453,7 +453,7 @@ def _sweep_arguments(parser: argparse.ArgumentParser, what: str, csv_rows: str) 
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from .solvers.registry import SOLVER_NAMES
+    from .solvers.names import SOLVER_NAMES
 
     from .version import __version__
 

@@ -6,13 +6,16 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 
-def lazy_exports(owner: str, namespace: dict[str, Any], names: Mapping[str, tuple[str, str]]) -> Callable[[str], Any]:
-    """The module `__getattr__` of `owner` for `names` ({exported name: (module, attribute)}): imports the
-    module on first use and keeps the value in `namespace` (the module's globals)."""
+def lazy_exports(owner: str, namespace: dict[str, Any],
+                 names: Mapping[str, tuple[str, str | None]]) -> Callable[[str], Any]:
+    """The module `__getattr__` of `owner` for `names` ({exported name: (module, attribute)}, attribute None
+    for the module itself): imports the module on first use and keeps the value in `namespace` (the module's
+    globals)."""
     def __getattr__(name: str) -> Any:
         if name in names:
             module, attribute = names[name]
-            value = getattr(importlib.import_module(module), attribute)
+            imported = importlib.import_module(module)
+            value = imported if attribute is None else getattr(imported, attribute)
             namespace[name] = value
             return value
         raise AttributeError(f"module {owner!r} has no attribute {name!r}")

@@ -296,3 +296,22 @@ def test_the_hand_built_finder_finds_both_kinds():
     assert [(line, what.split(" (")[0]) for line, what in _hand_built(tree, names)] == [
         (1, "a literal state index"), (2, "a literal state index"), (3, "a literal state index"),
         (4, "a name built by formatting"), (8, "a name built by formatting")]
+
+
+def test_import_and_help_do_not_load_the_numerics():
+    """`import shipsym` and `shipsym --help` load neither CasADi nor xarray nor pint (the door stays quick:
+    `shipsym bench` times them against `import casadi`), and the solver names the help lists are the
+    registry's."""
+    import subprocess
+    import sys
+
+    from shipsym.solvers.names import SOLVER_NAMES
+    from shipsym.solvers.registry import SOLVERS
+
+    assert tuple(SOLVERS) == SOLVER_NAMES
+    probe = ("import sys, runpy; sys.argv = ['shipsym', '--help']\n"
+             "import shipsym\n"
+             "try:\n    runpy.run_module('shipsym.cli', run_name='__main__')\nexcept SystemExit:\n    pass\n"
+             "print(sorted(m for m in ('casadi', 'xarray', 'pint', 'matplotlib') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", probe], cwd=ROOT, capture_output=True, text=True, check=True)
+    assert out.stdout.strip().splitlines()[-1] == "[]"

@@ -249,16 +249,16 @@ def test_a_full_disk_is_one_line_naming_the_file(report, tmp_path, capsys, monke
     import shutil
     from collections import namedtuple
 
-    import xarray as xr
+    import netCDF4
 
     from shipsym.cli import main
 
-    def full(self, *args, **kwargs):
+    def full(*args, **kwargs):
         if report == "ENOSPC":
             raise OSError(errno.ENOSPC, "No space left on device")
         raise RuntimeError("NetCDF: HDF error")
 
-    monkeypatch.setattr(xr.Dataset, "to_netcdf", full)
+    monkeypatch.setattr(netCDF4, "Dataset", full)  # what `shipsym run` writes its NetCDF with
     if report == "HDF error":
         usage = namedtuple("usage", "total used free")
         monkeypatch.setattr(shutil, "disk_usage", lambda path: usage(10**9, 10**9, 0))

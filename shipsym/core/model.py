@@ -6,6 +6,7 @@ once, in named stages, and never changes afterwards; solvers (`shipsym.solvers`)
 """
 from __future__ import annotations
 
+import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -31,6 +32,7 @@ from .forcing import (
     hadamard_ratio,
     solve_forcing_reduced,
 )
+from . import model_cache
 from .names import (EXTRA_FORCE, VESSEL, forcing_force_name, output_name, parameter_name, prescribed_name,
                     state_block_name, state_variable_name)
 from .kinematics import (
@@ -246,6 +248,43 @@ class ShipModel:
         self.initial = scenario.initial
         self.forces = scenario.forces
         self.forcing_spec = scenario.forcing
+        start = time.perf_counter()
+        digest = model_cache.scenario_digest(scenario) if model_cache.enabled() else None
+        state = model_cache.load(digest) if digest else None
+        #: whether the model was loaded from the model cache (`core/model_cache.py`) instead of built
+        self.from_cache = state is not None
+        if state is not None:
+            self._restore(state)
+        else:
+            self._build(scenario)
+            if digest and time.perf_counter() - start > model_cache.MIN_BUILD_SECONDS:
+                model_cache.store(digest, self._built_state())
+        #: the time the model took to build or load, s
+        self.build_seconds = time.perf_counter() - start
+        self._frozen = True
+
+    #: what a model keeps beside its scenario (`model_cache`); the symbols t, s and p are made afresh
+    _SCENARIO_ATTRIBUTES = ("scenario", "name", "simulation", "initial", "forces", "forcing_spec")
+
+    def _built_state(self) -> dict[str, Any]:
+        state = {k: v for k, v in vars(self).items()
+                 if k not in self._SCENARIO_ATTRIBUTES and k not in ("t", "s", "parameters", "from_cache")}
+        table = self.parameters
+        state["parameter_table"] = (table.names, table.units, table.defaults, table.ranges)
+        state["n_states"] = self.s.numel()
+        return state
+
+    def _restore(self, state: dict[str, Any]) -> None:
+        names, units, defaults, ranges = state["parameter_table"]
+        self.t = ca.SX.sym("t")
+        self.s = ca.SX.sym("s", state["n_states"])
+        self.parameters = ParameterTable(names, units, defaults, ca.SX.sym("p", len(names)), ranges)
+        for key, value in state.items():
+            if key not in ("parameter_table", "n_states", "digest"):
+                setattr(self, key, value)
+
+    def _build(self, scenario: Scenario) -> None:
+        """The assembly in its stages: vessel, force models, forcing, CasADi functions."""
         params = Parameters()
         self.t = ca.SX.sym("t")
         n_model_states = sum(len(m.state_names) for m in scenario.forces)
@@ -288,7 +327,6 @@ class ShipModel:
         self.mass_matrix = _function("mass_matrix", [params.vector], [M_T], ["p"], ["M_T"])
         self.rigid_mass = _function("rigid_mass", [params.vector],
                                     [generalised_mass(vessel_terms["mass"], vessel_terms["inertia"])], ["p"], ["M"])
-        self._frozen = True
 
     def __setattr__(self, key: str, value: Any) -> None:
         if getattr(self, "_frozen", False):

@@ -24,7 +24,7 @@ from ..scenario.spec import (DOF_NAMES, EnvironmentSpec, ForcingSpec, Scenario, 
                              nearest_grid_ends)
 from ..scenario.units import FroudeScaling
 from ..scenario.yamlfile import key_lines, path_argument, read_text, read_yaml
-from ..solvers.registry import SOLVER_NAMES
+from ..solvers.names import SOLVER_NAMES
 from .transforms import extra_force_column
 
 

@@ -65,21 +65,35 @@ def read_text(path: Path, where: str = "") -> str:
         raise ScenarioError(where, f"{path}: cannot be read ({exc.strerror})") from None
 
 
+#: libyaml's parser where PyYAML has it (several times faster); an invalid file is read again by the Python
+#: parser, whose messages the errors quote
+FAST_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def read_yaml(text: str, where: str = "") -> Any:
     """Parsed YAML, refusing duplicate keys, deep nesting and alias bombs; a syntax error is a one-line
     ScenarioError."""
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        return _read_yaml(text, where, FAST_LOADER)
+    except yaml.YAMLError:
+        return _read_yaml(text, where, yaml.SafeLoader)
+
+
+def _read_yaml(text: str, where: str, loader: type) -> Any:
+    try:
+        root = yaml.compose(text, Loader=loader)
         if root is not None:
             _refuse_duplicate_keys(root, "")
             size = _expanded_size(root, {})
             if size > MAX_YAML_VALUES:
                 raise ScenarioError(where or "<top>", f"expands to {size:,} values (aliases repeating whole "
                                     f"subtrees?); a scenario has at most {MAX_YAML_VALUES:,}")
-        return yaml.safe_load(text)
+        return yaml.load(text, Loader=loader)
     except RecursionError:
         raise ScenarioError(where or "<top>", f"nested too deeply (at most {MAX_YAML_DEPTH} levels)") from None
     except yaml.YAMLError as exc:
+        if loader is not yaml.SafeLoader:
+            raise  # read again by the Python parser, for its message
         mark = getattr(exc, "problem_mark", None)
         line = f"line {mark.line + 1}" if mark else "<yaml>"
         raise ScenarioError(f"{where}: {line}" if where else line,
@@ -102,7 +116,7 @@ def key_lines(text: str) -> dict[str, int]:
                 walk(item, f"{path}[{k}]")
 
     try:
-        walk(yaml.compose(text, Loader=yaml.SafeLoader), "")
+        walk(yaml.compose(text, Loader=FAST_LOADER), "")
     except yaml.YAMLError:
         pass
     return out
