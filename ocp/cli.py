@@ -46,11 +46,9 @@ def run_ocp(args: argparse.Namespace) -> int:
 
         comparison = compare_with_forcing(spec, announce=announce)
         res = comparison.ocp
-        i_delta = res.model.state_names.index("rudder_delta")
     else:
         problem = HeadingOCP(load_scenario(spec.ship), spec, announce)
         res = problem.solve()
-        i_delta = problem.i_delta
     code = comparison.code if comparison is not None else problem.code
     print(f"{spec.name}: IPOPT {res.status} after {res.iterations} iterations in {res.solve_time:.2f} s ({code}) "
           f"({res.solve_time / max(res.iterations, 1):.3f} s/iteration), objective {res.objective:.4g}")
@@ -62,7 +60,7 @@ def run_ocp(args: argparse.Namespace) -> int:
     psi_err = np.abs(heading_error(res.psi(), spec.heading)).max()
 
     print(f"max |psi - psi_ref| = {np.degrees(psi_err):.4f} deg; rudder angle "
-          f"{np.degrees(res.states[:, i_delta].min()):.2f} … {np.degrees(res.states[:, i_delta].max()):.2f} deg")
+          f"{np.degrees(res.rudder_angle().min()):.2f} … {np.degrees(res.rudder_angle().max()):.2f} deg")
     if comparison is not None:
         print(f"\n{'comparison with the forcing scenarios':<78}{'optimal':>10}{'forcing':>10}{'RMS diff':>10}")
         for name, a, b, rms in comparison.table:

@@ -141,6 +141,11 @@ class OCPResult:
                 f"  {len(self.t) - 1} intervals to t = {self.t[-1]:g} s, objective {self.objective:.6g}, "
                 f"max |rudder rate| {np.degrees(np.max(np.abs(self.rate))):.3g} deg/s")
 
+    def rudder_angle(self) -> np.ndarray:
+        """The rudder angle delta at the nodes [rad] (the model's first rudder)."""
+        rudder = next(f for f in self.model.forces if f.kind == "rudder")
+        return self.states[:, self.model.states[rudder.state("delta")].index]
+
     def psi(self) -> np.ndarray:
         q = self.states[:, self.model.states.attitude.indices]
         return np.arctan2(2 * (q[:, 1] * q[:, 2] + q[:, 0] * q[:, 3]), 1 - 2 * (q[:, 2] ** 2 + q[:, 3] ** 2))

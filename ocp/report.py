@@ -26,11 +26,10 @@ def _comparison_figure(c, horizon: float) -> Figure:
     fig = Figure(figsize=(11, 7))
     axes = fig.subplots(2, 2, sharex=True)
     t = res.t
-    i_d = res.model.state_names.index("rudder_delta")
     axes[0, 0].plot(t, np.degrees(res.psi()), label="optimal rudder")
     axes[0, 0].axhline(0, color="k", ls="--", lw=0.8, label="forced ψ = 0")
     axes[0, 0].set_ylabel("ψ [deg]")
-    axes[0, 1].plot(t, np.degrees(res.states[:, i_d]))
+    axes[0, 1].plot(t, np.degrees(res.rudder_angle()))
     axes[0, 1].set_ylabel("optimal rudder angle δ [deg]")
     pr, ym = c.forced["forced_heading_perfect_rudder"], c.forced["forced_heading_yaw_moment"]
     axes[1, 0].plot(t, (c.ocp_out["rudder_Y"] - pr["rudder_Y"]) / 1e3, label="optimal rudder: Y_R − Y_R(δ = 0)")

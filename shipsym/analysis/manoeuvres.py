@@ -13,7 +13,7 @@ import numpy as np
 import xarray as xr
 
 from ..errors import AnalysisError
-from ..core.names import output_name
+from ..core.names import force_of_kind, output_name
 
 
 #: the indices by identifier, with the label a report prints; lengths in Lpp, times in s, angles in deg
@@ -136,7 +136,10 @@ def indices(ds) -> Indices:
     if "vessel_lpp" not in ds.attrs or not {"x", "y", "psi"} <= set(ds.variables):
         raise AnalysisError("indices: not a manoeuvre's results (they need the vessel's Lpp and x, y, psi)")
     lpp = float(ds.attrs["vessel_lpp"])
+    rudder = force_of_kind(ds.attrs, "rudder")
+    if rudder is None or output_name(rudder, "delta_command") not in ds:
+        raise AnalysisError("indices: the run has no rudder command (a turning circle or zig-zag needs one)")
     kind = ds.attrs.get("rudder_command", "")
     if kind == "zigzag":
-        return zigzag_indices(ds, lpp)
-    return turning_indices(ds, lpp)
+        return zigzag_indices(ds, lpp, rudder)
+    return turning_indices(ds, lpp, rudder)

@@ -33,7 +33,8 @@ from .forcing import (
     solve_forcing_reduced,
 )
 from . import model_cache
-from .names import (EXTRA_FORCE, VESSEL, forcing_force_name, output_name, parameter_name, prescribed_name,
+from .names import (EXTRA_FORCE, FORCE_MODELS_ATTRIBUTE, VESSEL, force_models_attribute, forcing_force_name,
+                    output_name, parameter_name, prescribed_name,
                     state_block_name, state_variable_name)
 from .kinematics import (
     T_qw,
@@ -601,6 +602,7 @@ class ShipModel:
         }
         if "lpp" in sc.vessel.particulars:
             attrs["vessel_lpp"] = sc.vessel.particulars["lpp"]
+        attrs[FORCE_MODELS_ATTRIBUTE] = force_models_attribute(self.forces)
         for f in self.forces:
             attrs.update(f.dataset_attributes())
         taken = [f"{f.name}.{k} = {v:g}" if isinstance(v, float) else f"{f.name}.{k} = {v}"

@@ -27,6 +27,8 @@ CONTENT_HASH_BYTES = 20_000_000
 MIN_BUILD_SECONDS = 0.5  # s
 #: models larger than this (serialized) are not kept
 MAX_ENTRY_BYTES = 200_000_000
+#: the most models kept; the least recently stored go first
+MAX_ENTRIES = 100
 #: how deep a record may nest before the digest gives up (and the model is built)
 MAX_DEPTH = 40
 
@@ -155,5 +157,13 @@ def store(digest: str, state: dict[str, Any]) -> None:
         with os.fdopen(fd, "wb") as f:
             f.write(blob)
         os.replace(tmp, path)
+        _prune(path.parent)
     except Exception:
         pass
+
+
+def _prune(folder: Path) -> None:
+    """Keep at most MAX_ENTRIES models (a sweep over edited scenarios must not fill the disk)."""
+    entries = sorted(folder.glob("*.pkl"), key=lambda p: p.stat().st_mtime)
+    for old in entries[:max(0, len(entries) - MAX_ENTRIES)]:
+        old.unlink(missing_ok=True)

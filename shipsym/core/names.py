@@ -45,3 +45,21 @@ def prescribed_name(dof: str) -> str:
 def forcing_force_name(dof: str) -> str:
     """'mu_psi': the forcing force of the column that drives `dof`, as an output."""
     return f"mu_{dof}"
+
+
+#: the result-file attribute that lists the run's force models as "name:kind" words, in listing order
+FORCE_MODELS_ATTRIBUTE = "force_models"
+
+
+def force_models_attribute(models) -> str:
+    """'gravity:gravity mmg_hull:mmg_hull main_rudder:rudder …' for a model's force models."""
+    return " ".join(f"{m.name}:{m.kind}" for m in models)
+
+
+def force_of_kind(attributes, kind: str) -> str | None:
+    """The name of a result's first force model of that kind (from its `force_models` attribute); a file
+    written before the attribute existed names its models by their kinds."""
+    listed = attributes.get(FORCE_MODELS_ATTRIBUTE)
+    if listed is None:
+        return kind
+    return next((name for name, _, of in (w.partition(":") for w in str(listed).split()) if of == kind), None)

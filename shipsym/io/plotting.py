@@ -17,7 +17,7 @@ from matplotlib.figure import Figure
 from .files import atomic_write
 from ..scenario.units import KNOT
 from ..core.forcing import FORCE_COMPONENTS
-from ..core.names import EXTRA_FORCE, output_name, prescribed_name
+from ..core.names import EXTRA_FORCE, force_of_kind, output_name, prescribed_name, state_variable_name
 
 #: below these a motion is round-off, shown as zero (m, rad)
 ROUND_OFF = {"m": 1e-9, "rad": 1e-9}
@@ -73,10 +73,20 @@ def _motion(ds: xr.Dataset, name: str) -> tuple[np.ndarray, str]:
     return values, unit
 
 
+def _variable(ds: xr.Dataset, kind: str, key: str, state: bool = False) -> str | None:
+    """The name of a variable of the run's first force model of a kind (None if it has none such)."""
+    owner = force_of_kind(ds.attrs, kind)
+    if owner is None:
+        return None
+    name = state_variable_name(owner, key) if state else output_name(owner, key)
+    return name if name in ds else None
+
+
 def _is_manoeuvre(ds: xr.Dataset) -> bool:
     L = float(ds.attrs.get("vessel_lpp", 0.0))
     span = max(np.ptp(ds["x"].values), np.ptp(ds["y"].values))
-    return "rudder_delta" in ds and L > 0 and np.ptp(ds["y"].values) > 0.05 * L and span > 0
+    rudder = _variable(ds, "rudder", "delta", state=True)
+    return rudder is not None and L > 0 and np.ptp(ds["y"].values) > 0.05 * L and span > 0
 
 
 def run_figure(ds: xr.Dataset) -> Figure:
@@ -87,9 +97,12 @@ def run_figure(ds: xr.Dataset) -> Figure:
     if _is_manoeuvre(ds):
         panels.append("track")
     panels += ["z", "phi", "theta", "psi", "speed"]
-    if "rudder_delta" in ds:
+    rudder_angle = _variable(ds, "rudder", "delta", state=True)
+    rudder_command = _variable(ds, "rudder", "delta_command")
+    propeller_speed = _variable(ds, "propeller", "rps")
+    if rudder_angle:
         panels.append("rudder")
-    if "propeller_rps" in ds:
+    if propeller_speed:
         panels.append("propeller")
     extra = []
     if forced:
@@ -119,13 +132,13 @@ def run_figure(ds: xr.Dataset) -> Figure:
             ax.plot(t, np.hypot(ds["u"].values, ds["v"].values) / KNOT)
             ax.set_ylabel("speed [kn]")
         elif panel == "rudder":
-            ax.plot(t, np.degrees(ds["rudder_delta"].values), label="angle")
-            if "rudder_delta_command" in ds:
-                ax.plot(t, np.degrees(ds["rudder_delta_command"].values), "--", lw=0.9, label="command")
+            ax.plot(t, np.degrees(ds[rudder_angle].values), label="angle")
+            if rudder_command:
+                ax.plot(t, np.degrees(ds[rudder_command].values), "--", lw=0.9, label="command")
                 ax.legend(loc="best", fontsize=7)
             ax.set_ylabel("rudder δ [deg]")
         elif panel == "propeller":
-            ax.plot(t, ds["propeller_rps"].values * 60)
+            ax.plot(t, ds[propeller_speed].values * 60)
             ax.set_ylabel("propeller [rpm]")
         else:
             c = panel.split(" ")[1]

@@ -90,3 +90,12 @@ def test_the_cache_can_be_turned_off(cache, monkeypatch):
     sc = shipsym.load_scenario(ROOT / "scenarios" / "towed_box.yaml")
     shipsym.ShipModel(sc)
     assert not shipsym.ShipModel(sc).from_cache and not (cache / "models").exists()
+
+
+def test_the_cache_keeps_a_bounded_number_of_models(cache, monkeypatch):
+    monkeypatch.setattr(model_cache, "MAX_ENTRIES", 2)
+    sc = shipsym.load_scenario(ROOT / "scenarios" / "towed_box.yaml")
+    damping = sc.forces[2]
+    for k in range(4):
+        shipsym.ShipModel(sc.with_force(damping.replace(B=damping.inputs.B * (1 + k))))
+    assert len(list((cache / "models").glob("*.pkl"))) == 2
