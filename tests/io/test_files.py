@@ -89,3 +89,24 @@ def test_reading_a_netcdf_that_is_not_a_result_names_it(tmp_path):
 def test_result_attributes_name_the_kind_and_take_more():
     attrs = result_attributes("OCP", "case", "name: case\n", iterations=12)
     assert attrs["title"] == "shipsym OCP: case" and attrs["scenario"] == "name: case\n" and attrs["iterations"] == 12
+
+
+def test_a_renamed_rudder_keeps_its_indices_and_its_figure_panel():
+    """Studies and figures find the rudder by kind (the result's force_models attribute), not by the name
+    'rudder': the same turn with the rudder named 'main_rudder' has the same indices and a rudder panel."""
+    from shipsym import ShipModel, manoeuvre_indices
+    from shipsym.io.plotting import run_figure
+    from shipsym.loading.scenario_file import load_edited
+    from shipsym.solvers.simulate import simulate
+
+    path = Path(__file__).resolve().parents[2] / "scenarios" / "kvlcc2_turning_35_stbd.yaml"
+    runs = {}
+    for name in ("rudder", "main_rudder"):
+        sc = load_edited(path, add={"forces.rudder.name": name}) if name != "rudder" else load_edited(path)
+        res = simulate(ShipModel(sc), progress=False)
+        runs[name] = res.to_dataset()
+        assert f"{name}_delta" in runs[name] and runs[name].attrs["force_models"].count(":rudder") == 1
+    a, b = (manoeuvre_indices(ds) for ds in runs.values())
+    assert a.values == pytest.approx(b.values, rel=1e-12)
+    labels = [ax.get_ylabel() for ax in run_figure(runs["main_rudder"]).axes]
+    assert "rudder δ [deg]" in labels and "x / Lpp (North)" in labels  # the rudder panel, and the track
