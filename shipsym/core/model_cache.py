@@ -1,11 +1,12 @@
 """Built models kept on disk: a `ShipModel` whose scenario was built before is loaded from CasADi's own
-serialization instead of rebuilt (the wave case: 0.3 s against 4.3 s of graph building).
+serialization instead of rebuilt (the wave case: 0.5 s against 5.9 s of building).
 
 The key is a digest of everything the build reads: the whole `Scenario` record (every field of every record,
 force model inputs, arrays by their bytes, files a record names by their contents), shipsym's own source and
-data files, and the CasADi version. A record the digest does not know how to read makes the model uncacheable
-(it is built, never guessed), so an edited scenario, a changed table or a changed line of code can only miss
-the cache, never load a model of something else. `SHIPSYM_MODEL_CACHE=0` turns the cache off.
+data files, and the versions of Python, CasADi, numpy and SciPy. A record the digest does not know how to read
+makes the model uncacheable (it is built, never guessed), so an edited scenario, a changed table, a changed
+line of code or an upgraded library can only miss the cache, never load a model of something else.
+`SHIPSYM_MODEL_CACHE=0` turns the cache off.
 """
 from __future__ import annotations
 
@@ -39,11 +40,20 @@ class Uncacheable(Exception):
 
 @lru_cache(maxsize=1)
 def code_digest() -> str:
-    """A digest of shipsym's source and data files and of the CasADi version (a changed line rebuilds)."""
-    import casadi
+    """A digest of shipsym's source and data files and of the versions of Python and of the libraries a build
+    computes with (CasADi, numpy, SciPy): a changed line or an upgraded library rebuilds."""
+    import platform
+    from importlib.metadata import PackageNotFoundError, version
+
+    def installed(name: str) -> str:
+        try:
+            return version(name)
+        except PackageNotFoundError:
+            return "-"
 
     root = Path(__file__).resolve().parents[1]
-    h = hashlib.sha256(casadi.__version__.encode())
+    h = hashlib.sha256(" ".join([platform.python_version(), *(installed(n) for n in ("casadi", "numpy", "scipy"))])
+                       .encode())
     for path in sorted(root.rglob("*")):
         if path.suffix in (".py", ".csv") and "__pycache__" not in path.parts:
             h.update(str(path.relative_to(root)).encode())
