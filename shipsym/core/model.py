@@ -268,8 +268,15 @@ class ShipModel:
     _SCENARIO_ATTRIBUTES = ("scenario", "name", "simulation", "initial", "forces", "forcing_spec")
 
     def _built_state(self) -> dict[str, Any]:
-        state = {k: v for k, v in vars(self).items()
-                 if k not in self._SCENARIO_ATTRIBUTES and k not in ("t", "s", "parameters", "from_cache")}
+        kept = {k: v for k, v in vars(self).items()
+                if k not in self._SCENARIO_ATTRIBUTES and k not in ("t", "s", "parameters", "from_cache")}
+        functions = {k: v for k, v in kept.items() if isinstance(v, ca.Function)}
+        # one serializer for all: functions they share (an interpolant) stay shared, so the C code generated
+        # from a loaded model is the built model's and the compiled loops' cache finds it
+        packer = ca.StringSerializer()
+        packer.pack(list(functions.values()))
+        state = {k: v for k, v in kept.items() if k not in functions}
+        state["functions"] = (tuple(functions), packer.encode())
         table = self.parameters
         state["parameter_table"] = (table.names, table.units, table.defaults, table.ranges)
         state["n_states"] = self.s.numel()
@@ -280,8 +287,11 @@ class ShipModel:
         self.t = ca.SX.sym("t")
         self.s = ca.SX.sym("s", state["n_states"])
         self.parameters = ParameterTable(names, units, defaults, ca.SX.sym("p", len(names)), ranges)
+        function_names, packed = state["functions"]
+        for key, function in zip(function_names, ca.StringDeserializer(packed).unpack()):
+            setattr(self, key, function)
         for key, value in state.items():
-            if key not in ("parameter_table", "n_states", "digest"):
+            if key not in ("parameter_table", "n_states", "digest", "functions"):
                 setattr(self, key, value)
 
     def _build(self, scenario: Scenario) -> None:

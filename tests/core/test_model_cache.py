@@ -28,6 +28,10 @@ def _same_model(a: shipsym.ShipModel, b: shipsym.ShipModel, seed: int = 0) -> No
     assert a.parameters.ranges == b.parameters.ranges
     assert (a.channels, a.state_names, a.controls, dict(a.states)) == (b.channels, b.state_names, b.controls,
                                                                        dict(b.states))
+    from shipsym.solvers.compiled import generate_source
+
+    # the same C code (shared functions stay shared): the compiled loops' cache serves both
+    assert generate_source([a.rhs, a.outputs], "m") == generate_source([b.rhs, b.outputs], "m")
     rng = np.random.default_rng(seed)
     p = a.parameter_values() * (1 + 0.01 * rng.normal(size=a.parameters.size))
     s = a.initial_state(a.parameter_values()) + 0.01 * rng.normal(size=a.n_states)
