@@ -16,6 +16,7 @@ if TYPE_CHECKING:
     import xarray as xr
 
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -154,6 +155,18 @@ def read_database(path: str | Path) -> HydroDB:
                    float(ds["rho"].values), float(ds["g"].values), float(ds["water_depth"].values))
 
 
+@lru_cache(maxsize=4)
+def _shared_database(path: str, size: int, mtime_ns: int) -> HydroDB:
+    """A database read once per process for the force models that name it (radiation and diffraction read the
+    same file), keyed by its size and modification time; its arrays are read-only, so that no model can change
+    what another sees."""
+    db = read_database(path)
+    for value in vars(db).values():
+        if isinstance(value, np.ndarray):
+            value.flags.writeable = False
+    return db
+
+
 def load_for_vessel(node, vessel) -> HydroDB:
     """The database named by a force model's `database:` key, Froude-scaled to the vessel's scale."""
     from ..errors import ScenarioError
@@ -161,7 +174,8 @@ def load_for_vessel(node, vessel) -> HydroDB:
     path = node.path_to("database")
     if not path.is_file():
         raise ScenarioError(node.sub("database"), f"no such database: {path}")
-    db = read_database(path)
+    stat = path.stat()
+    db = _shared_database(str(path.resolve()), stat.st_size, stat.st_mtime_ns)
     if vessel.scaling is not None:
         db = db.froude_scaled(vessel.scaling.scale, vessel.scaling.density_ratio)
     return db
