@@ -18,6 +18,20 @@ def probe_write(folder: Path) -> None:
     os.unlink(probe)
 
 
+def write_entry(path: Path, data: bytes) -> None:
+    """Write a cache entry through a temporary file renamed into place (a reader never sees half of it; the
+    temporary file is removed if the write fails); raises OSError."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem[:16]}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as out:
+            out.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
 _WARNED_CACHE: set[str] = set()
 _WRITABLE_CACHE: set[str] = set()  #: cache folders already probed (cache_dir is asked at every build)
 

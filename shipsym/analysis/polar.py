@@ -169,7 +169,6 @@ class PolarShip:
         self.bare = ShipModel(without_sails(ship))
         #: the ship's force models by kind (the first of each)
         self.by_kind = {f.kind: f for f in reversed(ship.forces)}
-        self.rudder = next(f for f in ship.forces if f.kind == "rudder")
         self.problems = {
             (True, "rpm"): SteadyProblem(self.sailing, ("rudder",)),
             (True, "speed"): SteadyProblem(self.sailing, ("rudder", "rpm"), speed=True),
@@ -261,7 +260,7 @@ def polar_row(ship: PolarShip, condition: tuple[str, float], tws: float, twas: n
             out.append((NO_STEADY_STATE, {}, (str(exc),)))
             continue
         values = point_values(ship, eq)
-        if abs(values["rudder_angle"]) > ship.rudder.inputs.max_angle:
+        if abs(values["rudder_angle"]) > ship.by_kind["rudder"].inputs.max_angle:
             out.append((RUDDER_LIMIT, {"rudder_angle": values["rudder_angle"]}, ()))
             continue
         warnings = eq.warnings + bare.warnings

@@ -14,13 +14,14 @@ import dataclasses
 import hashlib
 import os
 import pickle
-import tempfile
 from collections.abc import Mapping
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from ..cachedir import cache_dir, write_entry
 
 #: a file a record names is hashed by content up to this size, above it by size and modification time
 CONTENT_HASH_BYTES = 20_000_000
@@ -136,8 +137,6 @@ def scenario_digest(scenario: Any) -> str | None:
 
 
 def _entry(digest: str) -> Path:
-    from ..cachedir import cache_dir
-
     return cache_dir() / "models" / f"{digest}.pkl"
 
 
@@ -162,11 +161,7 @@ def store(digest: str, state: dict[str, Any]) -> None:
         if len(blob) > MAX_ENTRY_BYTES:
             return
         path = _entry(digest)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.stem[:16]}.", suffix=".tmp", dir=path.parent)
-        with os.fdopen(fd, "wb") as f:
-            f.write(blob)
-        os.replace(tmp, path)
+        write_entry(path, blob)
         _prune(path.parent)
     except Exception:
         pass

@@ -9,12 +9,16 @@ VESSEL = "vessel"  #: the prefix of the vessel's parameters (mass, cog, inertia,
 EXTRA_FORCE = "extra_force"  #: the prefix of the forcing's extra force tau_hat = T_tau_mu mu, as outputs
 
 
+def indexed_name(name: str, index: int | tuple[int, ...]) -> str:
+    """'vessel.cog[0]', 'linear_damping.B[1,1]': an entry of a vector or matrix parameter."""
+    at = ",".join(str(i) for i in index) if isinstance(index, tuple) else str(index)
+    return f"{name}[{at}]"
+
+
 def parameter_name(owner: str, key: str, index: int | tuple[int, ...] | None = None) -> str:
     """'rudder.area', 'vessel.cog[0]', 'linear_damping.B[1,1]': a parameter of a force model or of the vessel."""
-    if index is None:
-        return f"{owner}.{key}"
-    at = ",".join(str(i) for i in index) if isinstance(index, tuple) else str(index)
-    return f"{owner}.{key}[{at}]"
+    name = f"{owner}.{key}"
+    return name if index is None else indexed_name(name, index)
 
 
 def output_name(owner: str, key: str) -> str:

@@ -14,6 +14,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ParameterError, ScenarioError
+from .names import indexed_name
 
 
 @dataclass
@@ -41,7 +42,7 @@ class Parameters:
 
     def add_vector(self, name: str, values: np.ndarray | list[float], unit: str = "") -> ca.SX:
         """A column of scalar parameters name[0], name[1], …"""
-        return ca.vertcat(*[self.add(f"{name}[{i}]", v, unit) for i, v in enumerate(np.ravel(values))])
+        return ca.vertcat(*[self.add(indexed_name(name, i), v, unit) for i, v in enumerate(np.ravel(values))])
 
     def symbol(self, name: str) -> ca.SX:
         return self.symbols[self.names.index(name)]

@@ -3,8 +3,6 @@ from __future__ import annotations
 
 import atexit
 import json
-import os
-import tempfile
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -12,6 +10,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..cachedir import cache_dir, write_entry
 from ..errors import ScenarioError
 
 if TYPE_CHECKING:
@@ -92,7 +91,6 @@ class QuantityMemo:
     def path() -> Path:
         from importlib.metadata import version
 
-        from ..cachedir import cache_dir
         from ..version import __version__
 
         return cache_dir() / f"quantities-{__version__}-pint{version('pint')}.json"
@@ -131,10 +129,7 @@ class QuantityMemo:
             except (OSError, ValueError):
                 on_disk = {}
             merged = {**(on_disk if isinstance(on_disk, dict) else {}), **self.values}
-            fd, tmp = tempfile.mkstemp(prefix=".quantities.", suffix=".tmp", dir=path.parent)
-            with os.fdopen(fd, "w") as out:
-                json.dump(merged, out)
-            os.replace(tmp, path)
+            write_entry(path, json.dumps(merged).encode())
             self.added = False
         except OSError:
             pass  # a cache that cannot be written costs a slower start, nothing else

@@ -354,17 +354,9 @@ def run_sweep_benchmark(n_cases: int = 1000, dt: float = 0.5) -> dict[str, float
 
 def _timed_command(args: list[str], cache: Path) -> float:
     """Wall time of a shipsym command in a fresh interpreter with the given compile cache."""
-    import os
-    import subprocess
     import sys
 
-    env = dict(os.environ, SHIPSYM_CACHE=str(cache))
-    start = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-m", "shipsym.cli", *args], env=env, capture_output=True, text=True)
-    wall = time.perf_counter() - start
-    if proc.returncode != 0:
-        raise RuntimeError(f"shipsym {' '.join(args)} failed: {proc.stderr.strip()[-300:]}")
-    return wall
+    return _best_command([sys.executable, "-m", "shipsym.cli", *args], cache, 1)
 
 
 def _builds_settle(cache: Path, timeout: float = 600.0) -> None:
