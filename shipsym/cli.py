@@ -1,7 +1,7 @@
 """shipsym: a 6-DOF ship simulator with the forcing method of Babarit & Charlou (2023).
 
 Commands: run, plot, manoeuvre, trim, equilibrium, stability, polar, sweep, captive, identify, vessel (estimate,
-check), schema, codegen, ocp, rudder-design, hydrodb (build, convert), reproduce, bench.
+check), schema, codegen, fmu, ocp, rudder-design, hydrodb (build, convert), reproduce, bench.
 Values with units are accepted where a quantity is asked for ('15 kn', '10 min').
 """
 from __future__ import annotations
@@ -133,6 +133,22 @@ def _codegen(args: argparse.Namespace) -> int:
     for path in write_standalone(model, out):
         print(f"wrote {path}")
     return 0
+
+
+def _fmu(args: argparse.Namespace) -> int:
+    from .fmi.export import FmuOptions, export_fmu
+    from .io.files import checked_output
+    from .loading.scenario_file import load_scenario
+
+    out = checked_output(args.output, "-o/--output", ".fmu")
+    options = FmuOptions(int(args.fmi), args.interface in ("cs", "both"), args.interface in ("me", "both"))
+    path = export_fmu(load_scenario(args.scenario), out, options, announce=announce)
+    print(f"wrote {path} (FMI {args.fmi}.0, {FMU_INTERFACES[args.interface]})")
+    return 0
+
+
+#: the interfaces `shipsym fmu --interface` offers
+FMU_INTERFACES = {"cs": "Co-Simulation", "me": "Model Exchange", "both": "Co-Simulation and Model Exchange"}
 
 
 def _trim(args: argparse.Namespace) -> int:
@@ -541,6 +557,16 @@ def build_parser() -> argparse.ArgumentParser:
     cg.add_argument("scenario", help="a scenario file (YAML)")
     cg.add_argument("-o", "--output", required=True, help="output directory")
     cg.set_defaults(func=_codegen)
+    fmu = sub.add_parser("fmu", help="an FMU of the scenario (FMI 2.0 or 3.0, Co-Simulation and Model Exchange), "
+                         "compiled here, no Python inside")
+    fmu.add_argument("scenario", help="a scenario file (YAML)")
+    fmu.add_argument("-o", "--output", required=True, help="the FMU file (.fmu)")
+    fmu.add_argument("--fmi", choices=("2", "3"), default="2", help="FMI version (default 2: what OSP's libcosim "
+                     "runs)")
+    fmu.add_argument("--interface", choices=tuple(FMU_INTERFACES), default="both",
+                     help="cs: Co-Simulation (RK4 in doStep), me: Model Exchange (the importer integrates), both "
+                     "(default)")
+    fmu.set_defaults(func=_fmu)
     trim = sub.add_parser("trim", help="self-propulsion propeller speed for a straight run")
     trim.add_argument("scenario", help="a scenario file (YAML) with a propeller")
     trim.add_argument("--speed", help="ship speed with unit (default: initial.u of the scenario)")

@@ -49,3 +49,8 @@ class VariableError(ShipsymError, KeyError):
 
     def __str__(self) -> str:
         return str(self.args[0])
+
+
+class ExportError(ShipsymError, ValueError):
+    """A scenario that cannot be exported as an FMU (switching logic Model Exchange cannot express, C code too
+    large), or an FMU that cannot be built here (no compiler, no FMI headers)."""

@@ -183,6 +183,7 @@ LAYERS = (
     "shipsym.estimate",
     "shipsym.solvers",
     "shipsym.loading",
+    "shipsym.fmi",
     "shipsym.analysis",
     "shipsym.captive",
     "shipsym.studies",
@@ -226,7 +227,7 @@ def test_packages_import_one_way_and_ocp_only_the_public_api():
 
 #: the packages that use the model (core/ and forces/ build it and may address it directly)
 #: (verification/ is left out on purpose: the independent numpy ship lays out its state on its own)
-MODEL_USERS = ("shipsym/analysis", "shipsym/captive", "shipsym/studies", "shipsym/io", "ocp")
+MODEL_USERS = ("shipsym/analysis", "shipsym/fmi", "shipsym/captive", "shipsym/studies", "shipsym/io", "ocp")
 #: variables that hold a state vector (or its rate) in the code that uses the model
 STATE_VECTORS = {"s", "s0", "s_dot", "state", "states_0"}
 

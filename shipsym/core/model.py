@@ -34,7 +34,7 @@ from .forcing import (
 )
 from . import model_cache
 from .names import (EXTRA_FORCE, FORCE_MODELS_ATTRIBUTE, VESSEL, force_models_attribute, forcing_force_name,
-                    output_name, parameter_name, prescribed_name,
+                    motion_owner, output_name, parameter_name, prescribed_name,
                     state_block_name, state_variable_name)
 from .kinematics import (
     T_qw,
@@ -455,7 +455,7 @@ class ShipModel:
         layout = self.layout = ForcingLayout(forcing.forced)
         Xi_hat = ca.SX.zeros(6)
         for dof, motion in forcing.motions.items():
-            Xi_hat[dof] = motion.expression(t, p, f"forcing.{DOF_NAMES[dof]}")
+            Xi_hat[dof] = motion.expression(t, p, motion_owner(DOF_NAMES[dof]))
         Xi_hat_dot = ca.jacobian(Xi_hat, t)
         Xi_hat_ddot = ca.jacobian(Xi_hat_dot, t)
         T_tau_mu = Scope(p, "forcing").matrix("T_tau_mu", forcing.T_tau_mu)

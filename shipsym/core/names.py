@@ -7,6 +7,7 @@ from .forcing import FORCE_COMPONENTS
 
 VESSEL = "vessel"  #: the prefix of the vessel's parameters (mass, cog, inertia, added mass)
 EXTRA_FORCE = "extra_force"  #: the prefix of the forcing's extra force tau_hat = T_tau_mu mu, as outputs
+FORCING = "forcing"  #: the prefix of the forcing's parameters (prescribed motions, T_tau_mu)
 
 
 def indexed_name(name: str, index: int | tuple[int, ...]) -> str:
@@ -19,6 +20,11 @@ def parameter_name(owner: str, key: str, index: int | tuple[int, ...] | None = N
     """'rudder.area', 'vessel.cog[0]', 'linear_damping.B[1,1]': a parameter of a force model or of the vessel."""
     name = f"{owner}.{key}"
     return name if index is None else indexed_name(name, index)
+
+
+def motion_owner(dof: str) -> str:
+    """'forcing.psi': the owner of a forced DOF's prescribed-motion parameters ('forcing.psi.value', …)."""
+    return f"{FORCING}.{dof}"
 
 
 def output_name(owner: str, key: str) -> str:

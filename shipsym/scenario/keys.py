@@ -22,8 +22,9 @@ def si_unit(dimension: str | None) -> str:
 
 
 #: kinds whose dimension follows the DOF they belong to (x, y, z: lengths; phi, theta, psi: angles)
-DOF_KINDS = {"dof_value": ("length", "angle"), "dof_rate": ("speed", "angular_speed")}
-DOF_UNITS = {"dof_value": "m or rad", "dof_rate": "m/s or rad/s"}
+DOF_KINDS = {"dof_value": ("length", "angle"), "dof_rate": ("speed", "angular_speed"),
+             "dof_acceleration": ("acceleration", "angular_acceleration")}
+DOF_UNITS = {"dof_value": "m or rad", "dof_rate": "m/s or rad/s", "dof_acceleration": "m/s^2 or rad/s^2"}
 
 
 class UndeclaredKey(RuntimeError):

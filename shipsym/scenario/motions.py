@@ -102,6 +102,28 @@ class Table(Motion):
         return spline(ca.fmin(ca.fmax(t, self.time[0]), self.time[-1]))
 
 
+@dataclass(frozen=True)
+class Input(Motion):
+    """A motion another program gives as it runs (a co-simulation input): its value, rate and acceleration at
+    `reference_time`, extrapolated to second order, value + rate (t - t_ref) + acceleration (t - t_ref)^2 / 2.
+    The four are parameters: an FMU sets the first three at each communication point and the reference time
+    to that point, so a step sees the prescription the importer gave, exact for a constant acceleration."""
+
+    kind: ClassVar[str] = "input"
+    value: float = 0.0
+    rate: float = 0.0
+    acceleration: float = 0.0
+    reference_time: float = 0.0
+
+    #: the parameter keys of an input motion, in the order of the fields
+    KEYS: ClassVar[tuple[str, ...]] = ("value", "rate", "acceleration", "reference_time")
+
+    def expression(self, t, params, prefix):
+        x, v, a = (params.add(f"{prefix}.{k}", getattr(self, k)) for k in self.KEYS[:3])
+        tau = t - params.add(f"{prefix}.reference_time", self.reference_time, "s")
+        return x + v * tau + a * tau**2 / 2
+
+
 def read_table(path: Path, node: Node, dimension: str) -> tuple[np.ndarray, np.ndarray]:
     from .units import parse_quantity
 
@@ -138,16 +160,21 @@ def read_table(path: Path, node: Node, dimension: str) -> tuple[np.ndarray, np.n
     return data[:, 0] * t_scale, data[:, 1] * v_scale
 
 
+#: the kinds of prescribed motion (`motion:`)
+MOTION_KINDS = ("constant", "ramp", "harmonic", "smooth_step", "table", "input")
+
 #: the keys of a prescribed motion (`forcing.dofs.<dof>`); values in the DOF's unit, a length or an angle
 MOTION_KEYS = table(
     "forcing.dofs.<dof>",
     "motion: constant {value} | ramp {initial, rate} | harmonic {mean, amplitude, period, phase} | smooth_step "
-    "{from, to, start, duration} | table {file, time_unit, value_unit, column}",
-    motion=Key("the kind of prescribed motion", "string",
-               choices=("constant", "ramp", "harmonic", "smooth_step", "table")),
-    value=Key("the constant value", "dof_value", condition="required by constant"),
+    "{from, to, start, duration} | table {file, time_unit, value_unit, column} | input {value, rate, acceleration}",
+    motion=Key("the kind of prescribed motion", "string", choices=MOTION_KINDS),
+    value=Key("the constant value; an input motion's value at t = 0", "dof_value", condition="required by constant"),
     initial=Key("the ramp's value at t = 0", "dof_value", required=False, default=0.0, why_default="from zero"),
-    rate=Key("the ramp's rate", "dof_rate", condition="required by ramp"),
+    rate=Key("the ramp's rate; an input motion's rate at t = 0", "dof_rate", condition="required by ramp"),
+    acceleration=Key("an input motion's acceleration at t = 0 (the value of a co-simulation input before the "
+                     "importer sets it)", "dof_acceleration", required=False, default=0.0,
+                     why_default="no acceleration"),
     mean=Key("the harmonic's mean", "dof_value", required=False, default=0.0, why_default="about zero"),
     amplitude=Key("the harmonic's amplitude", "dof_value", condition="required by harmonic"),
     period=Key("the harmonic's period", "time", positive=True, condition="required by harmonic"),
@@ -171,8 +198,9 @@ MOTION_KEYS = table(
 
 def parse_motion(node: Node, dimension: str) -> Motion:
     """A motion from its YAML mapping; values carry the DOF's unit (length or angle)."""
-    kind = node.string("motion", choices=("constant", "ramp", "harmonic", "smooth_step", "table"))
+    kind = node.string("motion", choices=MOTION_KINDS)
     rate_dim = "speed" if dimension == "length" else "angular_speed"
+    acceleration_dim = "acceleration" if dimension == "length" else "angular_acceleration"
     if kind == "constant":
         m: Motion = Constant(node.quantity("value", dimension))
     elif kind == "ramp":
@@ -189,6 +217,9 @@ def parse_motion(node: Node, dimension: str) -> Motion:
             raise ScenarioError(node.sub("duration"), "expected a positive duration")
         m = SmoothStep(node.quantity("from", dimension, 0.0), node.quantity("to", dimension),
                        node.quantity("start", "time", 0.0), duration)
+    elif kind == "input":
+        m = Input(node.quantity("value", dimension, 0.0), node.quantity("rate", rate_dim, 0.0),
+                  node.quantity("acceleration", acceleration_dim, 0.0))
     else:
         m = Table(*read_table(node.path_to("file"), node, dimension))
     node.finish()

@@ -1,0 +1,72 @@
+/* shipsym FMU: the ship model behind the FMI functions, independent of the FMI version.
+
+   Values by value reference (parameters and inputs, states, state derivatives, outputs, the internal step),
+   the fixed-step RK4 loop of a communication step, derivatives, directional derivatives from the exact
+   Jacobian, and the copy of what changes while the FMU runs (an FMU state). The numbers and the CasADi
+   functions come from two generated files: shipsym_config.h (sizes, start values, value references) and
+   shipsym_casadi.h/.c (the compiled model). Part of shipsym (MIT licence). */
+#ifndef SHIPSYM_CORE_H
+#define SHIPSYM_CORE_H
+
+#include <stddef.h>
+
+#include "shipsym_config.h"
+
+/* what a parameter-vector entry is to an importer */
+enum { SS_PARAMETER = 0, SS_INPUT = 1, SS_MOTION_INPUT = 2, SS_HIDDEN = 3 };
+
+/* the value references: p, then s, then ds/dt, then the output channels, then the internal step */
+#define SS_VR_S (SS_NP)
+#define SS_VR_SDOT (SS_NP + SS_NS)
+#define SS_VR_Y (SS_NP + 2 * SS_NS)
+#define SS_VR_DT (SS_NP + 2 * SS_NS + SS_NY)
+#define SS_N_VR (SS_VR_DT + 1)
+
+/* everything that changes while the FMU runs: what an FMU state holds */
+typedef struct {
+    double p[SS_NP];
+    double s[SS_NS];
+    double k;       /* RK4 steps taken since the start time: t = t_start + k dt, no accumulated round-off */
+    double t_start; /* s */
+    double time;    /* s */
+    double dt;      /* the internal RK4 step, s */
+} ss_dynamic;
+
+typedef void (*ss_log_fn)(void *env, int is_error, const char *message);
+
+typedef struct {
+    ss_dynamic x;
+    double d[SS_ND > 0 ? SS_ND : 1]; /* the parameter-only terms (M_T^-1), recomputed when p changes */
+    double sdot[SS_NS];
+    double y[SS_NY];
+    double s_aug[SS_NS + 1];
+    double s_next[SS_NS + 1];
+    double seed_s[SS_NS], seed_p[SS_NP], sens_sdot[SS_NS], sens_y[SS_NY];
+    double breakpoints[SS_NBP > 0 ? SS_NBP : 1];
+    int have_d, have_sdot, have_y;
+    int project;        /* Co-Simulation: a forced DOF's motion given sets its value and rate in the state */
+    int motion_given;   /* a forced DOF's motion was given since the state last took it */
+    const double **arg;
+    double **res;
+    long long *iw;
+    double *w;
+    char message[512];
+} ss_model;
+
+int ss_create(ss_model *m);                 /* 0, or -1 with m->message */
+void ss_destroy(ss_model *m);
+void ss_start_values(ss_model *m);          /* parameters, inputs, states and the step at their start values */
+int ss_set(ss_model *m, unsigned vr, double value, int states_settable);
+int ss_get(ss_model *m, unsigned vr, double *value);
+int ss_is_state(unsigned vr);
+int ss_do_step(ss_model *m, double t, double h);
+int ss_derivatives(ss_model *m, double *sdot);
+void ss_set_time(ss_model *m, double t);
+int ss_next_breakpoint(ss_model *m, double *t_next); /* 1 if a kink of the right-hand side lies after now */
+int ss_directional(ss_model *m, const unsigned *unknown, size_t n_unknown, const unsigned *known,
+                   size_t n_known, const double *dv_known, double *dv_unknown);
+size_t ss_state_size(void);
+void ss_state_save(const ss_model *m, void *buffer);
+int ss_state_load(ss_model *m, const void *buffer, size_t size);
+
+#endif
