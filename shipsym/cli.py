@@ -142,8 +142,14 @@ def _fmu(args: argparse.Namespace) -> int:
 
     out = checked_output(args.output, "-o/--output", ".fmu")
     options = FmuOptions(int(args.fmi), args.interface in ("cs", "both"), args.interface in ("me", "both"))
-    path = export_fmu(load_scenario(args.scenario), out, options, announce=announce)
+    scenario = load_scenario(args.scenario)
+    path = export_fmu(scenario, out, options, announce=announce)
     print(f"wrote {path} (FMI {args.fmi}.0, {FMU_INTERFACES[args.interface]})")
+    if args.cross_check:
+        from .fmi.crosscheck import write_cross_check
+
+        written = write_cross_check(scenario, path, args.cross_check, options)
+        print(f"wrote the FMI cross-check files in {sorted({str(p.parent) for p in written})}")
     return 0
 
 
@@ -566,6 +572,8 @@ def build_parser() -> argparse.ArgumentParser:
     fmu.add_argument("--interface", choices=tuple(FMU_INTERFACES), default="both",
                      help="cs: Co-Simulation (RK4 in doStep), me: Model Exchange (the importer integrates), both "
                      "(default)")
+    fmu.add_argument("--cross-check", metavar="DIR", help="also write the FMI cross-check folders under DIR (the "
+                     "FMU, _ref.csv from shipsym run with the FMU's step, _in.csv, _ref.opt, ReadMe.txt)")
     fmu.set_defaults(func=_fmu)
     trim = sub.add_parser("trim", help="self-propulsion propeller speed for a straight run")
     trim.add_argument("scenario", help="a scenario file (YAML) with a propeller")

@@ -326,3 +326,31 @@ def test_model_exchange_refuses_switching_logic(tmp_path):
     assert not (tmp_path / "zz.fmu").exists()
     path = export_fmu(sc, tmp_path / "zz.fmu", FmuOptions(2, True, False))
     assert validate_fmu(str(path)) == []
+
+
+def test_cross_check_artefacts_pass_the_fmi_cross_check_rules(fmus, tmp_path):
+    """The cross-check folders validate (fmpy's checker of the rules' repository), and FMPy's result from the
+    `_in.csv` inputs and `_ref.opt` experiment lies in the rules' band around `_ref.csv`, for both interfaces;
+    a track moved by 30 % of its range is rejected by the same check (its band is 10 % of the range)."""
+    from fmpy.cross_check import validate_result
+    from fmpy.cross_check.validate_vendor_repo import read_csv, validate_test_fmu
+    from fmpy.util import read_ref_opt_file
+
+    from shipsym.fmi.crosscheck import write_cross_check
+
+    written = write_cross_check(_turn(), fmus["turn"], tmp_path)
+    folders = sorted({p.parent for p in written})
+    assert [f.parts[-5] for f in folders] == ["cs", "me"]
+    for folder in folders:
+        assert validate_test_fmu(str(folder)) == []
+        name = folder.name
+        ref = read_csv(folder / f"{name}_ref.csv")
+        opts = read_ref_opt_file(folder / f"{name}_ref.opt")
+        kind = "CoSimulation" if folder.parts[-5] == "cs" else "ModelExchange"
+        res = fmpy.simulate_fmu(str(folder / f"{name}.fmu"), fmi_type=kind, start_time=opts["StartTime"],
+                                stop_time=opts["StopTime"], output_interval=opts["StepSize"],
+                                input=read_csv(folder / f"{name}_in.csv"), output=list(ref.dtype.names[1:]))
+        assert validate_result(res, ref, opts["StartTime"], opts["StopTime"]) is None
+        bad = res.copy()
+        bad["x"] += 0.3 * np.ptp(ref["x"])
+        assert "outside epsilon band" in validate_result(bad, ref, opts["StartTime"], opts["StopTime"])
