@@ -20,6 +20,7 @@ class Header:
     start_time: float
     stop_time: float
     step_size: float  #: the default communication step
+    internal_step: float  #: the RK4 step inside doStep
     model_exchange: bool
     co_simulation: bool
 
@@ -53,27 +54,20 @@ def _root(version: str, header: Header) -> ET.Element:
 
 
 def _interfaces(root: ET.Element, version: str, header: Header) -> None:
-    common = {"modelIdentifier": header.identifier, "canGetAndSetFMUState" if version[0] == "3" else
-              "canGetAndSetFMUstate": "true",
-              "canSerializeFMUState" if version[0] == "3" else "canSerializeFMUstate": "true",
-              "providesDirectionalDerivative": "true"}
-    if version[0] == "2":
+    fmi3 = version.startswith("3")
+    state = "FMUState" if fmi3 else "FMUstate"  # the standards spell it differently
+    common = {"modelIdentifier": header.identifier, f"canGetAndSet{state}": "true",
+              f"canSerialize{state}": "true", "providesDirectionalDerivative": "true"}
+    if not fmi3:
         common["canNotUseMemoryManagementFunctions"] = "true"
     if header.model_exchange:
         me = dict(common)
-        if version[0] == "2":
-            me["completedIntegratorStepNotNeeded"] = "true"
-        else:
-            me["needsCompletedIntegratorStep"] = "false"
+        me.update({"needsCompletedIntegratorStep": "false"} if fmi3 else {"completedIntegratorStepNotNeeded": "true"})
         ET.SubElement(root, "ModelExchange", me)
     if header.co_simulation:
-        cs = dict(common, canHandleVariableCommunicationStepSize="true")
-        if version[0] == "2":
-            cs.update(canInterpolateInputs="false", maxOutputDerivativeOrder="0")
-        else:
-            cs.update(fixedInternalStepSize=_number(header.step_size), hasEventMode="false")
-            cs.pop("canHandleVariableCommunicationStepSize")
-            cs["canHandleVariableCommunicationStepSize"] = "true"
+        cs = dict(common, canHandleVariableCommunicationStepSize="true", maxOutputDerivativeOrder="0")
+        cs.update({"fixedInternalStepSize": _number(header.internal_step), "hasEventMode": "false"} if fmi3 else
+                  {"canInterpolateInputs": "false"})
         ET.SubElement(root, "CoSimulation", cs)
 
 

@@ -32,7 +32,7 @@ from ..scenario.motions import Input, Motion
 from ..scenario.spec import Scenario
 from ..solvers.compiled import compiler, generate_source
 from ..solvers.rk4 import rk4_step
-from .description import Header, fmi2_description, fmi3_description
+from .description import TIME_REFERENCE, Header, fmi2_description, fmi3_description
 from .variables import Layout, layout
 
 #: the wrapper's C files shipped with shipsym, per FMI version
@@ -146,6 +146,7 @@ def config_header(model: ShipModel, lay: Layout, guid: str, options: FmuOptions,
         f"#define SS_NBP {n_breakpoints}",
         f"#define SS_T_START {model.simulation.t_start!r}", f"#define SS_DT_START {model.simulation.dt!r}",
         f"#define SS_GUID {json.dumps(guid)}", f"#define SS_STATE_TAG {tag}u",
+        f"#define SS_VR_TIME {TIME_REFERENCE}u",
         f"#define SS_COSIMULATION {int(options.co_simulation)}",
         f"#define SS_MODEL_EXCHANGE {int(options.model_exchange)}",
         f"static const double SS_P_START[SS_NP] = {{{_c_array(lay.p_start)}}};",
@@ -208,7 +209,7 @@ def export_fmu(scenario: Scenario, path: str | Path, options: FmuOptions = FmuOp
     n_bp = functions[5].numel_out(0)
     sim = scn.simulation
     header = Header(scn.name, ident, guid, scn.description.strip() or scn.name, sim.t_start, sim.t_end,
-                    sim.output_step, options.model_exchange, options.co_simulation)
+                    sim.output_step, sim.dt, options.model_exchange, options.co_simulation)
     describe = fmi2_description if options.fmi_version == 2 else fmi3_description
     description = describe(lay, header)
     wrapper = Path(__file__).parent / "c"

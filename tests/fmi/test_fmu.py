@@ -58,6 +58,7 @@ def fmus(tmp_path_factory):
     out = tmp_path_factory.mktemp("fmus")
     built = {
         "turn": export_fmu(_turn(), out / "turn.fmu"),
+        "turn3": export_fmu(_turn(), out / "turn3.fmu", FmuOptions(fmi_version=3)),
         "rudder_input": export_fmu(_rudder_as_input(_zigzag_from_start()), out / "rudder_input.fmu"),
         "forced": export_fmu(_forced_harmonic_heading(), out / "forced.fmu"),
     }
@@ -77,8 +78,10 @@ def _run(sc):
 
 
 def test_fmpy_validation_finds_nothing(fmus):
+    """FMPy validates each description (against the standard's schema, and its own consistency rules)."""
     for path in fmus.values():
         assert validate_fmu(str(path)) == []
+    assert fmpy.read_model_description(str(fmus["turn3"])).fmiVersion == "3.0"
 
 
 def test_description_declares_units_inputs_outputs(fmus):
@@ -103,10 +106,12 @@ def test_description_declares_units_inputs_outputs(fmus):
     assert forced["mu_psi"].causality == "output" and forced["mu_psi"].unit == "N*m"
 
 
-def test_co_simulation_equals_shipsym_run_with_the_same_step(fmus):
-    """The 35 deg turn: the FMU's RK4 in doStep is `shipsym run`'s RK4, state for state (1e-10 relative)."""
+@pytest.mark.parametrize("fmu", ["turn", "turn3"])
+def test_co_simulation_equals_shipsym_run_with_the_same_step(fmus, fmu):
+    """The 35 deg turn, FMI 2.0 and 3.0: the FMU's RK4 in doStep is `shipsym run`'s RK4, state for state (1e-10
+    relative)."""
     model, res = _run(co_simulation_scenario(_turn()))
-    out = fmpy.simulate_fmu(str(fmus["turn"]), fmi_type="CoSimulation", stop_time=400.0, output_interval=0.5,
+    out = fmpy.simulate_fmu(str(fmus[fmu]), fmi_type="CoSimulation", stop_time=400.0, output_interval=0.5,
                             output=list(model.state_names) + ["propeller_thrust", "rudder_delta_command"])
     S = _states(out, model.state_names, res.t)
     scale = np.abs(res.states).max(axis=0) + 1e-12
@@ -115,12 +120,14 @@ def test_co_simulation_equals_shipsym_run_with_the_same_step(fmus):
     assert np.unwrap(res["psi"])[-1] > np.radians(180)  # a real turn was compared
 
 
-def test_model_exchange_with_cvode_matches_shipsym_run(fmus):
-    """The same turn integrated by FMPy's CVode through the Model Exchange interface (derivatives from the
-    compiled right-hand side, the step command's kinks as time events) against shipsym's DOPRI5 run."""
+@pytest.mark.parametrize("fmu", ["turn", "turn3"])
+def test_model_exchange_with_cvode_matches_shipsym_run(fmus, fmu):
+    """The same turn integrated by FMPy's CVode through the Model Exchange interface, FMI 2.0 and 3.0
+    (derivatives from the compiled right-hand side, the step command's kinks as time events) against
+    shipsym's DOPRI5 run."""
     sc = _turn()
     model, res = _run(sc)
-    out = fmpy.simulate_fmu(str(fmus["turn"]), fmi_type="ModelExchange", solver="CVode", stop_time=400.0,
+    out = fmpy.simulate_fmu(str(fmus[fmu]), fmi_type="ModelExchange", solver="CVode", stop_time=400.0,
                             output_interval=0.5, relative_tolerance=1e-10, output=list(model.state_names))
     S = _states(out, model.state_names, res.t)
     err = np.abs(S - res.states)
