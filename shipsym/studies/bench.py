@@ -103,10 +103,79 @@ def run_benchmarks(quick: bool = False) -> dict[str, float]:
 
     for benchmark in plugin_entry_points("shipsym.benchmarks"):  # the OCP's, from its package
         results.update(benchmark())
+    results.update(run_fmu_benchmark())
     results.update(run_waves_benchmark())
     results.update(run_polar_benchmark())
     results.update(run_captive_benchmark())
     return results
+
+
+def run_fmu_benchmark(t_end: float = 1000.0) -> dict[str, float]:
+    """The KVLCC2 35 deg turn as an FMU (FMI 2.0 Co-Simulation, RK4 dt = 0.1 s inside doStep): its cost per RK4
+    step in FMPy (a doStep every 0.5 s and every step) and in libcosim (every step) against the same steps in
+    `shipsym run`, and the wrapper's overhead per step (one doStep of the whole run against shipsym's loop)."""
+    import tempfile
+
+    try:
+        import fmpy
+        from fmpy.fmi2 import FMU2Slave
+    except ImportError:
+        print("\nFMU: FMPy not installed (pip install 'shipsym[fmi]'): skipped")
+        return {}
+    from ..fmi.export import co_simulation_scenario, export_fmu
+
+    sc = load_scenario(_scenario_path("kvlcc2_turning_35_stbd.yaml"))
+    sc = sc.replace(simulation=sc.simulation.replace(t_end=t_end))
+    model = ShipModel(co_simulation_scenario(sc))
+    simulate(model, progress=False)
+    wait_for_background_builds()
+    runs = [simulate(model, progress=False) for _ in range(3)]
+    steps = runs[0].steps
+    ours = min(r.wall_time for r in runs) / steps
+    rows = {"shipsym run (its loop, ~70 outputs every 0.5 s)": ours}
+    with tempfile.TemporaryDirectory() as tmp:
+        path = export_fmu(sc, Path(tmp) / "turn.fmu")
+        for every in (5, 1):
+            start = time.perf_counter()
+            fmpy.simulate_fmu(str(path), fmi_type="CoSimulation", stop_time=t_end,
+                              output_interval=every * sc.simulation.dt, output=["x", "y", "psi"])
+            rows[f"FMPy, a doStep every {every} step{'s' if every > 1 else ''}"] = (time.perf_counter() - start) / steps
+        md = fmpy.read_model_description(str(path))
+        unzipped = fmpy.extract(str(path), str(Path(tmp) / "x"))
+        fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier=md.coSimulation.modelIdentifier,
+                        instanceName="bench")
+        fmu.instantiate()
+        fmu.setupExperiment(startTime=0.0)
+        fmu.enterInitializationMode()
+        fmu.exitInitializationMode()
+        start = time.perf_counter()
+        fmu.doStep(0.0, t_end)
+        whole = (time.perf_counter() - start) / steps
+        fmu.terminate()
+        fmu.freeInstance()
+        rows["one doStep of the whole run (the wrapper)"] = whole
+        try:
+            from libcosimpy.CosimExecution import CosimExecution
+            from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+            from libcosimpy.CosimSlave import CosimLocalSlave
+
+            log_output_level(CosimLogLevel.WARNING)
+            execution = CosimExecution.from_step_size(step_size=int(round(sc.simulation.dt * 1e9)))
+            execution.add_local_slave(CosimLocalSlave(fmu_path=str(path), instance_name="ship"))
+            start = time.perf_counter()
+            execution.simulate_until(int(round(t_end * 1e9)))
+            rows["libcosim (OSP), a step every step"] = (time.perf_counter() - start) / steps
+        except ImportError:
+            print("  libcosimpy not installed: the OSP row is skipped")
+    print(f"\nFMU (FMI 2.0 Co-Simulation) of the KVLCC2 35 deg turn, {t_end:g} s, {steps} RK4 steps of "
+          f"{sc.simulation.dt:g} s")
+    print(f"  {'':<44}{'µs / step':>10}{'vs shipsym run':>16}")
+    for label, per_step in rows.items():
+        print(f"  {label:<44}{per_step * 1e6:>10.2f}{per_step / ours:>15.1f}×")
+    print(f"  wrapper overhead per step: {(whole - ours) * 1e6:+.2f} µs (the FMU's own loop against shipsym's, which "
+          "also evaluates its outputs); an importer's call per communication step costs the rest")
+    return {"fmu_wrapper_ratio": whole / ours,
+            "fmu_fmpy_every_step_ratio": rows["FMPy, a doStep every 1 step"] / ours}
 
 
 def run_captive_benchmark() -> dict[str, float]:
