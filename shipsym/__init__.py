@@ -15,16 +15,18 @@ on the same model are exported too: `manoeuvre_indices(res)` (turning circle and
 `solve_equilibrium(model, …)`, `linearise(eq)`, `analyse_stability(scenario, …)`, `load_polar_spec(path)`
 and `compute_polar(spec)`, `load_captive_spec(path)` and `run_captive(spec)`, `read_measured(path)` and
 `identify(ds)`; a vessel from main particulars: `read_particulars(path)`, `estimate_vessel(particulars)`,
-`vessel_file_text(estimate)` and `check_vessel(path, speed)`; the figures of results (matplotlib `Figure`
+`vessel_file_text(estimate)` and `check_vessel(path, speed)`; co-simulation: `export_fmu(scenario, path,
+FmuOptions(...))` (an FMI 2.0 or 3.0 FMU); the figures of results (matplotlib `Figure`
 objects, no pyplot): `run_figure(ds)`, `polar_figure(ds)`, `captive_figure(ds)`, `spiral_figure(…)`.
 
-Everything else (subpackages `scenario`, `core`, `io`, `hydro`, `forces`, `estimate`, `solvers`, `loading`, `analysis`,
-`captive`, `studies`, `verification`) is reachable for those who need it, but only these names are the contract.
+Everything else (subpackages `scenario`, `core`, `io`, `hydro`, `forces`, `estimate`, `solvers`, `loading`, `fmi`,
+`analysis`, `captive`, `studies`, `verification`) is reachable for those who need it, but only these names are the
+contract.
 """
 from __future__ import annotations
 
-from .errors import (AnalysisError, DivergenceError, ForcingError, ParameterError, ScenarioError, ShipsymError,
-                     SolverError, VariableError)
+from .errors import (AnalysisError, DivergenceError, ExportError, ForcingError, ParameterError, ScenarioError,
+                     ShipsymError, SolverError, VariableError)
 from .lazy import lazy_exports
 from .version import __version__
 
@@ -63,6 +65,8 @@ _STUDIES = {
     "polar_figure": ("shipsym.io.plotting", "polar_figure"),
     "captive_figure": ("shipsym.io.plotting", "captive_figure"),
     "spiral_figure": ("shipsym.io.plotting", "spiral_figure"),
+    "export_fmu": ("shipsym.fmi.export", "export_fmu"),
+    "FmuOptions": ("shipsym.fmi.export", "FmuOptions"),
 }
 
 
@@ -72,6 +76,7 @@ __getattr__ = lazy_exports("shipsym", globals(), {**_CORE, **_STUDIES})
 __all__ = [
     "AnalysisError",
     "DivergenceError",
+    "ExportError",
     "ForcingError",
     "ParameterError",
     "PreparedRun",

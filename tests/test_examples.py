@@ -15,7 +15,7 @@ EXAMPLES = sorted((SCENARIOS / "examples").glob("*.py"))
 def test_every_example_is_listed():
     assert {p.name for p in EXAMPLES} == {"turning_circle.py", "forced_run.py", "ocp_heading.py",
                                           "steady_and_captive.py", "own_ship.py", "zigzag.py",
-                                          "stability.py", "sailing_polar.py", "rudder_sweep.py"}
+                                          "stability.py", "sailing_polar.py", "rudder_sweep.py", "fmu_turn.py"}
 
 
 @pytest.mark.parametrize("script", EXAMPLES, ids=lambda p: p.stem)
@@ -49,6 +49,11 @@ def test_example_runs(script, tmp_path):
     elif script.stem == "own_ship":
         assert "Y'_v = -0.4097, N'_r = -0.0533" in out
         assert re.search(r"tactical diameter 4\.0[23] L at 15\.5 kn", out), out
+    elif script.stem == "fmu_turn":
+        assert "inputs propeller.speed, rudder.command_angle" in out, out
+        assert "CoSimulation: the track within 0.0e+00 m" in out  # the same RK4 steps: the same numbers
+        me = float(re.search(r"ModelExchange: the track within ([\d.e+-]+) m", out)[1])
+        assert me < 0.05  # CVode at rtol 1e-8 against RK4 at 0.1 s: centimetres over a 600 s turn
     elif script.stem == "forced_run":
         forces = [float(v) for v in re.findall(r"(-?\d+) kN", out)]
         assert len(forces) == 2 and abs(forces[1]) > abs(forces[0]) > 50  # more wind, more rudder force

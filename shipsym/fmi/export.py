@@ -49,7 +49,19 @@ CFLAGS = ("-O2", "-fPIC", "-shared", "-fvisibility=hidden")
 
 @dataclass(frozen=True)
 class FmuOptions:
-    """What to export: the FMI version (2 or 3) and the interfaces."""
+    """What `export_fmu` builds.
+
+    Parameters
+    ----------
+    fmi_version : int
+        2 (FMI 2.0, what OSP's libcosim runs) or 3 (FMI 3.0).
+    co_simulation : bool
+        The Co-Simulation interface: the FMU integrates with the scenario's fixed-step RK4 (its ``dt``, the
+        parameter ``solver.step``) inside ``doStep``; a communication step is a whole number of RK4 steps.
+    model_exchange : bool
+        The Model Exchange interface: the importer integrates the derivatives; kinks of the right-hand side
+        (step commands, ends of rudder ramps) are time events. Refused for models with switching logic.
+    """
 
     fmi_version: int = 2
     co_simulation: bool = True
@@ -187,7 +199,33 @@ def refuse_unexportable(model: ShipModel, options: FmuOptions) -> None:
 
 def export_fmu(scenario: Scenario, path: str | Path, options: FmuOptions = FmuOptions(),
                announce=None) -> Path:
-    """Build the FMU of `scenario` at `path` (written atomically); returns the path."""
+    """Build a self-contained FMU of a scenario (no Python inside), compiled with the local C compiler.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        From `load_scenario`. Its forced DOFs become inputs (value, rate and acceleration, named
+        ``forcing.<dof>.value`` …, started at the scenario's prescription at the start time).
+    path : str or pathlib.Path
+        The ``.fmu`` file, written atomically (nothing is left behind on an error).
+    options : FmuOptions
+        The FMI version and the interfaces (default: FMI 2.0, Co-Simulation and Model Exchange).
+    announce : callable, optional
+        Called with one line of progress (the compilation).
+
+    Returns
+    -------
+    pathlib.Path
+        The FMU: ``modelDescription.xml`` (every model parameter a tunable parameter with its unit, the
+        model's controls and the forced DOFs' motions as inputs, the states and ``shipsym run``'s output
+        channels as outputs), the shared library, and ``sources/`` to rebuild it elsewhere.
+
+    Raises
+    ------
+    ExportError
+        The model cannot be exported with these options (switching logic in Model Exchange, C code too large),
+        or the FMU cannot be built here (no C compiler, no FMPy for the standard's headers).
+    """
     say = announce or (lambda _msg: None)
     cc = compiler()
     if cc is None:

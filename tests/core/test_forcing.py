@@ -86,3 +86,22 @@ def test_autodiff_and_closed_form_runs_agree():
     a = simulate(scenario_with("towed_box.yaml"), progress=False)
     b = simulate(scenario_with("towed_box.yaml", set={"forcing.derivation": "autodiff"}), progress=False)
     np.testing.assert_allclose(a.states, b.states, rtol=0, atol=1e-9)
+
+
+def test_input_motion_is_value_rate_and_acceleration_held_to_second_order():
+    """`motion: input` (a co-simulation input): psi(t) = value + rate t + acceleration t^2 / 2 from t = 0, its
+    three numbers parameters an FMU sets while it runs."""
+    model = scenario_with(
+        "towed_box.yaml",
+        set={"forcing.dofs.psi": {"motion": "input", "value": "15 deg", "rate": "0.5 deg/s",
+                                  "acceleration": "-0.02 deg/s^2"}})
+    names = model.parameters.names
+    assert {"forcing.psi.value", "forcing.psi.rate", "forcing.psi.acceleration",
+            "forcing.psi.reference_time"} <= set(names)
+    res = simulate(model, progress=False)
+    t = res.t
+    expected = np.radians(15 + 0.5 * t - 0.01 * t**2)
+    assert np.abs(res["psi_prescribed"] - expected).max() < 1e-12
+    assert np.abs(np.unwrap(res["psi"]) - expected).max() < 1e-9
+    later = simulate(model, progress=False, parameters={"forcing.psi.reference_time": 5.0})
+    assert later["psi_prescribed"][0] == pytest.approx(np.radians(15 - 2.5 - 0.01 * 25))
