@@ -25,7 +25,7 @@ ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / "scenarios"
 
 
-def _turn(t_end: float = 400.0):
+def _turn(t_end: float = 1000.0):
     sc = shipsym.load_scenario(SCENARIOS / "kvlcc2_turning_35_stbd.yaml")
     return sc.replace(simulation=sc.simulation.replace(t_end=t_end))
 
@@ -111,7 +111,7 @@ def test_co_simulation_equals_shipsym_run_with_the_same_step(fmus, fmu):
     """The 35 deg turn, FMI 2.0 and 3.0: the FMU's RK4 in doStep is `shipsym run`'s RK4, state for state (1e-10
     relative)."""
     model, res = _run(co_simulation_scenario(_turn()))
-    out = fmpy.simulate_fmu(str(fmus[fmu]), fmi_type="CoSimulation", stop_time=400.0, output_interval=0.5,
+    out = fmpy.simulate_fmu(str(fmus[fmu]), fmi_type="CoSimulation", stop_time=1000.0, output_interval=0.5,
                             output=list(model.state_names) + ["propeller_thrust", "rudder_delta_command"])
     S = _states(out, model.state_names, res.t)
     scale = np.abs(res.states).max(axis=0) + 1e-12
@@ -127,7 +127,7 @@ def test_model_exchange_with_cvode_matches_shipsym_run(fmus, fmu):
     shipsym's DOPRI5 run."""
     sc = _turn()
     model, res = _run(sc)
-    out = fmpy.simulate_fmu(str(fmus[fmu]), fmi_type="ModelExchange", solver="CVode", stop_time=400.0,
+    out = fmpy.simulate_fmu(str(fmus[fmu]), fmi_type="ModelExchange", solver="CVode", stop_time=1000.0,
                             output_interval=0.5, relative_tolerance=1e-10, output=list(model.state_names))
     S = _states(out, model.state_names, res.t)
     err = np.abs(S - res.states)
@@ -283,6 +283,26 @@ def test_calls_out_of_order_return_errors_with_a_logged_message(fmus, tmp_path):
     with pytest.raises(Exception):
         fmu.setReal([vr["mmg_hull.Y_v"]], [float("nan")])
     assert any("not a finite number" in m for _, m in messages)
+    fmu.freeInstance()
+
+
+def test_fmi3_calls_out_of_order_are_errors_with_a_logged_message(fmus, tmp_path):
+    from fmpy.fmi3 import FMU3Slave
+
+    md = fmpy.read_model_description(str(fmus["turn3"]))
+    messages: list = []
+    fmu = FMU3Slave(guid=md.guid, unzipDirectory=fmpy.extract(str(fmus["turn3"]), str(tmp_path / "x")),
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="ship")
+    fmu.instantiate(logMessage=lambda env, status, category, message: messages.append(message.decode()))
+    with pytest.raises(Exception):
+        fmu.doStep(0.0, 0.5)
+    assert any("fmi3DoStep may not be called in instantiated" in m for m in messages)
+    fmu.enterInitializationMode(startTime=0.0)
+    fmu.exitInitializationMode()
+    fmu.doStep(0.0, 0.5)
+    with pytest.raises(Exception):
+        fmu.doStep(0.5, 0.05)
+    assert any("not a whole number of internal steps" in m for m in messages)
     fmu.freeInstance()
 
 
