@@ -1,7 +1,7 @@
 """shipsym: a 6-DOF ship simulator with the forcing method of Babarit & Charlou (2023).
 
 Commands: run, plot, manoeuvre, trim, equilibrium, stability, polar, sweep, captive, identify, vessel (estimate,
-check), schema, codegen, fmu, ocp, rudder-design, hydrodb (build, convert), reproduce, bench.
+check), schema, codegen, fmu, sensitivity, ocp, rudder-design, hydrodb (build, convert), reproduce, bench.
 Values with units are accepted where a quantity is asked for ('15 kn', '10 min').
 """
 from __future__ import annotations
@@ -292,6 +292,38 @@ def _sweep(args: argparse.Namespace) -> int:
         writers.append(lambda tmp: ds.drop_vars([v for v in ds.data_vars if "time" in ds[v].dims])
                        .to_dataframe().to_csv(tmp))
     for path in write_all([(outputs[k], w) for k, w in zip(("nc", "csv"), writers)]):
+        print(f"wrote {path}")
+    return 0
+
+
+def _sensitivity(args: argparse.Namespace) -> int:
+    from .analysis.sensitivity import sensitivities
+    from .io.files import checked_output, write_all
+    from .io.results import netcdf_writer, result_attributes
+    from .loading.scenario_file import load_scenario
+
+    out = checked_output(args.output, "-o/--output", ".nc") if args.output else None
+    csv = checked_output(args.csv, "--csv", ".csv") if args.csv else None
+    sc = load_scenario(args.scenario)
+    of = [q.strip() for q in args.of.split(",") if q.strip()]
+    wrt = [w.strip() for w in args.wrt.split(",") if w.strip()]
+    if not of:
+        raise ScenarioError("--of", "name at least one quantity")
+    result = sensitivities(sc, of, wrt)
+    print(f"{sc.name}: exact sensitivities by forward AD through the RK4 run (dt = {sc.simulation.dt:g} s, "
+          f"outputs every {sc.simulation.output_step:g} s)")
+    print(result.table())
+    for q in result.of:
+        ranked = ", ".join(f"{n} {v:+.3f}" for n, v in result.ranking(q)[:5])
+        print(f"  {q}: {ranked}")
+    ds = result.to_dataset(result_attributes("sensitivity", sc.name, sc.text, scenario_name=sc.name, solver="rk4",
+                                             dt=sc.simulation.dt, output_step=sc.simulation.output_step))
+    writers = []
+    if out is not None:
+        writers.append((out, netcdf_writer(ds)))
+    if csv is not None:
+        writers.append((csv, lambda tmp: ds[["derivative", "normalised"]].to_dataframe().to_csv(tmp)))
+    for path in write_all(writers):
         print(f"wrote {path}")
     return 0
 
@@ -613,6 +645,16 @@ def build_parser() -> argparse.ArgumentParser:
     swp.add_argument("--dask", help="address of a Dask scheduler (default: a local process pool)")
     swp.add_argument("--workers", type=int, default=2, help="processes of the local pool (1: this process)")
     swp.set_defaults(func=_sweep, no_plot=True)
+    sen = sub.add_parser("sensitivity", help="exact derivatives of turning indices and outputs at times with respect "
+                         "to parameters (forward AD through the run), normalised and ranked")
+    sen.add_argument("scenario", help="a scenario file (YAML): a turning circle for the indices")
+    sen.add_argument("--of", required=True, help="quantities, comma-separated: advance, transfer, tactical_diameter, "
+                     "time_to_90, time_to_180, speed_ratio, or VARIABLE@TIME (psi@600)")
+    sen.add_argument("--wrt", required=True, help="parameters, comma-separated, by model name (mmg_hull.Y_v, "
+                     "rudder.area); patterns such as 'mmg_hull.[YN]_*' stand for all they match")
+    sen.add_argument("-o", "--output", help="also write the Dataset (.nc)")
+    sen.add_argument("--csv", help="also write CSV (one row per quantity and parameter)")
+    sen.set_defaults(func=_sensitivity)
     cap = sub.add_parser("captive", help="virtual towing tank: captive tests by the forcing method (rig forces, "
                                          "steady values, PMM harmonics)")
     cap.add_argument("programme", help="a captive-test file (YAML), e.g. scenarios/kvlcc2_captive.yaml")

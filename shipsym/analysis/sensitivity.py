@@ -1,0 +1,356 @@
+"""Exact sensitivities of manoeuvre indices and of outputs at times to the model's parameters.
+
+The run is the scenario's fixed-step RK4 (its `dt`, outputs at its output step) as one CasADi expression of
+the chosen parameters theta; forward-mode automatic differentiation through the whole loop gives the
+derivative of every state and output at every output time. An index defined by an event — the time the
+heading has changed by 90 deg, the position there — is found on the output grid by linear interpolation, as
+`manoeuvre_indices` finds it; its derivative includes the implicit-function correction for the event time,
+
+    t* = t_i + w (t_{i+1} - t_i),   w = (L - f_i) / (f_{i+1} - f_i),
+    dg(t*)/dtheta = dg_i/dtheta + dw/dtheta (g_{i+1} - g_i) + w (dg_{i+1} - dg_i)/dtheta,
+
+so it is the exact derivative of the index that is reported (central differences of it agree to their own
+truncation error). Normalised sensitivities are d ln(index) / d ln(parameter).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Mapping, Sequence
+
+import casadi as ca
+import numpy as np
+
+from ..core.model import ShipModel
+from ..errors import AnalysisError, ScenarioError
+from ..scenario.spec import Scenario
+from ..solvers.base import MAX_CHUNK, TimeGrid
+from ..solvers.rk4 import rk4_chunk_function
+#: the indices this module differentiates (turning circle; the zig-zag's reversals are decided between steps,
+#: not located as events, so its overshoots are not differentiable functions of the parameters)
+TURNING = ("advance", "transfer", "tactical_diameter", "time_to_90", "time_to_180", "speed_ratio")
+
+
+@dataclass(frozen=True)
+class Dual:
+    """Values and their derivatives with respect to the parameters theta (last axis of `grad`)."""
+
+    value: np.ndarray
+    grad: np.ndarray
+
+    def __getitem__(self, k) -> "Dual":
+        return Dual(self.value[k], self.grad[k])
+
+    def __sub__(self, other: "Dual") -> "Dual":
+        return Dual(self.value - other.value, self.grad - other.grad)
+
+    def __add__(self, other: "Dual") -> "Dual":
+        return Dual(self.value + other.value, self.grad + other.grad)
+
+    def scale(self, c: float) -> "Dual":
+        return Dual(c * self.value, c * self.grad)
+
+    def times(self, other: "Dual") -> "Dual":
+        return Dual(self.value * other.value, self.grad * other.value[..., None] + self.value[..., None] * other.grad)
+
+
+def cos_sin(angle: Dual) -> tuple[Dual, Dual]:
+    c, s = np.cos(angle.value), np.sin(angle.value)
+    return Dual(c, -s[..., None] * angle.grad), Dual(s, c[..., None] * angle.grad)
+
+
+def crossing(t: np.ndarray, f: Dual, level: float) -> tuple[int, Dual]:
+    """The first crossing of `level` by f on the grid t: the interval index i and the weight w (a Dual) of the
+    linear interpolation between t_i and t_{i+1} (the event, with its implicit-function derivative)."""
+    idx = np.nonzero((f.value[:-1] - level) * (f.value[1:] - level) <= 0)[0]
+    if len(idx) == 0:
+        raise AnalysisError(f"no crossing of {np.degrees(level):g} deg of heading change: not a complete turn")
+    i = int(idx[0])
+    df = f.value[i + 1] - f.value[i]
+    w = (level - f.value[i]) / df
+    dw = (-f.grad[i] * df - (level - f.value[i]) * (f.grad[i + 1] - f.grad[i])) / df**2
+    return i, Dual(np.asarray(w), dw)
+
+
+def at_event(g: Dual, i: int, w: Dual) -> Dual:
+    """g at the event between grid points i and i + 1 (linear interpolation, as the indices are defined)."""
+    step = g[i + 1] - g[i]
+    return Dual(g.value[i] + w.value * step.value, g.grad[i] + w.grad * step.value + w.value * step.grad)
+
+
+def norm2(a: Dual, b: Dual) -> Dual:
+    r = np.hypot(a.value, b.value)
+    return Dual(r, (a.value[..., None] * a.grad + b.value[..., None] * b.grad) / r[..., None])
+
+
+def turning_indices_dual(t: np.ndarray, x: Dual, y: Dual, psi: Dual, u: Dual, v: Dual, command: np.ndarray,
+                         lpp: float) -> dict[str, Dual]:
+    """The turning-circle indices of `manoeuvre_indices` (advance, transfer, tactical diameter in Lpp, times
+    to 90 and 180 deg, speed ratio), each with its derivatives."""
+    i0 = int(np.argmax(np.abs(command) > 1e-9))
+    sign = float(np.sign(command[i0]) or 1.0)
+    psi = Dual(np.unwrap(psi.value), psi.grad)  # the 2 pi jumps are constants: no derivative
+    c, s = cos_sin(psi[i0])
+    dx, dy = x - Dual(np.full_like(x.value, x.value[i0]), np.broadcast_to(x.grad[i0], x.grad.shape)), \
+        y - Dual(np.full_like(y.value, y.value[i0]), np.broadcast_to(y.grad[i0], y.grad.shape))
+    cb = Dual(np.broadcast_to(c.value, dx.value.shape), np.broadcast_to(c.grad, dx.grad.shape))
+    sb = Dual(np.broadcast_to(s.value, dx.value.shape), np.broadcast_to(s.grad, dx.grad.shape))
+    along = dx.times(cb) + dy.times(sb)
+    across = (dy.times(cb) - dx.times(sb)).scale(sign)
+    dpsi = (psi - Dual(np.full_like(psi.value, psi.value[i0]), np.broadcast_to(psi.grad[i0], psi.grad.shape)))
+    dpsi = dpsi.scale(sign)
+    tail = slice(i0, None)
+    i90, w90 = crossing(t[tail], dpsi[tail], np.pi / 2)
+    i180, w180 = crossing(t[tail], dpsi[tail], np.pi)
+    i90, i180 = i90 + i0, i180 + i0
+    h = t[1] - t[0]
+    speed = norm2(u, v)
+    out = {
+        "advance": at_event(along, i90, w90).scale(1 / lpp),
+        "transfer": at_event(across, i90, w90).scale(1 / lpp),
+        "tactical_diameter": at_event(across, i180, w180).scale(1 / lpp),
+        "time_to_90": Dual(np.asarray(t[i90] - t[i0] + w90.value * h), w90.grad * h),
+        "time_to_180": Dual(np.asarray(t[i180] - t[i0] + w180.value * h), w180.grad * h),
+        "speed_ratio": Dual(np.asarray(speed.value[-1] / speed.value[i0]),
+                            speed.grad[-1] / speed.value[i0] - speed.value[-1] * speed.grad[i0] / speed.value[i0] ** 2),
+    }
+    return out
+
+
+@dataclass(frozen=True)
+class Sensitivities:
+    """Quantities of a run and their derivatives with respect to parameters.
+
+    Attributes
+    ----------
+    of : tuple of str
+        The quantities: manoeuvre indices (``tactical_diameter``) or outputs at times (``psi@600``).
+    wrt : tuple of str
+        The parameters, by their model names.
+    values : numpy.ndarray
+        The quantities (indices in the units of `manoeuvre_indices`: Lpp, s, -; outputs in SI).
+    derivatives : numpy.ndarray
+        ``derivatives[i, j]`` = d of[i] / d wrt[j] (SI per SI).
+    parameters : numpy.ndarray
+        The parameter values the derivatives are taken at (SI).
+    """
+
+    of: tuple[str, ...]
+    wrt: tuple[str, ...]
+    values: np.ndarray
+    derivatives: np.ndarray
+    parameters: np.ndarray
+
+    @property
+    def normalised(self) -> np.ndarray:
+        """d ln(of) / d ln(wrt): the relative change of each quantity per relative change of each parameter."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return self.derivatives * self.parameters[None, :] / self.values[:, None]
+
+    def ranking(self, quantity: str) -> list[tuple[str, float]]:
+        """The parameters by the size of their normalised sensitivity for one quantity, largest first."""
+        row = self.normalised[self.of.index(quantity)]
+        order = np.argsort(-np.abs(np.nan_to_num(row)))
+        return [(self.wrt[j], float(row[j])) for j in order]
+
+    def to_dataset(self, attrs: Mapping[str, object] | None = None) -> "xr.Dataset":  # noqa: F821
+        """The values, derivatives and normalised sensitivities as an xarray Dataset (dims quantity, parameter)."""
+        import xarray as xr
+
+        return xr.Dataset(
+            {"value": ("quantity", self.values, {"long_name": "the quantity (indices: Lpp, s or -; outputs: SI)"}),
+             "derivative": (("quantity", "parameter"), self.derivatives,
+                            {"long_name": "d quantity / d parameter (per SI unit of the parameter)"}),
+             "normalised": (("quantity", "parameter"), self.normalised,
+                            {"long_name": "d ln(quantity) / d ln(parameter)"}),
+             "parameter_value": ("parameter", self.parameters, {"long_name": "the parameter's value (SI)"})},
+            coords={"quantity": list(self.of), "parameter": list(self.wrt)}, attrs=dict(attrs or {}))
+
+    def table(self) -> str:
+        """A text table: the quantities' values, then one row per parameter with its normalised sensitivity
+        d ln(quantity) / d ln(parameter) for each quantity."""
+        width = max(12, *(len(q) + 2 for q in self.of))
+        first = max(24, *(len(w) + 2 for w in self.wrt))
+        lines = [f"{'':<{first}}{'':>14}" + "".join(f"{q:>{width}}" for q in self.of),
+                 f"{'value':<{first}}{'':>14}" + "".join(f"{v:>{width}.5g}" for v in self.values),
+                 f"{'parameter':<{first}}{'at (SI)':>14}  d ln(quantity) / d ln(parameter)"]
+        for j, name in enumerate(self.wrt):
+            lines.append(f"{name:<{first}}{self.parameters[j]:>14.5g}" +
+                         "".join(f"{v:>{width}.4f}" for v in self.normalised[:, j]))
+        return "\n".join(lines)
+
+
+def expand_parameters(model: ShipModel, patterns: Sequence[str]) -> list[str]:
+    """Parameter names, a pattern (``mmg_hull.Y_*``) standing for every parameter it matches, in model order."""
+    from fnmatch import fnmatchcase
+
+    names: list[str] = []
+    for pattern in patterns:
+        if pattern not in model.parameters.names and any(c in pattern for c in "*?["):
+            found = [n for n in model.parameters.names if fnmatchcase(n, pattern) and n not in names]
+            if not found:
+                raise ScenarioError("--wrt", f"no parameter of the model matches {pattern!r}")
+            names += found
+        else:
+            model.parameters.index(pattern)  # a clear error for a name the model does not have
+            if pattern not in names:
+                names.append(pattern)
+    return names
+
+
+def _quantities(of: Sequence[str], model: ShipModel, grid: TimeGrid) -> tuple[list[str], list[tuple[str, int]]]:
+    """Split `of` into turning indices and (variable, output index) pairs of outputs at times."""
+    indices, at = [], []
+    times = grid.times
+    names = set(model.state_names) | {c.name for c in model.channels}
+    for q in of:
+        if "@" in q:
+            var, _, when = q.partition("@")
+            if var not in names:
+                raise ScenarioError("--of", f"{var!r} is not a state or output of the model")
+            try:
+                t = float(when.rstrip("s").strip())
+            except ValueError:
+                raise ScenarioError("--of", f"{q!r}: expected VARIABLE@TIME (seconds), e.g. psi@600") from None
+            k = int(np.argmin(np.abs(times - t)))
+            if abs(times[k] - t) > 1e-9 * max(1.0, abs(t)):
+                raise ScenarioError("--of", f"{q!r}: {t:g} s is not an output time (every {grid.output_step:g} s "
+                                    f"from {grid.t0:g} s to {times[-1]:g} s)")
+            at.append((var, k))
+        elif q in TURNING:
+            indices.append(q)
+        else:
+            raise ScenarioError("--of", f"unknown quantity {q!r}: a turning index ({', '.join(TURNING)}) or "
+                                "VARIABLE@TIME")
+    return indices, at
+
+
+def _refuse_undifferentiable(model: ShipModel, wrt: Sequence[str], index: list[int], p0: np.ndarray) -> None:
+    if model.has_discrete:
+        raise AnalysisError("the model has switching logic (a zig-zag's rudder reversals are decided between steps, "
+                            "not located as events): its results are not differentiable by this method; use "
+                            "shipsym sweep for differences")
+    P = model.parameters.symbols
+    times = model.breakpoints(P)
+    for name, k in zip(wrt, index):
+        # a step's time itself (not the end of a ramp, which moves continuously): the run jumps as it crosses a
+        # step's stage times
+        if any(ca.is_equal(times[i], P[k]) for i in range(times.numel())):
+            raise AnalysisError(f"{name} is the time of a step in the model (a step command's time): the run is "
+                                "not differentiable with respect to it")
+    s0 = model.initial_state(p0)
+    for name, k in zip(wrt, index):
+        p = p0.copy()
+        p[k] += 1e-6 * max(1.0, abs(p[k]))
+        if not np.array_equal(model.initial_state(p), s0):
+            raise AnalysisError(f"{name} changes the initial state (which is computed, not differentiated): "
+                                "differentiate with respect to a parameter of the forces")
+
+
+def sensitivities(scenario: Scenario | ShipModel, of: Sequence[str], wrt: Sequence[str],
+                  parameters: Mapping[str, float] | None = None) -> Sensitivities:
+    """Exact derivatives of manoeuvre indices and outputs at times with respect to model parameters.
+
+    Parameters
+    ----------
+    scenario : Scenario or ShipModel
+        The run: the scenario's RK4 with its ``dt`` and output step (a model built from it keeps them).
+    of : sequence of str
+        Turning-circle indices (``advance``, ``transfer``, ``tactical_diameter``, ``time_to_90``,
+        ``time_to_180``, ``speed_ratio``) and outputs at output times (``psi@600``, ``propeller_thrust@300``).
+    wrt : sequence of str
+        Parameters by their model names (``mmg_hull.Y_v``, ``rudder.area``); a pattern (``mmg_hull.[YN]_*``)
+        stands for every parameter it matches.
+    parameters : mapping, optional
+        Parameter values (SI) to take the derivatives at, instead of the scenario's.
+
+    Returns
+    -------
+    Sensitivities
+        Values, derivatives (SI per SI), normalised sensitivities and the ranking of the parameters.
+
+    Raises
+    ------
+    AnalysisError
+        A model with switching logic (zig-zag), a parameter that sets a kink's time or the initial state, or a
+        run that is not a complete turn when turning indices are asked.
+    """
+    if isinstance(scenario, ShipModel):
+        scenario = scenario.scenario
+    sim = scenario.simulation
+    model = ShipModel(scenario.replace(simulation=replace(sim, solver="rk4")))
+    wrt = expand_parameters(model, wrt)
+    if not wrt:
+        raise ScenarioError("--wrt", "name at least one parameter")
+    index = [model.parameters.index(n) for n in wrt]
+    p0 = model.parameter_values(parameters)
+    _refuse_undifferentiable(model, wrt, index, p0)
+    grid = TimeGrid.between(sim.t_start, sim.t_end, sim.output_step)
+    turning, at = _quantities(of, model, grid)
+    lpp = scenario.vessel.particular("lpp", "vessel")
+    t, Z, dZ, rows = _trajectory(model, grid, sim.dt, p0, index, turning, at)
+    values, grads = [], []
+    if turning:
+        pick = {name: Dual(Z[rows[name]], dZ[rows[name]]) for name in ("x", "y", "psi", "u", "v")}
+        command = Z[rows["command"]]
+        found = turning_indices_dual(t, pick["x"], pick["y"], pick["psi"], pick["u"], pick["v"], command, lpp)
+    for q in of:
+        if "@" in q:
+            var, k = at.pop(0)
+            values.append(Z[rows[var]][k])
+            grads.append(dZ[rows[var]][k])
+        else:
+            values.append(float(found[q].value))
+            grads.append(np.asarray(found[q].grad))
+    return Sensitivities(tuple(of), tuple(wrt), np.array(values), np.array(grads), p0[index])
+
+
+def _trajectory(model: ShipModel, grid: TimeGrid, dt: float, p0: np.ndarray, index: list[int], turning: list[str],
+                at: list[tuple[str, int]]):
+    """The rows asked for at every output time and their forward sensitivities: (t, Z [m x T], dZ [m x T x n],
+    the row of each name)."""
+    names: list[str] = []
+    if turning:
+        names += ["x", "y", "psi", "u", "v"]
+    names += [v for v, _ in at if v not in names]
+    state_rows = {n: k for k, n in enumerate(model.state_names)}
+    channel_rows = {c.name: k for k, c in enumerate(model.channels)}
+    n = len(index)
+    theta = ca.MX.sym("theta", n)
+    p = ca.MX(ca.DM(p0))
+    for j, k in enumerate(index):
+        p[k] = theta[j]
+    every = int(round(grid.output_step / dt))
+    if abs(every * dt - grid.output_step) > 1e-9 * grid.output_step:
+        raise AnalysisError(f"dt = {dt:g} s does not divide the output step {grid.output_step:g} s")
+    n_chunks = -(-grid.n // MAX_CHUNK)
+    K = -(-grid.n // n_chunks)
+    chunk = rk4_chunk_function(model, every, K)
+    s0 = model.initial_state(p0)
+    sa = ca.MX(ca.DM(np.append(s0, 0.0)))
+    S_parts, Y_parts = [ca.MX(ca.DM(s0))], [model.outputs(grid.t0, ca.DM(s0), p)]
+    for _ in range(n_chunks):
+        out = chunk(sa, grid.t0, dt, p)
+        S_parts.append(out[0][:-1, :])
+        Y_parts.append(out[1])
+        sa = out[0][:, -1]
+    S, Y = ca.horzcat(*S_parts), ca.horzcat(*Y_parts)
+    rows_expr, rows = [], {}
+    for name in names:
+        rows[name] = len(rows_expr)
+        rows_expr.append(S[state_rows[name], :] if name in state_rows else Y[channel_rows[name], :])
+    if turning:
+        rudder = next((f for f in model.forces if f.kind == "rudder"), None)
+        if rudder is None:
+            raise AnalysisError("turning indices need a rudder (its commanded angle marks the execute)")
+        command = rudder.output("delta_command")
+        rows["command"] = len(rows_expr)
+        rows_expr.append(Y[channel_rows[command], :])
+    Zm = ca.vertcat(*rows_expr)[:, :grid.n + 1]
+    m, T = Zm.shape
+    flat = ca.vec(Zm.T)  # time fastest within each row
+    dflat = ca.jtimes(flat, theta, ca.DM.eye(n))
+    f = ca.Function("sensitivity", [theta], [flat, dflat])
+    v, dv = f(p0[index])
+    Z = np.array(v).reshape(m, T)
+    dZ = np.array(dv).reshape(m, T, n)
+    return grid.times, Z, dZ, rows

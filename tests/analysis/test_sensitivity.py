@@ -1,0 +1,90 @@
+"""Exact sensitivities of turning indices and outputs at times: forward AD through the RK4 run against central
+differences of independent runs (`simulate` + `manoeuvre_indices`), and the refusals of what is not
+differentiable."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import shipsym
+from shipsym.analysis.sensitivity import expand_parameters, sensitivities
+from shipsym.cli import main
+from shipsym.errors import AnalysisError, ParameterError, ScenarioError
+
+from ..conftest import SCENARIOS
+
+OF = ["advance", "transfer", "tactical_diameter", "time_to_90", "time_to_180", "speed_ratio", "u@600"]
+WRT = ["mmg_hull.Y_v", "mmg_hull.N_r", "rudder.area"]
+
+
+@pytest.fixture(scope="module")
+def turn():
+    sc = shipsym.load_scenario(SCENARIOS / "kvlcc2_turning_35_stbd.yaml")
+    return sc.replace(simulation=sc.simulation.replace(t_end=700.0))
+
+
+def _quantities(model, p: dict) -> np.ndarray:
+    res = shipsym.simulate(model, parameters=p, progress=False)
+    ind = shipsym.manoeuvre_indices(res).values
+    return np.array([ind[q] if "@" not in q else res.at(q.split("@")[0], float(q.split("@")[1])) for q in OF])
+
+
+def test_derivatives_equal_central_differences_of_independent_runs(turn):
+    s = sensitivities(turn, OF, WRT)
+    model = shipsym.ShipModel(turn.replace(simulation=turn.simulation.replace(solver="rk4")))
+    np.testing.assert_allclose(s.values, _quantities(model, {}), rtol=1e-12)  # the indices shipsym reports
+    for j, name in enumerate(WRT):
+        h = 1e-4 * abs(s.parameters[j])
+        up, down = (_quantities(model, {name: s.parameters[j] + d}) for d in (h, -h))
+        fd = (up - down) / (2 * h)
+        assert np.all(np.abs(fd - s.derivatives[:, j]) <= 1e-5 * np.abs(s.derivatives[:, j])), (name, fd)
+    # what a naval architect expects of the signs: a larger rudder turns tighter, a less negative N_r (less yaw
+    # damping) too
+    k = s.of.index("tactical_diameter")
+    assert s.derivatives[k, WRT.index("rudder.area")] < 0 and s.normalised[k, WRT.index("mmg_hull.N_r")] > 0
+    assert s.ranking("tactical_diameter")[-1][0] == "mmg_hull.Y_v"  # the least of the three
+    np.testing.assert_allclose(s.normalised, s.derivatives * s.parameters / s.values[:, None])
+
+
+def test_patterns_and_names(turn):
+    model = shipsym.ShipModel(turn)
+    names = expand_parameters(model, ["mmg_hull.N_*", "rudder.area", "mmg_hull.N_r"])
+    assert names[0] == "mmg_hull.N_v" and "mmg_hull.N_rrr" in names and names[-1] == "rudder.area"
+    assert names.count("mmg_hull.N_r") == 1
+    with pytest.raises(ParameterError, match="no parameter 'mmg_hull.Nr'"):
+        expand_parameters(model, ["mmg_hull.Nr"])
+    with pytest.raises(ScenarioError, match="matches 'hull.*'"):
+        expand_parameters(model, ["hull.*"])
+
+
+def test_what_is_not_differentiable_is_refused(turn):
+    with pytest.raises(AnalysisError, match="time of a step"):
+        sensitivities(turn, ["advance"], ["rudder.command_time"])
+    towed = shipsym.load_scenario(SCENARIOS / "towed_box.yaml")  # towed at a prescribed speed
+    with pytest.raises(AnalysisError, match="forcing.x.rate changes the initial state"):
+        sensitivities(towed, ["z@10"], ["forcing.x.rate"])
+    zigzag = shipsym.load_scenario(SCENARIOS / "kvlcc2_zigzag_10_stbd.yaml")
+    with pytest.raises(AnalysisError, match="switching logic"):
+        sensitivities(zigzag, ["psi@100"], ["rudder.area"])
+    with pytest.raises(ScenarioError, match="not an output time"):
+        sensitivities(turn, ["psi@100.25"], ["rudder.area"])
+    with pytest.raises(ScenarioError, match="unknown quantity 'overshoot'"):
+        sensitivities(turn, ["overshoot"], ["rudder.area"])
+    short = turn.replace(simulation=turn.simulation.replace(t_end=100.0))
+    with pytest.raises(AnalysisError, match="not a complete turn"):
+        sensitivities(short, ["tactical_diameter"], ["rudder.area"])
+
+
+def test_command_writes_the_dataset(tmp_path, capsys):
+    out = tmp_path / "s.nc"
+    code = main(["sensitivity", str(SCENARIOS / "kvlcc2_turning_35_stbd.yaml"), "--of", "tactical_diameter,psi@300",
+                 "--wrt", "rudder.area,mmg_hull.N_r", "-o", str(out), "--csv", str(tmp_path / "s.csv")])
+    text = capsys.readouterr().out
+    assert code == 0
+    assert "tactical_diameter: " in text and "rudder.area" in text
+    import xarray as xr
+
+    ds = xr.open_dataset(out)
+    assert ds["normalised"].dims == ("quantity", "parameter")
+    assert ds.attrs["scenario_name"] == "kvlcc2_turning_35_stbd" and "shipsym_version" in ds.attrs
+    assert (tmp_path / "s.csv").read_text().count("\n") == 5
