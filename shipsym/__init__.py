@@ -14,11 +14,11 @@ Every name but the errors is imported when first used, so that `import shipsym` 
 on the same model are exported too: `manoeuvre_indices(res)` (turning circle and zig-zag, IMO criteria),
 `solve_equilibrium(model, …)`, `linearise(eq)`, `analyse_stability(scenario, …)`, `load_polar_spec(path)`
 and `compute_polar(spec)`, `load_sweep_spec(path)` and `sweep(spec)`, `sensitivities(scenario, of, wrt)`,
-`load_captive_spec(path)` and `run_captive(spec)`, `read_measured(path)` and `identify(ds)`; a vessel from
-main particulars: `read_particulars(path)`, `estimate_vessel(particulars)`, `vessel_file_text(estimate)` and
-`check_vessel(path, speed)`; co-simulation: `export_fmu(scenario, path, FmuOptions(...))` (an FMI 2.0 or 3.0
-FMU); the figures of results (matplotlib `Figure` objects, no pyplot): `run_figure(ds)`, `polar_figure(ds)`,
-`captive_figure(ds)`, `spiral_figure(…)`.
+`propagate(…)`, `load_captive_spec(path)` and `run_captive(spec)`, `read_measured(path)` and `identify(ds)`;
+a vessel from main particulars: `read_particulars(path)`, `estimate_vessel(particulars)`,
+`vessel_file_text(estimate)` and `check_vessel(path, speed)`; co-simulation: `export_fmu(scenario, path,
+FmuOptions(...))` (an FMI 2.0 or 3.0 FMU); the figures of results (matplotlib `Figure` objects, no pyplot):
+`run_figure(ds)`, `polar_figure(ds)`, `captive_figure(ds)`, `spiral_figure(…)`.
 
 Everything else (subpackages `scenario`, `core`, `io`, `hydro`, `forces`, `estimate`, `solvers`, `loading`, `fmi`,
 `analysis`, `captive`, `studies`, `verification`) is reachable for those who need it, but only these names are the
@@ -59,6 +59,7 @@ _STUDIES = {
     "load_sweep_spec": ("shipsym.analysis.sweep", "load_sweep_spec"),
     "sweep": ("shipsym.analysis.sweep", "sweep"),
     "sensitivities": ("shipsym.analysis.sensitivity", "sensitivities"),
+    "propagate": ("shipsym.analysis.uncertainty", "propagate"),
     "read_particulars": ("shipsym.estimate.particulars", "read_particulars"),
     "estimate_vessel": ("shipsym.estimate.vessel", "estimate_vessel"),
     "vessel_file_text": ("shipsym.estimate.vessel", "vessel_file_text"),

@@ -15,6 +15,7 @@ from .sensitivity import sensitivity_section, waves_sensitivity_section
 from .steady import steady_section
 from .validation import validation_section
 from .estimate_validation import estimate_section
+from .uncertainty import uncertainty_section
 
 
 def _sections(out: Path) -> list[tuple[str, Callable[[], list[str]]]]:
@@ -28,6 +29,7 @@ def _sections(out: Path) -> list[tuple[str, Callable[[], list[str]]]]:
         ("the KVLCC2 from main particulars only", lambda: estimate_section(out)),
         ("steady states, course stability and the sailing polar", lambda: steady_section(out)),
         ("virtual towing tank: captive tests and identification", lambda: captive_section(out)),
+        ("uncertainty of the turning indices from noisy captive tests", lambda: uncertainty_section(out)),
     ]
     # sections of installed extension packages (`shipsym.report_sections` entry points: the OCP's), each
     # placed before the section it names
