@@ -15,6 +15,7 @@ from .sensitivity import sensitivity_section, waves_sensitivity_section
 from .steady import steady_section
 from .validation import validation_section
 from .estimate_validation import estimate_section
+from .rudder_uncertainty import rudder_uncertainty_section
 from .uncertainty import uncertainty_section
 
 
@@ -30,6 +31,7 @@ def _sections(out: Path) -> list[tuple[str, Callable[[], list[str]]]]:
         ("steady states, course stability and the sailing polar", lambda: steady_section(out)),
         ("virtual towing tank: captive tests and identification", lambda: captive_section(out)),
         ("uncertainty of the turning indices from noisy captive tests", lambda: uncertainty_section(out)),
+        ("rudder area under coefficient uncertainty", lambda: rudder_uncertainty_section(out)),
     ]
     # sections of installed extension packages (`shipsym.report_sections` entry points: the OCP's), each
     # placed before the section it names
@@ -44,7 +46,7 @@ def _sections(out: Path) -> list[tuple[str, Callable[[], list[str]]]]:
 
 def reproduce(out: str | Path = "reports", log=sys.stderr) -> Path:
     """Run the cases, write the figures and paper_reproduction.md into `out`; returns the report's path."""
-    out = Path(out)
+    out = Path(out).resolve()  # sections hand files in it to scenario files, which resolve relative to themselves
     lines: list[str] = []
     sections = _sections(out)
     for k, (title, section) in enumerate(sections, start=1):
