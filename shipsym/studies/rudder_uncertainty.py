@@ -135,7 +135,7 @@ def design_figure(cases: list[DesignCase]):
     """The advance and tactical diameter against the rudder area: nominal, 95 % bounds, the IMO limits."""
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(9, 3.4), layout="constrained")
+    fig = Figure(figsize=(9, 3.4))
     axes = fig.subplots(1, len(CRITERIA), sharex=True)
     for ax, (q, limit) in zip(axes, CRITERIA.items()):
         for case, style in zip(cases, ("-", "--")):

@@ -116,7 +116,7 @@ def interval_figure(steps: list[Step]):
     """The 95 % intervals of the indices against the number of tests (first order and Monte Carlo)."""
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(9, 3.2), layout="constrained")
+    fig = Figure(figsize=(9, 3.2))
     axes = fig.subplots(1, len(INDICES))
     tests = np.array([s.tests for s in steps])
     for i, (ax, name) in enumerate(zip(axes, INDICES)):
