@@ -76,34 +76,50 @@ def _text(root: ET.Element) -> str:
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
 
 
-def fmi2_description(layout: Layout, header: Header) -> str:
-    """The FMI 2.0 modelDescription.xml."""
-    root = _root("2.0", header)
-    _interfaces(root, "2.0", header)
+def _head(version: str, layout: Layout, header: Header) -> tuple[ET.Element, ET.Element]:
+    """The root with the interfaces, units and default experiment, and its (empty) ModelVariables."""
+    root = _root(version, header)
+    _interfaces(root, version, header)
     root.append(_units(layout))
     ET.SubElement(root, "DefaultExperiment", startTime=_number(header.start_time),
                   stopTime=_number(header.stop_time), stepSize=_number(header.step_size))
-    variables = ET.SubElement(root, "ModelVariables")
+    return root, ET.SubElement(root, "ModelVariables")
+
+
+def _values(v: Variable, derivative_ref: int | None) -> dict[str, str]:
+    """A variable's derivative reference (the state's index in FMI 2, its value reference in FMI 3), start
+    value and unit."""
+    out = {}
+    if derivative_ref is not None:
+        out["derivative"] = str(derivative_ref)
+    if v.start is not None:
+        out["start"] = _number(v.start)
+    if v.unit:
+        out["unit"] = v.unit
+    return out
+
+
+def fmi2_description(layout: Layout, header: Header) -> str:
+    """The FMI 2.0 modelDescription.xml."""
+    root, variables = _head("2.0", layout, header)
     for v in layout.variables:
-        attrs = {"name": v.name, "valueReference": str(v.value_reference), "description": v.description,
-                 "causality": v.causality, "variability": v.variability}
-        if v.initial:
-            attrs["initial"] = v.initial
-        sv = ET.SubElement(variables, "ScalarVariable", attrs)
-        real = {}
-        if v.derivative_of is not None:
-            real["derivative"] = str(layout.index(v.derivative_of))
-        if v.start is not None:
-            real["start"] = _number(v.start)
-        if v.unit:
-            real["unit"] = v.unit
-        ET.SubElement(sv, "Real", real)
+        sv = ET.SubElement(variables, "ScalarVariable", _attributes(v))
+        ET.SubElement(sv, "Real", _values(v, layout.index(v.derivative_of) if v.derivative_of else None))
     structure = ET.SubElement(root, "ModelStructure")
     _unknowns(structure, "Outputs", "Unknown", [layout.index(v.name) for v in layout.by_causality("output")])
     _unknowns(structure, "Derivatives", "Unknown",
               [layout.index(v.name) for v in layout.variables if v.derivative_of is not None])
     _unknowns(structure, "InitialUnknowns", "Unknown", [layout.index(v.name) for v in _initial_unknowns(layout)])
     return _text(root)
+
+
+def _attributes(v: Variable) -> dict[str, str]:
+    """What both versions say of a variable: name, value reference, description, causality, variability, initial."""
+    attrs = {"name": v.name, "valueReference": str(v.value_reference), "description": v.description,
+             "causality": v.causality, "variability": v.variability}
+    if v.initial:
+        attrs["initial"] = v.initial
+    return attrs
 
 
 def _initial_unknowns(layout: Layout) -> list[Variable]:
@@ -120,26 +136,12 @@ def _unknowns(parent: ET.Element, group: str, tag: str, indices: list[int]) -> N
 
 def fmi3_description(layout: Layout, header: Header) -> str:
     """The FMI 3.0 modelDescription.xml."""
-    root = _root("3.0", header)
-    _interfaces(root, "3.0", header)
-    root.append(_units(layout))
-    ET.SubElement(root, "DefaultExperiment", startTime=_number(header.start_time),
-                  stopTime=_number(header.stop_time), stepSize=_number(header.step_size))
-    variables = ET.SubElement(root, "ModelVariables")
+    root, variables = _head("3.0", layout, header)
     ET.SubElement(variables, "Float64", name="time", valueReference=str(TIME_REFERENCE), causality="independent",
                   variability="continuous", description="simulation time", unit="s")
     for v in layout.variables:
-        attrs = {"name": v.name, "valueReference": str(v.value_reference), "description": v.description,
-                 "causality": v.causality, "variability": v.variability}
-        if v.initial:
-            attrs["initial"] = v.initial
-        if v.derivative_of is not None:
-            attrs["derivative"] = str(_reference(layout, v.derivative_of))
-        if v.start is not None:
-            attrs["start"] = _number(v.start)
-        if v.unit:
-            attrs["unit"] = v.unit
-        ET.SubElement(variables, "Float64", attrs)
+        ref = _reference(layout, v.derivative_of) if v.derivative_of else None
+        ET.SubElement(variables, "Float64", {**_attributes(v), **_values(v, ref)})
     structure = ET.SubElement(root, "ModelStructure")
     for v in layout.by_causality("output"):
         ET.SubElement(structure, "Output", valueReference=str(v.value_reference))

@@ -153,33 +153,26 @@ static int take_motion(ss_model *m) {
     return 0;
 }
 
-static int rates(ss_model *m) {
+typedef int (*ss_casadi_fn)(const casadi_real **, casadi_real **, casadi_int *, casadi_real *, int);
+
+/* f(t, s, p, d) into out, unless `have` says it is current (the cache of ds/dt and of the outputs) */
+static int evaluate(ss_model *m, ss_casadi_fn f, double *out, int *have, const char *what) {
     if (take_motion(m)) return -1;
-    if (m->have_sdot) return 0;
+    if (*have) return 0;
     if (derived(m)) return -1;
     m->arg[0] = &m->x.time;
     m->arg[1] = m->x.s;
     m->arg[2] = m->x.p;
     m->arg[3] = m->d;
-    m->res[0] = m->sdot;
-    if (call(m, ss_rhs, "right-hand side")) return -1;
-    m->have_sdot = 1;
+    m->res[0] = out;
+    if (call(m, f, what)) return -1;
+    *have = 1;
     return 0;
 }
 
-static int outputs(ss_model *m) {
-    if (take_motion(m)) return -1;
-    if (m->have_y) return 0;
-    if (derived(m)) return -1;
-    m->arg[0] = &m->x.time;
-    m->arg[1] = m->x.s;
-    m->arg[2] = m->x.p;
-    m->arg[3] = m->d;
-    m->res[0] = m->y;
-    if (call(m, ss_outputs, "outputs")) return -1;
-    m->have_y = 1;
-    return 0;
-}
+static int rates(ss_model *m) { return evaluate(m, ss_rhs, m->sdot, &m->have_sdot, "right-hand side"); }
+
+static int outputs(ss_model *m) { return evaluate(m, ss_outputs, m->y, &m->have_y, "outputs"); }
 
 int ss_get(ss_model *m, unsigned vr, double *value) {
     if (vr < SS_VR_S) {
