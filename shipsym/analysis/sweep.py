@@ -15,7 +15,7 @@ from typing import Any, Callable
 import numpy as np
 
 from ..core.model import ShipModel
-from ..errors import ScenarioError
+from ..errors import AnalysisError, ScenarioError
 from ..loading.study_file import load_ship, open_study_file
 from ..scenario.keys import Key, table
 from ..scenario.schema import Node
@@ -44,6 +44,10 @@ SWEEP_KEYS = table(
     samples=Key("random samples {count, seed, uniform: {p: [low, high]}, normal: {p: {mean, std}}, "
                 "multivariate: {names, mean, covariance}} (SI numbers in the multivariate normal)", "mapping",
                 condition="one of grid, cases or samples"),
+    integrator=Key("runs: one run per case (the scenario's solver); batch: turning circles integrated together "
+                   "in one compiled call, DOPRI5 per case with the scenario's rtol, atol, the indices' events "
+                   "inside (keeps the turning indices only)", "string", required=False, default="runs",
+                   choices=("runs", "batch"), why_default="each case as `shipsym run` would run it"),
 )
 KEEP_KEYS = table(
     "keep",
@@ -78,6 +82,8 @@ class SweepSpec:
     model: ShipModel = field(repr=False, compare=False)
     #: the output times of every run, s
     times: np.ndarray = field(repr=False, compare=False)
+    #: runs (one run per case) or batch (turning circles in one compiled call, `batch.TurningBatch`)
+    integrator: str = "runs"
 
     @property
     def runs(self) -> int:
@@ -228,6 +234,7 @@ def load_sweep_spec(path: str | Path) -> SweepSpec:
         values = tuple(np.array(col) for col in zip(*rows))
     else:
         names, values = _samples(model, sweep.node("samples"))
+    integrator = sweep.string("integrator", "runs", choices=("runs", "batch"))
     sweep.finish()
     keep = top.node("keep", {})
     keep.schema = KEEP_KEYS
@@ -251,7 +258,14 @@ def load_sweep_spec(path: str | Path) -> SweepSpec:
     sim = ship.simulation
     times = TimeGrid.between(sim.t_start, sim.t_end, sim.output_step).times
     spec = SweepSpec(name, text, path, ship, kind, names, values, keep_indices, tuple(at), extremes, series, model,
-                     times)
+                     times, integrator)
+    if integrator == "batch":
+        if at or extremes or series or not keep_indices:
+            raise ScenarioError(sweep.sub("integrator"), "the batch keeps the turning indices only: remove keep.at, "
+                                "keep.extremes and keep.series (or use integrator: runs)")
+        if model.has_discrete or not model.breakpoints(model.parameter_values()).numel():
+            raise ScenarioError(sweep.sub("integrator"), "the batch integrates turning circles (a rudder with a step "
+                                "command, no switching logic): use integrator: runs")
     if spec.runs > MAX_RUNS:
         raise ScenarioError("sweep", f"{spec.runs:,} runs: more than {MAX_RUNS:,}")
     size = 8.0 * spec.runs * (len(series) * len(times) + len(at) + 2 * len(extremes) + len(INDEX_UNITS)
@@ -329,6 +343,8 @@ def sweep(spec: SweepSpec | str | Path, *, workers: int = 2, dask_address: str |
     if not isinstance(spec, SweepSpec):
         spec = load_sweep_spec(spec)
     rows = spec.case_values()
+    if spec.integrator == "batch":
+        return _dataset(spec, _batch(spec, rows, progress, announce))
     run = prepare(spec.model)
     results = []
     for row in rows[:2]:  # the first run may wait for the loop's compilation: the second is timed
@@ -352,6 +368,30 @@ def sweep(spec: SweepSpec | str | Path, *, workers: int = 2, dask_address: str |
                                      progress=progress):
                 results.extend(part)
     return _dataset(spec, results)
+
+
+def _batch(spec: SweepSpec, rows: np.ndarray, progress, announce) -> list[dict[str, Any]]:
+    """The turning indices of every case by the batch integrator (`batch.TurningBatch`), in this process."""
+    from .batch import INDICES, TurningBatch
+
+    batch = TurningBatch(spec.model)
+    tic = time.perf_counter()
+    first = batch.run(spec.names, rows[:batch.batch])
+    if announce is not None:
+        per = (time.perf_counter() - tic) / len(first.rows)
+        announce(f"{spec.name}: {spec.runs:,} turning circles of {spec.ship.name} in batches of {batch.batch}, about "
+                 f"{per * spec.runs:.3g} s ({per * 1e3:.3g} ms a case)")
+    parts = [first.indices]
+    for start in range(batch.batch, len(rows), batch.batch):
+        parts.append(batch.run(spec.names, rows[start:start + batch.batch]).indices)
+        if progress is not None:
+            progress(min(start + batch.batch, len(rows)), len(rows))
+    table = np.vstack(parts)
+    if np.isnan(table).any():
+        bad = int(np.argmax(np.isnan(table).any(axis=1)))
+        raise AnalysisError(f"case {bad} ({dict(zip(spec.names, rows[bad]))}): the heading does not change by 180 "
+                            "deg by t_end: not a complete turning circle")
+    return [dict(zip(INDICES, map(float, r))) for r in table]
 
 
 def _dataset(spec: SweepSpec, results: list[dict[str, Any]]) -> "xr.Dataset":  # noqa: F821

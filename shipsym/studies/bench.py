@@ -99,6 +99,7 @@ def run_benchmarks(quick: bool = False) -> dict[str, float]:
     results.update(run_cold_start_benchmark(quick))
     results.update(run_turning_benchmark())
     results.update(run_sweep_benchmark(200 if quick else 1000))
+    results.update(run_batch_benchmark(200 if quick else 1000))
     from ..plugins import plugin_entry_points
 
     for benchmark in plugin_entry_points("shipsym.benchmarks"):  # the OCP's, from its package
@@ -419,6 +420,35 @@ def run_sweep_benchmark(n_cases: int = 1000, dt: float = 0.5) -> dict[str, float
     print(f"  tactical diameter / Lpp: {np.nanmin(td):.2f} (35 deg) … {np.nanmax(td):.2f}; "
           f"{int(np.isnan(td).sum())} cases do not reach 180 deg in 1000 s")
     return {"sweep_s": wall}
+
+
+def run_batch_benchmark(n_cases: int = 1000) -> dict[str, float]:
+    """1000 KVLCC2 35 deg turns (6 DOF; rudder area and Y'_v varied) by the batch integrator — DOPRI5 per case,
+    the indices' events in the compiled code — against one adaptive turn run alone, per manoeuvre."""
+    from ..analysis.batch import TurningBatch
+
+    model = ShipModel(load_scenario(_scenario_path("kvlcc2_turning_35_stbd.yaml")))
+    rng = np.random.default_rng(0)
+    rows = np.column_stack([rng.uniform(60.0, 140.0, n_cases), rng.uniform(-0.35, -0.28, n_cases)])
+    names = ["rudder.area", "mmg_hull.Y_v"]
+    print(f"\nbatch: {n_cases} KVLCC2 35 deg turning circles, 6 DOF, 1000 s each (rudder area 60–140 m², Y'_v), "
+          "DOPRI5 per case, events in compiled code; against one adaptive turn alone (DOPRI5, best of 5)")
+    print(f"  {'rtol = atol':<12}{'batch [s]':>10}{'per turn [ms]':>15}{'steps':>7}{'alone [ms]':>12}"
+          f"{'alone, states [ms]':>20}{'ratio':>8}")
+    out = {}
+    for tol in (1e-8, 1e-6):
+        batch = TurningBatch(model, rtol=tol, atol=tol)
+        batch.run(names, rows[:2])  # compiled and loaded outside the timing
+        result = batch.run(names, rows)
+        simulate(model, rtol=tol, atol=tol, progress=False)
+        alone = [simulate(model, rtol=tol, atol=tol, progress=False) for _ in range(5)]
+        wall, states = min(r.wall_time for r in alone), min(r.integration_time for r in alone)
+        per = result.wall_time / n_cases
+        print(f"  {tol:<12g}{result.wall_time:>10.2f}{per * 1e3:>15.2f}{result.steps.mean():>7.0f}"
+              f"{wall * 1e3:>12.2f}{states * 1e3:>20.2f}{per / wall:>8.2f}")
+        out[f"batch_per_turn_ratio_{tol:g}"] = per / wall
+    print("  goal: a batch's turn costs at most one turn run alone (ratio <= 1), 1000 turns under 1 s per core")
+    return out
 
 
 def _timed_command(args: list[str], cache: Path) -> float:

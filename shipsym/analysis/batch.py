@@ -1,0 +1,263 @@
+"""Many turning circles in one compiled call: DOPRI5 with its own error control per case, and the turning
+indices' events found inside the compiled code.
+
+Each case (one parameter vector) carries its own time, step, state and first stage; one call of the compiled
+function makes `ATTEMPTS` step attempts for every case (a finished case's attempts are skipped branches).
+Per case, an attempt stops exactly at the model's breakpoints (the step command, the end of an ideal rudder
+ramp: kinks of the right-hand side), restarting the first stage on the new side. After each accepted step the
+heading change since the rudder execute (the first breakpoint, as the step command's time) is accumulated,
+and when it passes 90° or 180° the crossing is located on the step's continuous extension (regula falsi on
+x(t + theta h)), where the advance, transfer and tactical diameter are taken. The speed ratio is the final
+speed over the speed at the execute.
+
+Differences from `manoeuvre_indices` on a run's output grid: the events here are located on the dense output,
+not by linear interpolation between outputs 0.5 s apart (about 1e-4 Lpp in the distances).
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Mapping, Sequence
+
+import casadi as ca
+import numpy as np
+
+from ..core.kinematics import yaw_angle
+from ..core.model import ShipModel
+from ..errors import AnalysisError, DivergenceError
+from ..solvers.compiled import compile_functions
+from ..solvers.dopri5 import _inside, attempt_function
+
+#: step attempts per call for every case
+ATTEMPTS = 64
+#: regula-falsi iterations locating an event on a step's continuous extension
+EVENT_ITERATIONS = 6
+#: the turning indices the batch gives, in the order of its output rows
+INDICES = ("advance", "transfer", "tactical_diameter", "time_to_90", "time_to_180", "speed_ratio")
+#: the accumulated events per case: executed, psi0, x0, y0, speed0, dpsi, found90, t90, along90, across90,
+#: found180, t180, across180
+N_EVENTS = 13
+
+
+def _dense(x, r2, r3, r4, r5, theta):
+    """The DOPRI5 continuous extension x(t + theta h) (dopri5.f's contd5)."""
+    return x + theta * (r2 + (1 - theta) * (r3 + theta * (r4 + (1 - theta) * r5)))
+
+
+def _wrap(a):
+    return ca.atan2(ca.sin(a), ca.cos(a))
+
+
+def event_function(model: ShipModel) -> ca.Function:
+    """(ev, t, h, x, record, accepted, t_exec, sign, lpp) -> ev: the events of one attempt."""
+    ns = model.n_states
+    pos, att, vel = model.states.position.indices, model.states.attitude.indices, model.states.velocity.indices
+    ev = ca.SX.sym("ev", N_EVENTS)
+    t, h, accepted = ca.SX.sym("t"), ca.SX.sym("h"), ca.SX.sym("accepted")
+    x = ca.SX.sym("x", ns)
+    r = ca.SX.sym("r", 4 * ns)  # r2 … r5 of the accepted step
+    t_exec, sign, lpp = ca.SX.sym("t_exec"), ca.SX.sym("sign"), ca.SX.sym("lpp")
+    r2, r3, r4, r5 = (r[k * ns:(k + 1) * ns] for k in range(4))
+    x_new = x + r2
+    t_new = t + h
+    psi = lambda s: yaw_angle(s[att] / ca.norm_2(s[att]))  # noqa: E731
+    speed = lambda s: ca.norm_2(s[vel][:2])  # noqa: E731
+    executed, psi0, x0, y0, speed0, dpsi = ev[0], ev[1], ev[2], ev[3], ev[4], ev[5]
+    tol = 1e-9 * ca.fmax(1.0, ca.fabs(t_exec))
+    # the rudder execute: the accepted step that ends at t_exec (the integration stops there)
+    now_exec = ca.logic_and(accepted > 0, ca.logic_and(executed < 0.5, t_new >= t_exec - tol))
+    psi0_n = ca.if_else(now_exec, psi(x_new), psi0)
+    x0_n = ca.if_else(now_exec, x_new[pos][0], x0)
+    y0_n = ca.if_else(now_exec, x_new[pos][1], y0)
+    speed0_n = ca.if_else(now_exec, speed(x_new), speed0)
+    counting = ca.logic_and(accepted > 0, executed > 0.5)
+    step_dpsi = sign * _wrap(psi(x_new) - psi(x))
+    dpsi_n = ca.if_else(counting, dpsi + step_dpsi, dpsi)
+    out = [ca.if_else(now_exec, 1, executed), psi0_n, x0_n, y0_n, speed0_n, dpsi_n]
+    c0, s0 = ca.cos(psi0), ca.sin(psi0)
+
+    def locate(level):
+        """theta in [0, 1] where the heading change passes `level` within the step (regula falsi)."""
+        g = lambda th: dpsi + sign * _wrap(psi(_dense(x, r2, r3, r4, r5, th)) - psi(x)) - level  # noqa: E731
+        a, b, ga, gb = 0.0, 1.0, dpsi - level, dpsi_n - level
+        for _ in range(EVENT_ITERATIONS):
+            m = a - ga * (b - a) / (gb - ga)
+            gm = g(m)
+            left = gm * ga < 0
+            b, gb, a, ga = ca.if_else(left, m, b), ca.if_else(left, gm, gb), ca.if_else(left, a, m), \
+                ca.if_else(left, ga, gm)
+        return a - ga * (b - a) / (gb - ga)
+
+    for level, first in ((np.pi / 2, 6), (np.pi, 10)):
+        found = ev[first]
+        crossing = ca.logic_and(counting, ca.logic_and(found < 0.5, dpsi_n >= level))
+        theta = locate(level)
+        xe = _dense(x, r2, r3, r4, r5, theta)
+        dx, dy = xe[pos][0] - x0, xe[pos][1] - y0
+        along, across = dx * c0 + dy * s0, sign * (dy * c0 - dx * s0)
+        out.append(ca.if_else(crossing, 1, found))
+        out.append(ca.if_else(crossing, t + theta * h - t_exec, ev[first + 1]))
+        if first == 6:
+            out += [ca.if_else(crossing, along / lpp, ev[8]), ca.if_else(crossing, across / lpp, ev[9])]
+        else:
+            out.append(ca.if_else(crossing, across / lpp, ev[12]))
+    return ca.Function("turn_events", [ev, t, h, x, r, accepted, t_exec, sign, lpp], [ca.vertcat(*out)],
+                       {"cse": True})
+
+
+def batch_attempt_function(model: ShipModel, t_end: float) -> ca.Function:
+    """One attempt of one case, its segment between breakpoints found from its parameters: (c, p, rtol, atol,
+    t_exec, sign, lpp) -> c, with c = [t, h, x, k1, fresh, events, accepted steps]."""
+    ns = model.n_states
+    step = attempt_function(model)
+    events = event_function(model)
+    n_c = 2 + 2 * ns + 1 + N_EVENTS + 1  # [t, h, x, k1, fresh, events, accepted steps]
+    c = ca.MX.sym("c", n_c)
+    p = ca.MX.sym("p", model.parameters.size)
+    rtol, atol, t_exec, sign, lpp = (ca.MX.sym(n) for n in ("rtol", "atol", "t_exec", "sign", "lpp"))
+    d = model.derived(p)
+    t, h, x, k1, fresh = c[0], c[1], c[2:2 + ns], c[2 + ns:2 + 2 * ns], c[2 + 2 * ns]
+    ev, steps = c[3 + 2 * ns:3 + 2 * ns + N_EVENTS], c[-1]
+    bps = ca.vertcat(model.breakpoints(p), t_end)
+    tol = 1e-12 * ca.fmax(1.0, t_end)
+    big = 1e300
+    after = ca.if_else(bps > t + tol, bps, big)
+    t_stop = ca.mmin(after)
+    before = ca.if_else(bps <= t + tol, bps, -big)
+    t_start = ca.fmax(ca.mmax(before), -big)
+    # the first stage on the segment's own side (after a breakpoint, or at the start): only then evaluated
+    # (a conditional: the generated C takes one branch), else the last stage of the step before (FSAL)
+    tt, xx, kk, t0s, t1s = ca.MX.sym("t"), ca.MX.sym("x", ns), ca.MX.sym("k", ns), ca.MX.sym("a"), ca.MX.sym("b")
+    pp = ca.MX.sym("p", model.parameters.size)
+    keep = ca.Function("keep", [tt, xx, kk, t0s, t1s, pp], [kk])
+    refresh = ca.Function("refresh", [tt, xx, kk, t0s, t1s, pp],
+                          [model.rhs_core(_inside(tt, t0s, t1s), xx, pp, model.derived(pp))])
+    first_stage = ca.Function.conditional("first_stage", [keep], refresh)
+    k1 = first_stage(fresh > 0.5, t, x, k1, t_start, t_stop, p)
+    c_next, record = step(ca.vertcat(t, h, x, k1), t_start, t_stop, p, d, rtol, atol)
+    accepted = record[0] > 0.5
+    landed = ca.logic_and(accepted, ca.fabs(c_next[0] - t_stop) <= tol)
+    # record = [status, t, h, x, r2, r3, r4, r5] (zero but the status for a rejected attempt)
+    ev_next = events(ev, t, record[2], x, record[3 + ns:3 + 5 * ns], accepted, t_exec, sign, lpp)
+    attempt = ca.Function("attempt", [c, p, rtol, atol, t_exec, sign, lpp],
+                          [ca.vertcat(c_next, ca.if_else(landed, 1, 0), ev_next, steps + accepted)])
+    skip = ca.Function("skip", [c, p, rtol, atol, t_exec, sign, lpp], [c])
+    maybe = ca.Function.conditional("maybe_attempt", [skip], attempt)
+    running = t_end - t - tol > 0
+    return ca.Function("batch_attempt", [c, p, rtol, atol, t_exec, sign, lpp],
+                       [maybe(running, c, p, rtol, atol, t_exec, sign, lpp)])
+
+
+@dataclass(frozen=True)
+class BatchResult:
+    """The turning indices of each case (rows in the order of the parameter rows; NaN: not reached), and how
+    the batch ran."""
+
+    names: tuple[str, ...]
+    rows: np.ndarray
+    indices: np.ndarray  #: cases x INDICES
+    steps: np.ndarray  #: accepted steps per case
+    calls: int
+    wall_time: float  #: s, the compiled calls
+    code: str
+
+    def __getitem__(self, index: str) -> np.ndarray:
+        return self.indices[:, INDICES.index(index)]
+
+
+class TurningBatch:
+    """The compiled batch of a turning-circle model: `run(names, rows)` gives the indices of every row."""
+
+    def __init__(self, model: ShipModel, batch: int = 250, rtol: float | None = None, atol: float | None = None,
+                 compiled: bool = True) -> None:
+        if model.has_discrete:
+            raise AnalysisError("the batch integrates turning circles: this model has switching logic (a zig-zag)")
+        rudder = next((f for f in model.forces if f.kind == "rudder"), None)
+        if rudder is None or not len(model.breakpoints(model.parameter_values()).full()):
+            raise AnalysisError("the batch needs a turning circle: a rudder with a step command (its time is the "
+                                "execute)")
+        self.model, self.batch = model, batch
+        sim = model.simulation
+        self.t0, self.t_end = sim.t_start, sim.t_end
+        self.rtol = sim.rtol if rtol is None else rtol
+        self.atol = sim.atol if atol is None else atol
+        self.lpp = model.scenario.vessel.particular("lpp", "vessel")
+        self.command = model.control("rudder", "command_angle")
+        one = batch_attempt_function(model, self.t_end)
+        loop = one.mapaccum("batch_attempts", ATTEMPTS)
+        c = ca.MX.sym("c", one.size1_in(0))
+        p = ca.MX.sym("p", model.parameters.size)
+        scalars = [ca.MX.sym(n) for n in ("rtol", "atol", "t_exec", "sign", "lpp")]
+        per_case = ca.Function("turn_case", [c, p, *scalars], [loop(c, p, *scalars)[:, -1]])
+        fn = per_case.map(batch)
+        self.ns = model.n_states
+        self.n_c = one.size1_in(0)
+        built = compile_functions([fn], "turning_batch") if compiled else {fn.name(): fn}
+        self.fn = built[fn.name()]
+        self.code = "compiled" if built[fn.name()] is not fn else "interpreted"
+
+    def run(self, names: Sequence[str], rows: np.ndarray, max_calls: int = 10_000) -> BatchResult:
+        """The indices of each row of parameter values (SI, in the order of `names`)."""
+        model = self.model
+        rows = np.atleast_2d(np.asarray(rows, dtype=float))
+        index = [model.parameters.index(n) for n in names]
+        p0 = model.parameter_values()
+        P = np.repeat(p0[:, None], len(rows), axis=1)
+        P[index, :] = rows.T
+        s0 = model.initial_state(p0)
+        for j, k in enumerate(index):
+            probe = p0.copy()
+            probe[k] += 1e-6 * max(1.0, abs(probe[k]))
+            if not np.array_equal(model.initial_state(probe), s0):
+                raise AnalysisError(f"{names[j]} changes the initial state: the batch starts every case from one")
+        breaks = np.array([model.breakpoints(P[:, i]).full().ravel() for i in range(len(rows))])
+        t_exec = breaks.min(axis=1)
+        sign = np.sign(P[self.command.index, :]) if self.command else np.ones(len(rows))
+        sign[sign == 0] = 1.0
+        first = min(1e-3 * (self.t_end - self.t0), float(t_exec.min()) - self.t0)
+        out = np.full((len(rows), len(INDICES)), np.nan)
+        steps = np.zeros(len(rows), dtype=int)
+        calls, wall = 0, 0.0
+        for start in range(0, len(rows), self.batch):
+            sl = slice(start, min(start + self.batch, len(rows)))
+            n = sl.stop - sl.start
+            C = np.zeros((self.n_c, self.batch))
+            C[0], C[1], C[2:2 + self.ns] = self.t0, first, s0[:, None]
+            C[2 + 2 * self.ns] = 1.0  # the first stage to compute
+            Pb = np.repeat(P[:, sl][:, :1], self.batch, axis=1)
+            Pb[:, :n] = P[:, sl]
+            te = np.full(self.batch, t_exec[sl][0])
+            te[:n] = t_exec[sl]
+            sg = np.full(self.batch, sign[sl][0])
+            sg[:n] = sign[sl]
+            args = (ca.DM(self.rtol), ca.DM(self.atol), ca.DM(te).T, ca.DM(sg).T, ca.DM(self.lpp))
+            while True:
+                tic = time.perf_counter()
+                C = np.array(self.fn(C, Pb, *args))
+                wall += time.perf_counter() - tic
+                calls += 1
+                if not np.all(np.isfinite(C[:, :n])):
+                    bad = int(np.argmax(~np.all(np.isfinite(C[:, :n]), axis=0)))
+                    raise DivergenceError(f"case {start + bad}: the batch's integration is not finite")
+                if np.all(C[0, :n] >= self.t_end - 1e-9 * max(1.0, self.t_end)):
+                    break
+                if calls > max_calls:
+                    raise DivergenceError(f"the batch took more than {max_calls * ATTEMPTS:,} attempts per case")
+            ev = C[3 + 2 * self.ns:3 + 2 * self.ns + N_EVENTS, :n]
+            steps[sl] = C[-1, :n]
+            vel = model.states.velocity.indices
+            final = np.hypot(C[2 + vel.start, :n], C[2 + vel.start + 1, :n])
+            found90, found180 = ev[6] > 0.5, ev[10] > 0.5
+            out[sl, 0] = np.where(found90, ev[8], np.nan)
+            out[sl, 1] = np.where(found90, ev[9], np.nan)
+            out[sl, 2] = np.where(found180, ev[12], np.nan)
+            out[sl, 3] = np.where(found90, ev[7], np.nan)
+            out[sl, 4] = np.where(found180, ev[11], np.nan)
+            out[sl, 5] = final / ev[4]
+        return BatchResult(tuple(names), rows, out, steps, calls, wall, self.code)
+
+
+def turning_batch(model: ShipModel, names: Sequence[str], rows: np.ndarray,
+                  options: Mapping[str, float] | None = None) -> BatchResult:
+    """The turning indices of many parameter rows of one model, integrated together (see the module)."""
+    return TurningBatch(model, **dict(options or {})).run(names, rows)
