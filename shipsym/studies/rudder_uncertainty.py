@@ -145,7 +145,7 @@ def design_figure(cases: list[DesignCase]):
             bound = [c.first_order_bound()[q] for c in case.cases]
             mc = [np.nanpercentile(c.propagation.samples[:, i], 100 * CONFIDENCE) for c in case.cases]
             if case is cases[0]:
-                ax.plot(areas, nominal, "k-", label="nominal")
+                ax.plot(areas, nominal, "k-", label="nominal (identified coefficients)")
             ax.plot(areas, bound, style, label=f"95 % bound, {case.label}")
             ax.plot(areas, mc, "x", color=ax.lines[-1].get_color())
         ax.axhline(limit, color="r", lw=1, label="IMO limit")

@@ -128,6 +128,7 @@ def interval_figure(steps: list[Step]):
         ax.errorbar(tests * 1.03, nominal, yerr=[nominal - mc[:, 0], mc[:, 1] - nominal], fmt="s", capsize=4,
                     label="Monte Carlo")
         ax.set(xscale="log", xlabel="captive tests", title=name.replace("_", " "))
+        ax.minorticks_off()
         ax.set_xticks(tests, [str(t) for t in tests])
     axes[0].legend(fontsize=8)
     return fig
