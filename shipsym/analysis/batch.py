@@ -26,7 +26,7 @@ from ..core.kinematics import yaw_angle
 from ..core.model import ShipModel
 from ..errors import AnalysisError, DivergenceError
 from ..solvers.compiled import compile_functions
-from ..solvers.dopri5 import _inside, attempt_function
+from ..solvers.dopri5 import inside_segment, attempt_function
 
 #: step attempts per call for every case
 ATTEMPTS = 64
@@ -131,7 +131,7 @@ def batch_attempt_function(model: ShipModel, t_end: float) -> ca.Function:
     pp = ca.MX.sym("p", model.parameters.size)
     keep = ca.Function("keep", [tt, xx, kk, t0s, t1s, pp], [kk])
     refresh = ca.Function("refresh", [tt, xx, kk, t0s, t1s, pp],
-                          [model.rhs_core(_inside(tt, t0s, t1s), xx, pp, model.derived(pp))])
+                          [model.rhs_core(inside_segment(tt, t0s, t1s), xx, pp, model.derived(pp))])
     first_stage = ca.Function.conditional("first_stage", [keep], refresh)
     k1 = first_stage(fresh > 0.5, t, x, k1, t_start, t_stop, p)
     c_next, record = step(ca.vertcat(t, h, x, k1), t_start, t_stop, p, d, rtol, atol)

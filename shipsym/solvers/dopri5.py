@@ -58,7 +58,7 @@ class AdaptiveStats:
     calls: int = 0  #: calls of the compiled loop
 
 
-def _inside(t, t_start, t_stop):
+def inside_segment(t, t_start, t_stop):
     """A stage time moved inside the segment by a round-off margin: a kink at a segment end is then
     evaluated on the segment's own side (a step command switching at t_stop is not seen before it)."""
     margin = 1e-12 * ca.fmax(1.0, ca.fmax(ca.fabs(t_start), ca.fabs(t_stop)))
@@ -84,7 +84,7 @@ def attempt_function(model: ShipModel) -> ca.Function:
     k = [k1]
     for i in range(1, 7):
         xi = x + h * sum((a * k[j] for j, a in enumerate(A[i]) if a != 0.0), S.zeros(ns))
-        k.append(f(_inside(t + C[i] * h, t_start, t_stop), xi, p, d))
+        k.append(f(inside_segment(t + C[i] * h, t_start, t_stop), xi, p, d))
     x_new = x + h * sum((b * k[j] for j, b in enumerate(B) if b != 0.0), S.zeros(ns))  # = stage 7's input
     err_vec = h * sum((e * k[j] for j, e in enumerate(E) if e != 0.0), S.zeros(ns))
     scale = atol + rtol * ca.fmax(ca.fabs(x), ca.fabs(x_new))
@@ -125,7 +125,7 @@ def dopri5_loop_function(model: ShipModel, attempts: int) -> ca.Function:
     t, h, x = ca.MX.sym("t"), ca.MX.sym("h"), ca.MX.sym("x", ns)
     P = ca.MX.sym("p", model.parameters.size)
     dv = model.derived(P)
-    k1 = model.rhs_core(_inside(t, t_start, t_stop), x, P, dv)
+    k1 = model.rhs_core(inside_segment(t, t_start, t_stop), x, P, dv)
     loop = maybe_step.mapaccum("dopri5_loop", attempts)
     C_all, R = loop(ca.vertcat(t, h, x, k1), t_start, t_stop, P, dv, rtol, atol)
     return ca.Function("dopri5_chunk", [t, h, x, t_start, t_stop, P, rtol, atol], [C_all[:2 + ns, -1], R],
