@@ -113,7 +113,35 @@ def parse_particulars(node: Node) -> Particulars:
     rudder.finish()
     prop.finish()
     node.finish()
+    refuse_absurd(p, node)
     return p
+
+
+#: proportions no displacement ship has, each (low, high): outside them a value is a mistake (a unit, a swapped
+#: key), not a ship beyond the regressions' databases (which only warns)
+ABSURD = {
+    "L/B": (2.0, 15.0),  # catamaran hulls and barges aside, ships have 3.5 … 10
+    "B/d": (0.8, 10.0),
+    "propeller diameter / aft draught": (0.1, 1.3),  # the propeller is under water
+    "rudder span / aft draught": (0.1, 1.5),
+    "rudder area / (Lpp d)": (0.003, 0.08),  # Lloyd's and DNV guidance: 1.5 … 3 % for single-screw ships
+}
+
+
+def refuse_absurd(p: Particulars, node: Node) -> None:
+    """Refuse particulars whose proportions no ship has, naming the key and the ratio."""
+    checks = {
+        "L/B": (p.lpp / p.beam, "beam"),
+        "B/d": (p.beam / p.draught, "beam"),
+        "propeller diameter / aft draught": (p.propeller_diameter / p.draught_aft, "propeller.diameter"),
+        "rudder span / aft draught": (p.rudder_span / p.draught_aft, "rudder.span"),
+        "rudder area / (Lpp d)": (p.rudder_area / (p.lpp * p.draught), "rudder.area"),
+    }
+    for label, (value, key) in checks.items():
+        low, high = ABSURD[label]
+        if not low <= value <= high:
+            raise ScenarioError(node.sub(key), f"gives {label} = {value:.3g}; no ship has it outside {low:g} … "
+                                f"{high:g} (a unit or a key mistaken?)")
 
 
 def read_particulars(path: str | Path) -> Particulars:

@@ -153,6 +153,21 @@ def test_bad_particulars_name_file_key_and_line(tmp_path, capsys):
     assert "beem: unknown key; did you mean 'beam'?" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize("old, new, message", [
+    ("beam: 58 m", "beam: 580 m", "beam: gives L/B = 0.552; no ship has it outside 2 … 15"),
+    ("draught: 20.8 m", "draught: 208 m", "beam: gives B/d = 0.279"),
+    ("diameter: 9.86 m", "diameter: 98.6 m", "propeller.diameter: gives propeller diameter / aft draught = 4.74"),
+    ("area: 112.5 m^2", "area: 112.5 cm^2", "rudder.area: gives rudder area / (Lpp d) = 1.69e-06"),
+])
+def test_absurd_particulars_are_refused(tmp_path, capsys, old, new, message):
+    """Proportions no ship has are a mistake (a unit, a swapped key): refused, not only warned."""
+    bad = tmp_path / "p.yaml"
+    bad.write_text(PARTICULARS.read_text().replace(old, new))
+    assert main(["vessel", "estimate", str(bad), "-o", str(tmp_path / "v.yaml")]) == 2
+    assert message in capsys.readouterr().err
+    assert not (tmp_path / "v.yaml").exists()
+
+
 @pytest.mark.parametrize("name, captive, estimated", [
     ("turning_35_stbd", {"tactical_diameter": 3.11, "advance": 3.08}, {"tactical_diameter": 4.03, "advance": 3.95}),
     ("zigzag_10_stbd", {"first_overshoot": 5.03, "second_overshoot": 13.97},
