@@ -48,8 +48,10 @@ def _wrap(a):
     return ca.atan2(ca.sin(a), ca.cos(a))
 
 
-def event_function(model: ShipModel) -> ca.Function:
-    """(ev, t, h, x, record, accepted, t_exec, sign, lpp) -> ev: the events of one attempt."""
+def event_function(model: ShipModel, locate_events: bool = True) -> ca.Function:
+    """(ev, t, h, x, record, accepted, t_exec, sign, lpp) -> ev: the events of one attempt (with
+    `locate_events` False, the heading change is accumulated but no crossing is located: the attempts that
+    cross nothing take that cheaper branch)."""
     ns = model.n_states
     pos, att, vel = model.states.position.indices, model.states.attitude.indices, model.states.velocity.indices
     ev = ca.SX.sym("ev", N_EVENTS)
@@ -88,6 +90,10 @@ def event_function(model: ShipModel) -> ca.Function:
                 ca.if_else(left, ga, gm)
         return a - ga * (b - a) / (gb - ga)
 
+    if not locate_events:
+        out += [ev[k] for k in range(6, N_EVENTS)]
+        return ca.Function("turn_events_none", [ev, t, h, x, r, accepted, t_exec, sign, lpp], [ca.vertcat(*out)],
+                           {"cse": True})
     for level, first in ((np.pi / 2, 6), (np.pi, 10)):
         found = ev[first]
         crossing = ca.logic_and(counting, ca.logic_and(found < 0.5, dpsi_n >= level))
@@ -105,12 +111,27 @@ def event_function(model: ShipModel) -> ca.Function:
                        {"cse": True})
 
 
+def crossing_due(model: ShipModel) -> ca.Function:
+    """(ev, x, record, accepted, sign) -> 1 if the attempt's step crosses 90 or 180 deg not yet found."""
+    ns = model.n_states
+    att = model.states.attitude.indices
+    ev, x, r = ca.SX.sym("ev", N_EVENTS), ca.SX.sym("x", ns), ca.SX.sym("r", 4 * ns)
+    accepted, sign = ca.SX.sym("accepted"), ca.SX.sym("sign")
+    psi = lambda s: yaw_angle(s[att] / ca.norm_2(s[att]))  # noqa: E731
+    dpsi_n = ev[5] + sign * _wrap(psi(x + r[:ns]) - psi(x))
+    due = ca.logic_and(ca.logic_and(accepted > 0, ev[0] > 0.5),
+                       ca.logic_or(ca.logic_and(ev[6] < 0.5, dpsi_n >= np.pi / 2),
+                                   ca.logic_and(ev[10] < 0.5, dpsi_n >= np.pi)))
+    return ca.Function("crossing_due", [ev, x, r, accepted, sign], [due])
+
+
 def batch_attempt_function(model: ShipModel, t_end: float) -> ca.Function:
     """One attempt of one case, its segment between breakpoints found from its parameters: (c, p, rtol, atol,
     t_exec, sign, lpp) -> c, with c = [t, h, x, k1, fresh, events, accepted steps]."""
     ns = model.n_states
     step = attempt_function(model)
-    events = event_function(model)
+    events = ca.Function.conditional("turn_events_maybe", [event_function(model, False)], event_function(model))
+    due = crossing_due(model)
     n_c = 2 + 2 * ns + 1 + N_EVENTS + 1  # [t, h, x, k1, fresh, events, accepted steps]
     c = ca.MX.sym("c", n_c)
     p = ca.MX.sym("p", model.parameters.size)
@@ -138,7 +159,8 @@ def batch_attempt_function(model: ShipModel, t_end: float) -> ca.Function:
     accepted = record[0] > 0.5
     landed = ca.logic_and(accepted, ca.fabs(c_next[0] - t_stop) <= tol)
     # record = [status, t, h, x, r2, r3, r4, r5] (zero but the status for a rejected attempt)
-    ev_next = events(ev, t, record[2], x, record[3 + ns:3 + 5 * ns], accepted, t_exec, sign, lpp)
+    r = record[3 + ns:3 + 5 * ns]
+    ev_next = events(due(ev, x, r, accepted, sign), ev, t, record[2], x, r, accepted, t_exec, sign, lpp)
     attempt = ca.Function("attempt", [c, p, rtol, atol, t_exec, sign, lpp],
                           [ca.vertcat(c_next, ca.if_else(landed, 1, 0), ev_next, steps + accepted)])
     skip = ca.Function("skip", [c, p, rtol, atol, t_exec, sign, lpp], [c])

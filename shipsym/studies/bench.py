@@ -21,6 +21,7 @@ REFERENCE = {
     "waves real time": 1_900.0,  # x
     "turning speed-up 3 DOF": 44.0,  # x over shipmmg 0.0.11
     "sweep s": 2.0,
+    "batch s": 0.78,  # 1000 KVLCC2 turns, 6 DOF, DOPRI5 at rtol = atol = 1e-6, one core
     "polar s": 1.0,  # 16 x 19 balanced steady states, 2 worker processes
     "captive s": 3.5,  # the 100 tests of scenarios/kvlcc2_captive.yaml, 2 worker processes
 }
@@ -447,7 +448,8 @@ def run_batch_benchmark(n_cases: int = 1000) -> dict[str, float]:
         print(f"  {tol:<12g}{result.wall_time:>10.2f}{per * 1e3:>15.2f}{result.steps.mean():>7.0f}"
               f"{wall * 1e3:>12.2f}{states * 1e3:>20.2f}{per / wall:>8.2f}")
         out[f"batch_per_turn_ratio_{tol:g}"] = per / wall
-    print("  goal: a batch's turn costs at most one turn run alone (ratio <= 1), 1000 turns under 1 s per core")
+    print("  goal: a batch's turn costs at most one turn run alone (ratio <= 1), 1000 turns under 1 s per core "
+          f"(reference machine {REFERENCE['batch s']:g} s at 1e-6)")
     return out
 
 
