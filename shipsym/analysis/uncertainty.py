@@ -143,7 +143,7 @@ def _sample_values(res, of: Sequence[str], lpp: float, rudder_output: str) -> np
 
 def propagate(scenario: Scenario, of: Sequence[str], names: Sequence[str], mean: Sequence[float],
               cov: np.ndarray, *, samples: int = 1000, seed: int = 0, level: float = 0.95,
-              progress: Callable[[int, int], None] | None = None) -> Propagation:
+              integrator: str = "runs", progress: Callable[[int, int], None] | None = None) -> Propagation:
     """Propagate a covariance of parameters to quantities, to first order and by Monte Carlo.
 
     Parameters
@@ -164,6 +164,10 @@ def propagate(scenario: Scenario, of: Sequence[str], names: Sequence[str], mean:
         The random generator's seed (the samples are reproducible).
     level : float
         Confidence level of the intervals.
+    integrator : str
+        ``runs``: each sample a run of the scenario's RK4 (the sensitivities' discretisation); ``batch``: the
+        samples' turning circles integrated together (`batch.TurningBatch`, DOPRI5 at the scenario's rtol and
+        atol; turning indices only).
     progress : callable, optional
         Called as ``progress(done, total)`` during the Monte Carlo runs.
 
@@ -192,6 +196,11 @@ def propagate(scenario: Scenario, of: Sequence[str], names: Sequence[str], mean:
     fo_std = np.sqrt(np.maximum(np.einsum("ij,jk,ik->i", J, cov, J), 0.0))
     rng = np.random.default_rng(seed)
     draws = rng.multivariate_normal(mean, cov, size=samples, method="eigh")
+    if integrator == "batch":
+        results = _batch_samples(scenario, sens.of, names, draws)
+        return _checked(Propagation(sens.of, names, mean, cov, sens.values, fo_std, results, level, seed, sens))
+    if integrator != "runs":
+        raise ScenarioError("integrator", f"expected runs or batch; got {integrator!r}")
     run = prepare(model, solver="rk4")
     lpp = scenario.vessel.particular("lpp", "vessel")
     rudder = next((f for f in model.forces if f.kind == "rudder"), None)
@@ -205,8 +214,24 @@ def propagate(scenario: Scenario, of: Sequence[str], names: Sequence[str], mean:
             pass  # a sample that does not complete the manoeuvre: counted in `failed`
         if progress is not None and ((k + 1) % max(1, samples // 10) == 0 or k + 1 == samples):
             progress(k + 1, samples)
-    out = Propagation(sens.of, names, mean, cov, sens.values, fo_std, results, level, seed, sens)
-    if out.failed > 0.01 * samples:
-        raise AnalysisError(f"{out.failed} of {samples} Monte Carlo runs did not complete the manoeuvre: the "
-                            "coefficients' spread is too wide for these indices")
+    return _checked(Propagation(sens.of, names, mean, cov, sens.values, fo_std, results, level, seed, sens))
+
+
+def _checked(out: Propagation) -> Propagation:
+    """Refuse a Monte Carlo where more than 1 % of the samples did not complete the manoeuvre."""
+    if out.failed > 0.01 * len(out.samples):
+        raise AnalysisError(f"{out.failed} of {len(out.samples)} Monte Carlo runs did not complete the manoeuvre: "
+                            "the coefficients' spread is too wide for these indices")
     return out
+
+
+def _batch_samples(scenario: Scenario, of: Sequence[str], names: Sequence[str], draws: np.ndarray) -> np.ndarray:
+    """The samples' turning indices by the batch integrator (NaN where a turn did not complete)."""
+    from .batch import INDICES, TurningBatch
+
+    missing = [q for q in of if q not in INDICES]
+    if missing:
+        raise ScenarioError("of", f"the batch gives the turning indices only, not {', '.join(missing)}: use "
+                            "integrator runs")
+    table = TurningBatch(ShipModel(scenario)).run(names, draws).indices
+    return table[:, [INDICES.index(q) for q in of]]

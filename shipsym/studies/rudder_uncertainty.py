@@ -100,7 +100,7 @@ def design_cases(scenario: Scenario, names: list[str], mean: np.ndarray, cov: np
     cases = []
     for k, a in enumerate(areas):
         prop = propagate(scenario, tuple(CRITERIA), [*names, area], [*mean, a], _with_fixed(cov), samples=samples,
-                         seed=seed + k)
+                         seed=seed + k, integrator="batch")
         cases.append(AreaCase(a, prop))
     return DesignCase(label, cases)
 

@@ -30,9 +30,9 @@ STEADY = ("static_drift", "static_rudder", "drift_rudder", "circular_motion")
 MEASURED = {"X": "X'", "Y": "Y'", "N": "N'", "rudder_normal_force": None}
 #: the indices the study propagates to
 INDICES = ("advance", "tactical_diameter", "time_to_90")
-#: the prediction: the 35° turn, RK4 at 0.5 s (the sensitivities and the 1000 samples use the same steps)
-PREDICTION_STEP = 0.5  # s
-PREDICTION_END = 700.0  # s: past the 180° heading change
+#: the prediction: the 35° turn to past its 180° heading change; its sensitivities by RK4 at the scenario's
+#: 0.1 s, its Monte Carlo samples by the batch integrator (DOPRI5 at the scenario's rtol = atol = 1e-8)
+PREDICTION_END = 700.0  # s
 
 
 def noisy_programme(ds: xr.Dataset, repeats: int, level: float = NOISE, seed: int = NOISE_SEED) -> xr.Dataset:
@@ -91,8 +91,7 @@ class Step:
 
 def prediction_scenario() -> Scenario:
     sc = load_scenario(scenarios_dir() / "kvlcc2_turning_35_stbd.yaml")
-    return sc.replace(simulation=replace(sc.simulation, solver="rk4", dt=PREDICTION_STEP, output_every=1,
-                                         t_end=PREDICTION_END))
+    return sc.replace(simulation=replace(sc.simulation, t_end=PREDICTION_END))
 
 
 def uncertainty_study(repeats: tuple[int, ...] = (1, 2, 4), samples: int = 1000, level: float = NOISE,
@@ -107,7 +106,8 @@ def uncertainty_study(repeats: tuple[int, ...] = (1, 2, 4), samples: int = 1000,
         ds = noisy_programme(clean, r, level, NOISE_SEED + k)
         ident = identify(ds, source=f"{spec.name} x {r} with {level:.0%} noise")
         names, values, cov = hull_covariance(ident, scenario)
-        prop = propagate(scenario, INDICES, names, values, cov, samples=samples, seed=NOISE_SEED + k)
+        prop = propagate(scenario, INDICES, names, values, cov, samples=samples, seed=NOISE_SEED + k,
+                         integrator="batch")
         steps.append(Step(r, int(ds.sizes["test"]), ident, prop))
     return steps
 
@@ -146,9 +146,10 @@ def uncertainty_section(out: Path) -> list[str]:
         f"of {NOISE:.0%} of each force component's RMS (X, Y, N and the rudder's F_N, over the steady tests; "
         f"seeded, {NOISE_SEED}), measured 1, 2 and 4 times (independent noise each time); `shipsym identify` "
         "fits the MMG hull coefficients with their standard errors and correlations, and the Y and N groups' "
-        f"covariance is propagated to the 35° turn (RK4 at {PREDICTION_STEP:g} s) to first order, J Σ Jᵀ with the "
-        f"exact sensitivities, and by Monte Carlo ({len(first.samples)} runs), as the ITTC procedure 7.5-02-06-04 "
-        "asks for predictions from captive tests (`kvlcc2_turn_uncertainty.png`):",
+        "covariance is propagated to the 35° turn to first order, J Σ Jᵀ with the exact sensitivities (RK4 at "
+        f"0.1 s), and by Monte Carlo ({len(first.samples)} turns by the batch integrator, DOPRI5 at rtol = 1e-8), "
+        "as the ITTC procedure 7.5-02-06-04 asks for predictions from captive tests "
+        "(`kvlcc2_turn_uncertainty.png`):",
         "",
         "| tests | index | nominal | σ first order | σ Monte Carlo | 95 % first order | 95 % Monte Carlo |",
         "| --- | --- | --- | --- | --- | --- | --- |",

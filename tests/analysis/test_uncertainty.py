@@ -41,6 +41,12 @@ def test_small_spread_first_order_equals_monte_carlo(turn):
     assert np.allclose(p.first_order_std ** 2, np.diag(J @ cov @ J.T))
     again = propagate(sc, OF, NAMES, mean, cov, samples=400, seed=7)
     assert np.array_equal(again.samples, p.samples)  # seeded
+    # the same samples by the batch integrator (DOPRI5, events on the dense output): the same turns, to a small
+    # fraction of their spread (the runs' RK4 steps and output grid are 0.5 s)
+    batch = propagate(sc, OF, NAMES, mean, cov, samples=400, seed=7, integrator="batch")
+    assert np.all(np.abs(batch.samples - p.samples).max(axis=0) < 0.1 * p.first_order_std)
+    with pytest.raises(ScenarioError, match="turning indices only, not u@300"):
+        propagate(sc, ("advance", "u@300"), NAMES, mean, cov, samples=100, integrator="batch")
 
 
 def test_large_spread_is_flagged_as_nonlinear(turn):
