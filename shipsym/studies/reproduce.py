@@ -16,6 +16,7 @@ from .steady import steady_section
 from .validation import validation_section
 from .estimate_validation import estimate_section
 from .rudder_uncertainty import rudder_uncertainty_section
+from .turn_sensitivity import turn_sensitivity_section
 from .uncertainty import uncertainty_section
 
 
@@ -30,6 +31,7 @@ def _sections(out: Path) -> list[tuple[str, Callable[[], list[str]]]]:
         ("the KVLCC2 from main particulars only", lambda: estimate_section(out)),
         ("steady states, course stability and the sailing polar", lambda: steady_section(out)),
         ("virtual towing tank: captive tests and identification", lambda: captive_section(out)),
+        ("which coefficients the turning indices depend on", lambda: turn_sensitivity_section(out)),
         ("uncertainty of the turning indices from noisy captive tests", lambda: uncertainty_section(out)),
         ("rudder area under coefficient uncertainty", lambda: rudder_uncertainty_section(out)),
     ]
