@@ -48,11 +48,11 @@ def test_derivatives_equal_central_differences_of_independent_runs(turn):
 
 def test_the_guide_s_ranking_for_the_35_deg_turn(turn):
     """docs/guide/sensitivity.md states these normalised sensitivities of the tactical diameter."""
-    s = sensitivities(turn, ["tactical_diameter"], ["mmg_hull.N_v", "mmg_hull.N_r", "rudder.area",
+    s = sensitivities(turn, ["tactical_diameter"], ["rudder.epsilon", "mmg_hull.N_v", "mmg_hull.N_r", "rudder.area",
                                                     "propeller.speed", "mmg_hull.Y_v"])
     assert [name for name, _ in s.ranking("tactical_diameter")] == list(s.wrt)
-    np.testing.assert_allclose(np.round(s.normalised[0, :4], 2), [-0.48, 0.39, -0.38, -0.25])
-    assert abs(s.normalised[0, 4]) < 0.1
+    np.testing.assert_allclose(np.round(s.normalised[0, :5], 2), [-0.99, -0.48, 0.39, -0.38, -0.25])
+    assert abs(s.normalised[0, 5]) < 0.1
 
 
 def test_patterns_and_names(turn):
