@@ -26,7 +26,7 @@ from ..core.kinematics import yaw_angle
 from ..core.model import ShipModel
 from ..errors import AnalysisError, DivergenceError
 from ..solvers.compiled import compile_functions
-from ..solvers.dopri5 import inside_segment, attempt_function
+from ..solvers.dopri5 import attempt_function, inside_segment
 
 #: step attempts per call for every case
 ATTEMPTS = 64
@@ -205,6 +205,7 @@ class TurningBatch:
         self.atol = sim.atol if atol is None else atol
         self.lpp = model.scenario.vessel.particular("lpp", "vessel")
         self.command = model.control("rudder", "command_angle")
+        self.indices = INDICES
         one = batch_attempt_function(model, self.t_end)
         loop = one.mapaccum("batch_attempts", ATTEMPTS)
         c = ca.MX.sym("c", one.size1_in(0))
@@ -283,3 +284,216 @@ def turning_batch(model: ShipModel, names: Sequence[str], rows: np.ndarray,
                   options: Mapping[str, float] | None = None) -> BatchResult:
     """The turning indices of many parameter rows of one model, integrated together (see the module)."""
     return TurningBatch(model, **dict(options or {})).run(names, rows)
+
+
+# -- zig-zags: the reversals located as events ------------------------------------------------------------------
+
+#: the zig-zag indices the batch gives, in the order of its output rows (deg, deg, deg, s)
+ZIGZAG_INDICES = ("rudder_angle", "first_overshoot", "second_overshoot", "length_time")
+
+
+def _heading_rate(model: ShipModel, s):
+    """d psi / dt from the body rates and the Euler angles: (q sin phi + r cos phi) / cos theta."""
+    from ..core.kinematics import euler_angles
+
+    att, vel = model.states.attitude.indices, model.states.velocity.indices
+    e = euler_angles(s[att] / ca.norm_2(s[att]))
+    w = s[vel]
+    return (w[4] * ca.sin(e[0]) + w[5] * ca.cos(e[0])) / ca.cos(e[1])
+
+
+def _falsi(g, ga, gb, iterations: int = EVENT_ITERATIONS):
+    """theta in [0, 1] where g changes sign, g(0) = ga and g(1) = gb of opposite signs (regula falsi)."""
+    a, b = 0.0, 1.0
+    for _ in range(iterations):
+        m = a - ga * (b - a) / (gb - ga)
+        gm = g(m)
+        left = gm * ga < 0
+        b, gb, a, ga = ca.if_else(left, m, b), ca.if_else(left, gm, gb), ca.if_else(left, a, m), \
+            ca.if_else(left, ga, gm)
+    return a - ga * (b - a) / (gb - ga)
+
+
+def zigzag_step_function(model: ShipModel) -> ca.Function:
+    """After one attempt: (z, t, h, x, record, accepted, t_exec, switch, psi_init, first) -> (z, t, x, fresh),
+    z = [sign, reversals, executed, psi0, ext1, ext2, speed0]: a reversal inside the step cuts it there (the state on
+    the continuous extension), flips the command's sign and restarts the first stage; the heading's extremes
+    between reversals are located where d psi / dt = 0."""
+    ns = model.n_states
+    att = model.states.attitude.indices
+    vel = model.states.velocity.indices
+    z, t, h, accepted = ca.SX.sym("z", 7), ca.SX.sym("t"), ca.SX.sym("h"), ca.SX.sym("accepted")
+    x, r = ca.SX.sym("x", ns), ca.SX.sym("r", 4 * ns)
+    t_exec, switch, psi_init, first = (ca.SX.sym(n) for n in ("t_exec", "switch", "psi_init", "first"))
+    r2, r3, r4, r5 = (r[k * ns:(k + 1) * ns] for k in range(4))
+    psi = lambda s: yaw_angle(s[att] / ca.norm_2(s[att]))  # noqa: E731
+    dense = lambda th: _dense(x, r2, r3, r4, r5, th)  # noqa: E731
+    sign, reversals, executed, psi0, ext1, ext2 = (z[k] for k in range(6))
+    x_new, t_new = x + r2, t + h
+    tol = 1e-9 * ca.fmax(1.0, ca.fabs(t_exec))
+    ok = accepted > 0
+    now_exec = ca.logic_and(ok, ca.logic_and(executed < 0.5, t_new >= t_exec - tol))
+    running = ca.logic_and(ok, executed > 0.5)
+    # the reversal: sign * (psi - psi_init) reaches the switching heading
+    g = lambda th: sign * _wrap(psi(dense(th)) - psi_init) - switch  # noqa: E731
+    g0, g1 = sign * _wrap(psi(x) - psi_init) - switch, sign * _wrap(psi(x_new) - psi_init) - switch
+    reverse = ca.logic_and(running, ca.logic_and(g0 < 0, g1 >= 0))
+    theta_rev = ca.if_else(reverse, _falsi(g, g0, g1), 1.0)
+    x_end, t_end_step = dense(theta_rev), t + theta_rev * h
+    # the heading change since the execute, and its extreme within the (cut) step
+    rel = lambda s: first * _wrap(psi(s) - psi0)  # noqa: E731
+    rate = lambda th: _heading_rate(model, dense(th * theta_rev))  # noqa: E731
+    q0, q1 = rate(0.0), rate(1.0)
+    peak = ca.logic_and(q0 * q1 < 0, running)
+    theta_peak = ca.if_else(peak, _falsi(rate, q0, q1), 1.0) * theta_rev
+    candidates = ca.vertcat(rel(x_end), ca.if_else(peak, rel(dense(theta_peak)), rel(x_end)))
+    ext1_n = ca.if_else(ca.logic_and(running, reversals == 1), ca.fmax(ext1, ca.mmax(candidates)), ext1)
+    ext2_n = ca.if_else(ca.logic_and(running, reversals == 2), ca.fmax(ext2, ca.mmax(-candidates)), ext2)
+    z_next = ca.vertcat(ca.if_else(now_exec, first, ca.if_else(reverse, -sign, sign)),
+                        reversals + ca.if_else(reverse, 1, 0), ca.if_else(now_exec, 1, executed),
+                        ca.if_else(now_exec, psi(x_new), psi0), ext1_n, ext2_n,
+                        ca.if_else(now_exec, ca.norm_2(x_new[vel][:2]), z[6]))
+    fresh = ca.logic_or(now_exec, reverse)
+    return ca.Function("zigzag_step", [z, t, h, x, r, accepted, t_exec, switch, psi_init, first],
+                       [z_next, t_end_step, x_end, fresh], {"cse": True})
+
+
+class ZigzagBatch:
+    """The compiled batch of a zig-zag: `run(names, rows)` gives the first and second overshoots of each row.
+
+    The scenario's zig-zag command becomes a constant command whose angle the batch sets — 0 before the
+    execute, then ± the zig-zag's angle, reversed at the located events — with the scenario's rudder servo."""
+
+    def __init__(self, scenario, batch: int = 250, rtol: float | None = None, atol: float | None = None,
+                 compiled: bool = True) -> None:
+        from ..forces.rudder import ConstantCommand, ZigzagCommand
+
+        rudder = next((f for f in scenario.forces if f.kind == "rudder"), None)
+        command = rudder.inputs.command if rudder is not None else None
+        if not isinstance(command, ZigzagCommand):
+            raise AnalysisError("the zig-zag batch needs a rudder with a zigzag command")
+        self.zigzag = command
+        forces = tuple(f.with_command(ConstantCommand(0.0)) if f is rudder else f for f in scenario.forces)
+        model = ShipModel(scenario.replace(forces=forces))
+        self.model, self.batch = model, batch
+        sim = model.simulation
+        self.t0, self.t_end = sim.t_start, sim.t_end
+        self.rtol = sim.rtol if rtol is None else rtol
+        self.atol = sim.atol if atol is None else atol
+        self.k_cmd = model.control("rudder", "command_angle").index
+        self.lpp = scenario.vessel.particular("lpp", "vessel")
+        self.indices = ZIGZAG_INDICES
+        ns = self.ns = model.n_states
+        step = attempt_function(model)
+        after = zigzag_step_function(model)
+        n_c = 2 + 2 * ns + 1 + 7 + 1  # [t, h, x, k1, fresh, z, accepted steps]
+        c = ca.MX.sym("c", n_c)
+        p = ca.MX.sym("p", model.parameters.size)
+        rtol_, atol_, t_exec, angle, switch, psi_init, first = (ca.MX.sym(n) for n in (
+            "rtol", "atol", "t_exec", "angle", "switch", "psi_init", "first"))
+        t, h, x, k1, fresh = c[0], c[1], c[2:2 + ns], c[2 + ns:2 + 2 * ns], c[2 + 2 * ns]
+        z, steps = c[3 + 2 * ns:10 + 2 * ns], c[-1]
+        unit = np.zeros(model.parameters.size)
+        unit[self.k_cmd] = 1.0
+        p_eff = p + ca.DM(unit) * (z[0] * z[2] * angle - p[self.k_cmd])  # 0 before the execute
+        d = model.derived(p)
+        tol = 1e-12 * max(1.0, self.t_end)
+        stops = ca.vertcat(t_exec, self.t_end)
+        t_stop = ca.mmin(ca.if_else(stops > t + tol, stops, 1e300))
+        t_start = ca.fmax(ca.mmax(ca.if_else(stops <= t + tol, stops, -1e300)), self.t0)
+        tt, xx, kk, aa, bb = ca.MX.sym("t"), ca.MX.sym("x", ns), ca.MX.sym("k", ns), ca.MX.sym("a"), ca.MX.sym("b")
+        pp = ca.MX.sym("p", model.parameters.size)
+        keep = ca.Function("keep", [tt, xx, kk, aa, bb, pp], [kk])
+        refresh = ca.Function("refresh", [tt, xx, kk, aa, bb, pp],
+                              [model.rhs_core(inside_segment(tt, aa, bb), xx, pp, model.derived(pp))])
+        k1 = ca.Function.conditional("first_stage", [keep], refresh)(fresh > 0.5, t, x, k1, t_start, t_stop, p_eff)
+        c_next, record = step(ca.vertcat(t, h, x, k1), t_start, t_stop, p_eff, d, rtol_, atol_)
+        accepted = record[0] > 0.5
+        z_next, t_cut, x_cut, cut = after(z, t, record[2], x, record[3 + ns:3 + 5 * ns], accepted, t_exec, switch,
+                                          psi_init, first)
+        landed = ca.logic_and(accepted, ca.fabs(c_next[0] - t_stop) <= tol)
+        t_next = ca.if_else(accepted, t_cut, c_next[0])
+        x_next = ca.if_else(accepted, x_cut, c_next[2:2 + ns])
+        attempt = ca.Function("zigzag_attempt", [c, p, rtol_, atol_, t_exec, angle, switch, psi_init, first],
+                              [ca.vertcat(t_next, c_next[1], x_next, c_next[2 + ns:2 + 2 * ns],
+                                          ca.if_else(ca.logic_or(landed, cut), 1, 0), z_next, steps + accepted)])
+        args = [c, p, rtol_, atol_, t_exec, angle, switch, psi_init, first]
+        skip = ca.Function("skip", args, [c])
+        maybe = ca.Function.conditional("maybe_zigzag_attempt", [skip], attempt)
+        one = ca.Function("zigzag_batch_attempt", args, [maybe(self.t_end - t - tol > 0, *args)])
+        loop = one.mapaccum("zigzag_attempts", ATTEMPTS)
+        per_case = ca.Function("zigzag_case", args, [loop(*args)[:, -1]])
+        fn = per_case.map(batch)
+        self.n_c = n_c
+        built = compile_functions([fn], "zigzag_batch") if compiled else {fn.name(): fn}
+        self.fn = built[fn.name()]
+        self.code = "compiled" if built[fn.name()] is not fn else "interpreted"
+
+    def run(self, names: Sequence[str], rows: np.ndarray, max_calls: int = 10_000) -> BatchResult:
+        """The first and second overshoots (deg) of each row of parameter values (SI, in the order of names)."""
+        model, zz = self.model, self.zigzag
+        rows = np.atleast_2d(np.asarray(rows, dtype=float))
+        index = [model.parameters.index(n) for n in names]
+        p0 = model.parameter_values()
+        s0 = model.initial_state(p0)
+        P = np.repeat(p0[:, None], len(rows), axis=1)
+        P[index, :] = rows.T
+        first = 1.0 if zz.first == "starboard" else -1.0
+        out = np.full((len(rows), len(ZIGZAG_INDICES)), np.nan)
+        steps = np.zeros(len(rows), dtype=int)
+        calls, wall = 0, 0.0
+        h0 = min(1e-3 * (self.t_end - self.t0), zz.time - self.t0) if zz.time > self.t0 else 1e-3
+        scalars = (ca.DM(self.rtol), ca.DM(self.atol), ca.DM(zz.time), ca.DM(abs(zz.value)), ca.DM(zz.heading),
+                   ca.DM(zz.initial_heading), ca.DM(first))
+        for start in range(0, len(rows), self.batch):
+            sl = slice(start, min(start + self.batch, len(rows)))
+            n = sl.stop - sl.start
+            C = np.zeros((self.n_c, self.batch))
+            C[0], C[1], C[2:2 + self.ns] = self.t0, h0, s0[:, None]
+            C[2 + 2 * self.ns] = 1.0
+            Pb = np.repeat(P[:, sl][:, :1], self.batch, axis=1)
+            Pb[:, :n] = P[:, sl]
+            while True:
+                tic = time.perf_counter()
+                C = np.array(self.fn(C, Pb, *scalars))
+                wall += time.perf_counter() - tic
+                calls += 1
+                if not np.all(np.isfinite(C[:, :n])):
+                    raise DivergenceError("the zig-zag batch's integration is not finite")
+                if np.all(C[0, :n] >= self.t_end - 1e-9 * max(1.0, self.t_end)):
+                    break
+                if calls > max_calls:
+                    raise DivergenceError(f"the batch took more than {max_calls * ATTEMPTS:,} attempts per case")
+            z = C[3 + 2 * self.ns:10 + 2 * self.ns, :n]
+            steps[sl] = C[-1, :n]
+            switch = np.degrees(zz.heading)
+            out[sl, 0] = np.degrees(abs(zz.value))
+            out[sl, 1] = np.where(z[1] >= 2, np.degrees(z[4]) - switch, np.nan)
+            out[sl, 2] = np.where(z[1] >= 3, np.degrees(z[5]) - switch, np.nan)
+            out[sl, 3] = self.lpp / z[6]
+        return BatchResult(tuple(names), rows, out, steps, calls, wall, self.code)
+
+
+def batch_kind(scenario, model: ShipModel) -> str:
+    """"zigzag" or "turning": the manoeuvre a batch can integrate for this scenario (else an AnalysisError)."""
+    from ..forces.rudder import ZigzagCommand
+
+    rudder = next((f for f in scenario.forces if f.kind == "rudder"), None)
+    if rudder is not None and isinstance(rudder.inputs.command, ZigzagCommand):
+        return "zigzag"
+    if model.has_discrete:
+        raise AnalysisError("the batch integrates turning circles and zig-zags: this model has other switching logic")
+    if rudder is None or not model.breakpoints(model.parameter_values()).numel():
+        raise AnalysisError("the batch needs a turning circle (a rudder with a step command: its time is the "
+                            "execute) or a zig-zag")
+    return "turning"
+
+
+def batch_for(scenario, **options) -> TurningBatch | ZigzagBatch:
+    """The batch of a scenario: a zig-zag's (a rudder with a zigzag command) or a turning circle's."""
+    from ..forces.rudder import ZigzagCommand
+
+    rudder = next((f for f in scenario.forces if f.kind == "rudder"), None)
+    if rudder is not None and isinstance(rudder.inputs.command, ZigzagCommand):
+        return ZigzagBatch(scenario, **options)
+    return TurningBatch(ShipModel(scenario), **options)

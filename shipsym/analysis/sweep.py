@@ -44,9 +44,10 @@ SWEEP_KEYS = table(
     samples=Key("random samples {count, seed, uniform: {p: [low, high]}, normal: {p: {mean, std}}, "
                 "multivariate: {names, mean, covariance}} (SI numbers in the multivariate normal)", "mapping",
                 condition="one of grid, cases or samples"),
-    integrator=Key("runs: one run per case (the scenario's solver); batch: turning circles integrated together "
-                   "in one compiled call, DOPRI5 per case with the scenario's rtol, atol, the indices' events "
-                   "inside (keeps the turning indices only)", "string", required=False, default="runs",
+    integrator=Key("runs: one run per case (the scenario's solver); batch: turning circles or zig-zags "
+                   "integrated together in one compiled call, DOPRI5 per case with the scenario's rtol, atol, the "
+                   "indices' events (and a zig-zag's reversals) inside (keeps the indices only)", "string",
+                   required=False, default="runs",
                    choices=("runs", "batch"), why_default="each case as `shipsym run` would run it"),
 )
 KEEP_KEYS = table(
@@ -263,9 +264,12 @@ def load_sweep_spec(path: str | Path) -> SweepSpec:
         if at or extremes or series or not keep_indices:
             raise ScenarioError(sweep.sub("integrator"), "the batch keeps the turning indices only: remove keep.at, "
                                 "keep.extremes and keep.series (or use integrator: runs)")
-        if model.has_discrete or not model.breakpoints(model.parameter_values()).numel():
-            raise ScenarioError(sweep.sub("integrator"), "the batch integrates turning circles (a rudder with a step "
-                                "command, no switching logic): use integrator: runs")
+        from .batch import batch_kind
+
+        try:
+            batch_kind(ship, model)
+        except AnalysisError as exc:
+            raise ScenarioError(sweep.sub("integrator"), f"{exc}: use integrator: runs") from None
     if spec.runs > MAX_RUNS:
         raise ScenarioError("sweep", f"{spec.runs:,} runs: more than {MAX_RUNS:,}")
     size = 8.0 * spec.runs * (len(series) * len(times) + len(at) + 2 * len(extremes) + len(INDEX_UNITS)
@@ -371,15 +375,16 @@ def sweep(spec: SweepSpec | str | Path, *, workers: int = 2, dask_address: str |
 
 
 def _batch(spec: SweepSpec, rows: np.ndarray, progress, announce) -> list[dict[str, Any]]:
-    """The turning indices of every case by the batch integrator (`batch.TurningBatch`), in this process."""
-    from .batch import INDICES, TurningBatch
+    """The manoeuvre indices of every case by the batch integrator (`batch.TurningBatch`, `batch.ZigzagBatch`), in
+    this process."""
+    from .batch import batch_for
 
-    batch = TurningBatch(spec.model)
+    batch = batch_for(spec.ship)
     tic = time.perf_counter()
     first = batch.run(spec.names, rows[:batch.batch])
     if announce is not None:
         per = (time.perf_counter() - tic) / len(first.rows)
-        announce(f"{spec.name}: {spec.runs:,} turning circles of {spec.ship.name} in batches of {batch.batch}, about "
+        announce(f"{spec.name}: {spec.runs:,} manoeuvres of {spec.ship.name} in batches of {batch.batch}, about "
                  f"{per * spec.runs:.3g} s ({per * 1e3:.3g} ms a case)")
     parts = [first.indices]
     for start in range(batch.batch, len(rows), batch.batch):
@@ -389,9 +394,9 @@ def _batch(spec: SweepSpec, rows: np.ndarray, progress, announce) -> list[dict[s
     table = np.vstack(parts)
     if np.isnan(table).any():
         bad = int(np.argmax(np.isnan(table).any(axis=1)))
-        raise AnalysisError(f"case {bad} ({dict(zip(spec.names, rows[bad]))}): the heading does not change by 180 "
-                            "deg by t_end: not a complete turning circle")
-    return [dict(zip(INDICES, map(float, r))) for r in table]
+        raise AnalysisError(f"case {bad} ({dict(zip(spec.names, rows[bad]))}): the manoeuvre is not complete by "
+                            "t_end (a turn short of 180 deg, a zig-zag short of three reversals)")
+    return [dict(zip(batch.indices, map(float, r))) for r in table]
 
 
 def _dataset(spec: SweepSpec, results: list[dict[str, Any]]) -> "xr.Dataset":  # noqa: F821

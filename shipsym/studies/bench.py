@@ -450,6 +450,14 @@ def run_batch_benchmark(n_cases: int = 1000) -> dict[str, float]:
         out[f"batch_per_turn_ratio_{tol:g}"] = per / wall
     print("  goal: a batch's turn costs at most one turn run alone (ratio <= 1), 1000 turns under 1 s per core "
           f"(reference machine {REFERENCE['batch s']:g} s at 1e-6)")
+    from ..analysis.batch import ZigzagBatch
+
+    zz = ZigzagBatch(load_scenario(_scenario_path("kvlcc2_zigzag_10_stbd.yaml")), rtol=1e-6, atol=1e-6)
+    zz.run(names, rows[:2])
+    result = zz.run(names, rows)
+    print(f"  {n_cases} 10/10 zig-zags, 900 s each, reversals located as events, rtol 1e-6: {result.wall_time:.2f} s "
+          f"({result.wall_time / n_cases * 1e3:.2f} ms a zig-zag, {result.steps.mean():.0f} steps)")
+    out["batch_zigzags_s"] = result.wall_time
     return out
 
 

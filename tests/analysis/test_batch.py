@@ -71,3 +71,24 @@ def test_what_the_batch_refuses():
     towed = shipsym.ShipModel(shipsym.load_scenario(SCENARIOS / "towed_box.yaml"))
     with pytest.raises(AnalysisError, match="needs a turning circle"):
         TurningBatch(towed)
+
+
+def test_zigzag_overshoots_are_the_limit_of_shipsyms_stepped_reversals():
+    """shipsym's zig-zag reverses the rudder after the RK4 step that crossed the switching heading (an error of
+    the order of dt); the batch locates each reversal on the dense output: its overshoots are the dt -> 0 limit
+    of the stepped runs (Richardson extrapolation of dt = 0.02 s and 0.01 s)."""
+    from shipsym.analysis.batch import ZIGZAG_INDICES, ZigzagBatch
+
+    sc = shipsym.load_scenario(SCENARIOS / "kvlcc2_zigzag_10_stbd.yaml")
+    batch = ZigzagBatch(sc, batch=2, rtol=1e-10, atol=1e-10)
+    got = dict(zip(ZIGZAG_INDICES, batch.run(["rudder.area"], np.array([[112.5], [80.0]])).indices[0]))
+    runs = {}
+    for dt, every in ((0.02, 5), (0.01, 10)):  # outputs every 0.1 s
+        fine = sc.replace(simulation=sc.simulation.replace(dt=dt, output_every=every, solver="rk4"))
+        runs[dt] = shipsym.manoeuvre_indices(shipsym.simulate(shipsym.ShipModel(fine))).values
+    for name in ("first_overshoot", "second_overshoot"):
+        limit = 2 * runs[0.01][name] - runs[0.02][name]
+        assert got[name] == pytest.approx(limit, abs=3e-3), name
+        assert abs(got[name] - runs[0.02][name]) > abs(got[name] - runs[0.01][name])  # the runs converge to it
+    assert got["rudder_angle"] == 10.0
+    assert got["length_time"] == pytest.approx(runs[0.01]["length_time"], rel=1e-6)
