@@ -110,15 +110,20 @@ def zigzag_indices(ds: xr.Dataset, lpp: float, rudder: str = "rudder") -> Indice
     LV = lpp / U0
     values = {"rudder_angle": angle, "first_overshoot": float(first), "second_overshoot": float(second),
               "length_time": LV}
-    criteria = {}
-    if abs(angle - 10) < 0.5:
-        lim1 = 10.0 if LV < 10 else (20.0 if LV >= 30 else 5 + 0.5 * LV)
-        lim2 = 25.0 if LV < 10 else (40.0 if LV >= 30 else 17.5 + 0.75 * LV)
-        criteria["first_overshoot"] = (float(first), lim1, first <= lim1)
-        criteria["second_overshoot"] = (float(second), lim2, second <= lim2)
-    elif abs(angle - 20) < 0.5:
-        criteria["first_overshoot"] = (float(first), 25.0, first <= 25.0)
+    criteria = {name: (float(values[name]), limit, values[name] <= limit)
+                for name, limit in zigzag_limits(angle, LV).items()}
     return Indices(f"{angle:g}/{angle:g} zig-zag", values, criteria)
+
+
+def zigzag_limits(angle: float, length_time: float) -> dict[str, float]:
+    """IMO MSC.137(76)'s overshoot limits (deg) of a 10°/10° or 20°/20° zig-zag, by L/V (s); none for others."""
+    LV = length_time
+    if abs(angle - 10) < 0.5:
+        return {"first_overshoot": 10.0 if LV < 10 else (20.0 if LV >= 30 else 5 + 0.5 * LV),
+                "second_overshoot": 25.0 if LV < 10 else (40.0 if LV >= 30 else 17.5 + 0.75 * LV)}
+    if abs(angle - 20) < 0.5:
+        return {"first_overshoot": 25.0}
+    return {}
 
 
 def angle_switch(ds: xr.Dataset, default: float) -> float:

@@ -16,14 +16,18 @@ def test_crossing_area_interpolates_and_says_when_none_passes():
 
 
 def test_uncertainty_asks_for_a_larger_rudder():
-    captive, early = rudder_design_study(samples=100, areas=(35.0, 45.0, 55.0))
+    captive, early = rudder_design_study(samples=100, areas=(50.0, 60.0, 80.0))
     for case in (captive, early):
         nominal = case.smallest_area("nominal")
-        assert 35.0 < nominal < 45.0  # advance 4.5 L is crossed near 39 m² (the KVLCC2 has 112.5 m²)
+        # the 10/10 zig-zag's second overshoot (40 deg) binds near 58 m² (the turn's advance near 39 m²)
+        assert 50.0 < nominal < 60.0
         assert case.smallest_area("first_order") >= nominal
         for c in case.cases:
             assert tuple(c.propagation.of) == tuple(CRITERIA)
-    # captive tests pin the coefficients down: within a few m² of the nominal area; a 10 % spread does not
-    assert captive.smallest_area("first_order") - captive.smallest_area("nominal") < 3.0
-    assert early.smallest_area("first_order") - early.smallest_area("nominal") > 5.0
-    assert early.smallest_area("monte_carlo") > early.smallest_area("nominal") + 5.0
+            assert c.zigzag_ok.shape == (100, 2)
+            assert c.monte_carlo_compliance() <= c.monte_carlo_compliance(zigzags=False)
+    # a wider spread of the coefficients asks for more area to meet the criteria with 95 % confidence
+    wide = early.smallest_area("monte_carlo")  # NaN: not even the largest area studied is 95 % sure
+    assert captive.smallest_area("monte_carlo") > captive.smallest_area("nominal")
+    assert np.isnan(wide) or wide > captive.smallest_area("monte_carlo")
+    assert early.cases[-1].monte_carlo_compliance() < captive.cases[-1].monte_carlo_compliance()
