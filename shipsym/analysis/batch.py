@@ -425,6 +425,7 @@ class ZigzagBatch:
         per_case = ca.Function("zigzag_case", args, [loop(*args)[:, -1]])
         fn = per_case.map(batch)
         self.n_c = n_c
+        self._loop, self._args = loop, args
         built = compile_functions([fn], "zigzag_batch") if compiled else {fn.name(): fn}
         self.fn = built[fn.name()]
         self.code = "compiled" if built[fn.name()] is not fn else "interpreted"
@@ -497,3 +498,48 @@ def batch_for(scenario, **options) -> TurningBatch | ZigzagBatch:
     if rudder is not None and isinstance(rudder.inputs.command, ZigzagCommand):
         return ZigzagBatch(scenario, **options)
     return TurningBatch(ShipModel(scenario), **options)
+
+
+def zigzag_sensitivities(scenario, names: Sequence[str], p_values: np.ndarray, rtol: float | None = None,
+                         atol: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The zig-zag's indices (ZIGZAG_INDICES) and their exact derivatives with respect to `names` (at the
+    parameter values `p_values`, SI): forward AD through the batch's DOPRI5 (its step control, the located
+    reversals and extremes included), the tangents carried from call to call."""
+    zb = ZigzagBatch(scenario, batch=1, rtol=rtol, atol=atol, compiled=False)
+    model, zz = zb.model, zb.zigzag
+    index = [model.parameters.index(n) for n in names]
+    n = len(index)
+    c, p, *scalars = zb._args
+    dc = ca.MX.sym("dc", c.numel(), n)
+    out = zb._loop(c, p, *scalars)[:, -1]
+    seeds_p = ca.DM.zeros(p.numel(), n)
+    for j, k in enumerate(index):
+        seeds_p[k, j] = 1.0
+    dout = ca.jtimes(out, ca.vertcat(c, p), ca.vertcat(dc, seeds_p))
+    fn = ca.Function("zigzag_tangents", [c, dc, p, *scalars], [out, dout])
+    fn = compile_functions([fn], "zigzag_tangents")[fn.name()]
+    p0 = model.parameter_values()
+    p0[index] = p_values
+    s0 = model.initial_state(p0)
+    C = np.zeros(zb.n_c)
+    C[0], C[2:2 + zb.ns] = zb.t0, s0
+    C[1] = min(1e-3 * (zb.t_end - zb.t0), zz.time - zb.t0) if zz.time > zb.t0 else 1e-3
+    C[2 + 2 * zb.ns] = 1.0
+    dC = np.zeros((zb.n_c, n))
+    first = 1.0 if zz.first == "starboard" else -1.0
+    args = (zb.rtol, zb.atol, zz.time, abs(zz.value), zz.heading, zz.initial_heading, first)
+    for _ in range(10_000):
+        C, dC = (np.array(v) for v in fn(C, dC, p0, *args))
+        C = C.ravel()
+        if C[0] >= zb.t_end - 1e-9 * max(1.0, zb.t_end):
+            break
+    else:
+        raise DivergenceError("the zig-zag's tangent integration did not reach t_end")
+    z, dz = C[3 + 2 * zb.ns:10 + 2 * zb.ns], dC[3 + 2 * zb.ns:10 + 2 * zb.ns]
+    if z[1] < 3:
+        raise AnalysisError("fewer than three rudder reversals by t_end: run the zig-zag longer")
+    switch = np.degrees(zz.heading)
+    values = np.array([np.degrees(abs(zz.value)), np.degrees(z[4]) - switch, np.degrees(z[5]) - switch,
+                       zb.lpp / z[6]])
+    grads = np.vstack([np.zeros(n), np.degrees(dz[4]), np.degrees(dz[5]), -zb.lpp / z[6] ** 2 * dz[6]])
+    return values, grads

@@ -227,8 +227,8 @@ def _quantities(of: Sequence[str], model: ShipModel, grid: TimeGrid) -> tuple[li
 def _refuse_undifferentiable(model: ShipModel, wrt: Sequence[str], index: list[int], p0: np.ndarray) -> None:
     if model.has_discrete:
         raise AnalysisError("the model has switching logic (a zig-zag's rudder reversals are decided between steps, "
-                            "not located as events): its results are not differentiable by this method; use "
-                            "shipsym sweep for differences")
+                            "not located as events): its outputs at times are not differentiable by this method; "
+                            "a zig-zag's overshoots are (--of first_overshoot,second_overshoot)")
     P = model.parameters.symbols
     times = model.breakpoints(P)
     for name, k in zip(wrt, index):
@@ -256,7 +256,9 @@ def sensitivities(scenario: Scenario | ShipModel, of: Sequence[str], wrt: Sequen
         The run: the scenario's RK4 with its ``dt`` and output step (a model built from it keeps them).
     of : sequence of str
         Turning-circle indices (``advance``, ``transfer``, ``tactical_diameter``, ``time_to_90``,
-        ``time_to_180``, ``speed_ratio``) and outputs at output times (``psi@600``, ``propeller_thrust@300``).
+        ``time_to_180``, ``speed_ratio``) and outputs at output times (``psi@600``, ``propeller_thrust@300``);
+        for a zig-zag, ``first_overshoot`` and ``second_overshoot`` (deg): then by forward AD through the batch
+        integrator's DOPRI5, whose reversals are located as events.
     wrt : sequence of str
         Parameters by their model names (``mmg_hull.Y_v``, ``rudder.area``); a pattern (``mmg_hull.[YN]_*``)
         stands for every parameter it matches.
@@ -276,6 +278,10 @@ def sensitivities(scenario: Scenario | ShipModel, of: Sequence[str], wrt: Sequen
     """
     if isinstance(scenario, ShipModel):
         scenario = scenario.scenario
+    from .batch import ZIGZAG_INDICES
+
+    if of and all(q in ZIGZAG_INDICES for q in of) and batch_kind_or_none(scenario) == "zigzag":
+        return _zigzag(scenario, of, wrt, parameters)
     sim = scenario.simulation
     model = ShipModel(scenario.replace(simulation=replace(sim, solver="rk4")))
     wrt = expand_parameters(model, wrt)
@@ -302,6 +308,40 @@ def sensitivities(scenario: Scenario | ShipModel, of: Sequence[str], wrt: Sequen
             values.append(float(found[q].value))
             grads.append(np.asarray(found[q].grad))
     return Sensitivities(tuple(of), tuple(wrt), np.array(values), np.array(grads), p0[index])
+
+
+def batch_kind_or_none(scenario: Scenario) -> str | None:
+    """The batch's kind of manoeuvre for a scenario whose rudder has a zig-zag command, else None."""
+    from ..forces.rudder import ZigzagCommand
+
+    rudder = next((f for f in scenario.forces if f.kind == "rudder"), None)
+    return "zigzag" if rudder is not None and isinstance(rudder.inputs.command, ZigzagCommand) else None
+
+
+def _zigzag(scenario: Scenario, of: Sequence[str], wrt: Sequence[str],
+            parameters: Mapping[str, float] | None) -> Sensitivities:
+    """A zig-zag's overshoots and their derivatives: forward AD through the batch's DOPRI5, whose reversals are
+    located as events (`batch.zigzag_sensitivities`); the rudder's command angle is the zig-zag's, not a
+    parameter here."""
+    from .batch import ZIGZAG_INDICES, zigzag_sensitivities
+
+    model = ShipModel(scenario)
+    wrt = expand_parameters(model, wrt)
+    command = model.control("rudder", "command_angle")
+    if command is not None and command.name in wrt:
+        raise AnalysisError(f"{command.name}: a zig-zag's rudder angle is its command's (`angle:`), not a parameter "
+                            "of the run")
+    index = [model.parameters.index(n) for n in wrt]
+    p0 = model.parameter_values(parameters)
+    s0 = model.initial_state(p0)
+    for name, k in zip(wrt, index):
+        p = p0.copy()
+        p[k] += 1e-6 * max(1.0, abs(p[k]))
+        if not np.array_equal(model.initial_state(p), s0):
+            raise AnalysisError(f"{name} changes the initial state (which is computed, not differentiated)")
+    values, grads = zigzag_sensitivities(scenario, wrt, p0[index])
+    rows = [ZIGZAG_INDICES.index(q) for q in of]
+    return Sensitivities(tuple(of), tuple(wrt), values[rows], grads[rows], p0[index])
 
 
 def _trajectory(model: ShipModel, grid: TimeGrid, dt: float, p0: np.ndarray, index: list[int], turning: list[str],

@@ -31,7 +31,7 @@ def _sections(out: Path) -> list[tuple[str, Callable[[], list[str]]]]:
         ("the KVLCC2 from main particulars only", lambda: estimate_section(out)),
         ("steady states, course stability and the sailing polar", lambda: steady_section(out)),
         ("virtual towing tank: captive tests and identification", lambda: captive_section(out)),
-        ("which coefficients the turning indices depend on", lambda: turn_sensitivity_section(out)),
+        ("which coefficients the manoeuvre indices depend on", lambda: turn_sensitivity_section(out)),
         ("uncertainty of the turning indices from noisy captive tests", lambda: uncertainty_section(out)),
         ("rudder area under coefficient uncertainty", lambda: rudder_uncertainty_section(out)),
     ]

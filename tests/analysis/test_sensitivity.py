@@ -73,8 +73,10 @@ def test_what_is_not_differentiable_is_refused(turn):
     with pytest.raises(AnalysisError, match="forcing.x.rate changes the initial state"):
         sensitivities(towed, ["z@10"], ["forcing.x.rate"])
     zigzag = shipsym.load_scenario(SCENARIOS / "kvlcc2_zigzag_10_stbd.yaml")
-    with pytest.raises(AnalysisError, match="switching logic"):
+    with pytest.raises(AnalysisError, match="switching logic.*a zig-zag's overshoots are"):
         sensitivities(zigzag, ["psi@100"], ["rudder.area"])
+    with pytest.raises(AnalysisError, match="a zig-zag's rudder angle is its command's"):
+        sensitivities(zigzag, ["first_overshoot"], ["rudder.command_angle"])
     with pytest.raises(ScenarioError, match="not an output time"):
         sensitivities(turn, ["psi@100.25"], ["rudder.area"])
     with pytest.raises(ScenarioError, match="unknown quantity 'overshoot'"):
@@ -97,3 +99,26 @@ def test_command_writes_the_dataset(tmp_path, capsys):
     assert ds["normalised"].dims == ("quantity", "parameter")
     assert ds.attrs["scenario_name"] == "kvlcc2_turning_35_stbd" and "shipsym_version" in ds.attrs
     assert (tmp_path / "s.csv").read_text().count("\n") == 5
+
+
+def test_zigzag_overshoot_derivatives_equal_central_differences():
+    """A zig-zag's overshoots differentiated through the batch's DOPRI5 (reversals and extremes located as
+    events, the step control included) against central differences of the batch's own runs."""
+    from shipsym.analysis.batch import ZIGZAG_INDICES, ZigzagBatch
+
+    zigzag = shipsym.load_scenario(SCENARIOS / "kvlcc2_zigzag_10_stbd.yaml")
+    names = ["rudder.area", "mmg_hull.N_r"]
+    s = sensitivities(zigzag, ["first_overshoot", "second_overshoot"], names)
+    batch = ZigzagBatch(zigzag, batch=5)
+    rows = np.repeat(s.parameters[None, :], 5, axis=0)
+    h = 1e-5 * np.abs(s.parameters)
+    for j in range(2):
+        rows[1 + 2 * j, j] += h[j]
+        rows[2 + 2 * j, j] -= h[j]
+    table = batch.run(names, rows).indices[:, [ZIGZAG_INDICES.index(q) for q in s.of]]
+    np.testing.assert_allclose(s.values, table[0], rtol=1e-12)
+    for j in range(2):
+        fd = (table[1 + 2 * j] - table[2 + 2 * j]) / (2 * h[j])
+        assert np.all(np.abs(fd - s.derivatives[:, j]) <= 1e-5 * np.abs(s.derivatives[:, j])), (names[j], fd)
+    # a larger rudder checks the yaw sooner: smaller overshoots; more yaw damping (N_r more negative) too
+    assert np.all(s.derivatives[:, 0] < 0) and np.all(s.derivatives[:, 1] > 0)
