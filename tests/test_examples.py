@@ -15,7 +15,8 @@ EXAMPLES = sorted((SCENARIOS / "examples").glob("*.py"))
 def test_every_example_is_listed():
     assert {p.name for p in EXAMPLES} == {"turning_circle.py", "forced_run.py", "ocp_heading.py",
                                           "steady_and_captive.py", "own_ship.py", "zigzag.py",
-                                          "stability.py", "sailing_polar.py", "rudder_sweep.py", "fmu_turn.py"}
+                                          "stability.py", "sailing_polar.py", "rudder_sweep.py", "fmu_turn.py",
+                                          "sensitivity.py"}
 
 
 @pytest.mark.parametrize("script", EXAMPLES, ids=lambda p: p.stem)
@@ -49,6 +50,11 @@ def test_example_runs(script, tmp_path):
     elif script.stem == "own_ship":
         assert "Y'_v = -0.4097, N'_r = -0.0533" in out
         assert re.search(r"tactical diameter 4\.0[23] L at 15\.5 kn", out), out
+    elif script.stem == "sensitivity":
+        ranked = re.findall(r"tactical diameter: (\S+) +([-+][\d.]+)", out)
+        assert [n for n, _ in ranked][:3] == ["rudder.epsilon", "mmg_hull.N_v", "mmg_hull.N_r"], out
+        m = re.search(r"sigma ([\d.]+) \(first order\), ([\d.]+) \(Monte Carlo\)", out)
+        assert m and float(m[2]) == pytest.approx(float(m[1]), rel=0.1)  # 500 samples: about 3 % error
     elif script.stem == "fmu_turn":
         assert "inputs propeller.speed, rudder.command_angle" in out, out
         assert "CoSimulation: the track within 0.0e+00 m" in out  # the same RK4 steps: the same numbers
