@@ -25,8 +25,8 @@ from ..errors import AnalysisError, ScenarioError
 from ..scenario.spec import Scenario
 from ..solvers.base import MAX_CHUNK, TimeGrid
 from ..solvers.rk4 import rk4_chunk_function
-#: the indices this module differentiates (turning circle; the zig-zag's reversals are decided between steps,
-#: not located as events, so its overshoots are not differentiable functions of the parameters)
+#: the turning indices this module differentiates through the RK4 run (a zig-zag's overshoots are differentiated
+#: through the batch integrator, which locates the reversals the RK4 run decides between steps)
 TURNING = ("advance", "transfer", "tactical_diameter", "time_to_90", "time_to_180", "speed_ratio")
 
 

@@ -8,7 +8,8 @@ At each area the turn's indices and their spread come from `propagate` (first or
 sensitivities, and Monte Carlo on the batch); the same Monte Carlo samples run both zig-zags on the batch
 (reversals located as events). The confidence is one-sided (the criteria are upper limits): by Monte Carlo the
 fraction of samples meeting every criterion; to first order the turn's 95 % bound (nominal + 1.645 sigma) with
-the zig-zags at the nominal coefficients (their overshoots are not differentiable: no first order for them).
+the zig-zags at the nominal coefficients (a first-order bound of the zig-zags, from their batch sensitivities,
+is not computed here: the Monte Carlo covers them).
 """
 from __future__ import annotations
 
@@ -125,7 +126,7 @@ def _zigzag_ok(batch: ZigzagBatch, names: list[str], rows: np.ndarray) -> tuple[
 def design_cases(scenario: Scenario, names: list[str], mean: np.ndarray, cov: np.ndarray, label: str,
                  areas=AREAS, samples: int = 500, seed: int = NOISE_SEED) -> DesignCase:
     """The turn at each rudder area with the coefficients' uncertainty propagated, and the zig-zags of the same
-    Monte Carlo samples (their criteria by Monte Carlo only: the reversals are not differentiable)."""
+    Monte Carlo samples (their criteria by Monte Carlo only)."""
     rudder = scenario.force("rudder")
     area = rudder.parameter("area")
     zigzags = []
@@ -208,9 +209,9 @@ def rudder_uncertainty_section(out: Path) -> list[str]:
         f"section), and an assumed early-design spread of ±{REGRESSION_SPREAD:.0%} (1 σ, uncorrelated) on Y'_v, "
         "Y'_r, N'_v and N'_r. The Monte Carlo runs each sample's turn and both zig-zags on the batch integrator "
         f"(zig-zags to {ZIGZAG_END:g} s; one that has not reversed three times by then fails); the first-order "
-        "column takes the turn's 95 % bound and the zig-zags at the nominal coefficients (their overshoots are "
-        "not differentiable). `kvlcc2_rudder_area_uncertainty.png`: the turning indices (crosses: the Monte "
-        "Carlo's 95th percentiles).",
+        "column takes the turn's 95 % bound and the zig-zags at the nominal coefficients (no first-order bound of "
+        "the zig-zags here: the Monte Carlo covers them). `kvlcc2_rudder_area_uncertainty.png`: the turning "
+        "indices (crosses: the Monte Carlo's 95th percentiles).",
         "",
         f"| uncertainty | nominal coefficients | {CONFIDENCE:.0%} first order | {CONFIDENCE:.0%} Monte Carlo |",
         # the captive case's nominal coefficients are the identified ones, the early design's the vessel file's
