@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import Mapping, Sequence
+from typing import Sequence
 
 import casadi as ca
 import numpy as np
@@ -46,6 +46,18 @@ def _dense(x, r2, r3, r4, r5, theta):
 
 def _wrap(a):
     return ca.atan2(ca.sin(a), ca.cos(a))
+
+
+def _falsi(g, ga, gb, iterations: int = EVENT_ITERATIONS):
+    """theta in [0, 1] where g changes sign, g(0) = ga and g(1) = gb of opposite signs (regula falsi)."""
+    a, b = 0.0, 1.0
+    for _ in range(iterations):
+        m = a - ga * (b - a) / (gb - ga)
+        gm = g(m)
+        left = gm * ga < 0
+        b, gb, a, ga = ca.if_else(left, m, b), ca.if_else(left, gm, gb), ca.if_else(left, a, m), \
+            ca.if_else(left, ga, gm)
+    return a - ga * (b - a) / (gb - ga)
 
 
 def event_function(model: ShipModel, locate_events: bool = True) -> ca.Function:
@@ -79,16 +91,9 @@ def event_function(model: ShipModel, locate_events: bool = True) -> ca.Function:
     c0, s0 = ca.cos(psi0), ca.sin(psi0)
 
     def locate(level):
-        """theta in [0, 1] where the heading change passes `level` within the step (regula falsi)."""
+        """theta in [0, 1] where the heading change passes `level` within the step."""
         g = lambda th: dpsi + sign * _wrap(psi(_dense(x, r2, r3, r4, r5, th)) - psi(x)) - level  # noqa: E731
-        a, b, ga, gb = 0.0, 1.0, dpsi - level, dpsi_n - level
-        for _ in range(EVENT_ITERATIONS):
-            m = a - ga * (b - a) / (gb - ga)
-            gm = g(m)
-            left = gm * ga < 0
-            b, gb, a, ga = ca.if_else(left, m, b), ca.if_else(left, gm, gb), ca.if_else(left, a, m), \
-                ca.if_else(left, ga, gm)
-        return a - ga * (b - a) / (gb - ga)
+        return _falsi(g, dpsi - level, dpsi_n - level)
 
     if not locate_events:
         out += [ev[k] for k in range(6, N_EVENTS)]
@@ -125,6 +130,47 @@ def crossing_due(model: ShipModel) -> ca.Function:
     return ca.Function("crossing_due", [ev, x, r, accepted, sign], [due])
 
 
+def refuse_initial_state_parameters(model: ShipModel, names: Sequence[str], p0: np.ndarray, why: str) -> None:
+    """Refuse, naming it, a parameter whose change moves the initial state (which is computed from the
+    parameters, not integrated or differentiated): `why` says what that would break."""
+    s0 = model.initial_state(p0)
+    for name in names:
+        k = model.parameters.index(name)
+        probe = p0.copy()
+        probe[k] += 1e-6 * max(1.0, abs(probe[k]))
+        if not np.array_equal(model.initial_state(probe), s0):
+            raise AnalysisError(f"{name} changes the initial state ({why})")
+
+
+def zigzag_command(scenario):
+    """The scenario's rudder's zig-zag command, or None."""
+    from ..forces.rudder import ZigzagCommand
+
+    rudder = next((f for f in scenario.forces if f.kind == "rudder"), None)
+    command = rudder.inputs.command if rudder is not None else None
+    return command if isinstance(command, ZigzagCommand) else None
+
+
+def first_stage_function(model: ShipModel) -> ca.Function:
+    """(fresh, t, x, k, t_start, t_stop, p) -> k1: the first stage on the segment's own side (after a breakpoint,
+    an event or at the start), only then evaluated (a conditional: the generated C takes one branch), else k,
+    the last stage of the step before (FSAL)."""
+    ns = model.n_states
+    t, x, k, a, b = ca.MX.sym("t"), ca.MX.sym("x", ns), ca.MX.sym("k", ns), ca.MX.sym("a"), ca.MX.sym("b")
+    p = ca.MX.sym("p", model.parameters.size)
+    keep = ca.Function("keep", [t, x, k, a, b, p], [k])
+    refresh = ca.Function("refresh", [t, x, k, a, b, p],
+                          [model.rhs_core(inside_segment(t, a, b), x, p, model.derived(p))])
+    return ca.Function.conditional("first_stage", [keep], refresh)
+
+
+def segment(stops, t, tol, t0=-1e300):
+    """[t_start, t_stop]: the stops (breakpoints, the end) around t (t_start at least t0)."""
+    t_stop = ca.mmin(ca.if_else(stops > t + tol, stops, 1e300))
+    t_start = ca.fmax(ca.mmax(ca.if_else(stops <= t + tol, stops, -1e300)), t0)
+    return t_start, t_stop
+
+
 def batch_attempt_function(model: ShipModel, t_end: float) -> ca.Function:
     """One attempt of one case, its segment between breakpoints found from its parameters: (c, p, rtol, atol,
     t_exec, sign, lpp) -> c, with c = [t, h, x, k1, fresh, events, accepted steps]."""
@@ -139,22 +185,9 @@ def batch_attempt_function(model: ShipModel, t_end: float) -> ca.Function:
     d = model.derived(p)
     t, h, x, k1, fresh = c[0], c[1], c[2:2 + ns], c[2 + ns:2 + 2 * ns], c[2 + 2 * ns]
     ev, steps = c[3 + 2 * ns:3 + 2 * ns + N_EVENTS], c[-1]
-    bps = ca.vertcat(model.breakpoints(p), t_end)
-    tol = 1e-12 * ca.fmax(1.0, t_end)
-    big = 1e300
-    after = ca.if_else(bps > t + tol, bps, big)
-    t_stop = ca.mmin(after)
-    before = ca.if_else(bps <= t + tol, bps, -big)
-    t_start = ca.fmax(ca.mmax(before), -big)
-    # the first stage on the segment's own side (after a breakpoint, or at the start): only then evaluated
-    # (a conditional: the generated C takes one branch), else the last stage of the step before (FSAL)
-    tt, xx, kk, t0s, t1s = ca.MX.sym("t"), ca.MX.sym("x", ns), ca.MX.sym("k", ns), ca.MX.sym("a"), ca.MX.sym("b")
-    pp = ca.MX.sym("p", model.parameters.size)
-    keep = ca.Function("keep", [tt, xx, kk, t0s, t1s, pp], [kk])
-    refresh = ca.Function("refresh", [tt, xx, kk, t0s, t1s, pp],
-                          [model.rhs_core(inside_segment(tt, t0s, t1s), xx, pp, model.derived(pp))])
-    first_stage = ca.Function.conditional("first_stage", [keep], refresh)
-    k1 = first_stage(fresh > 0.5, t, x, k1, t_start, t_stop, p)
+    tol = 1e-12 * max(1.0, t_end)
+    t_start, t_stop = segment(ca.vertcat(model.breakpoints(p), t_end), t, tol)
+    k1 = first_stage_function(model)(fresh > 0.5, t, x, k1, t_start, t_stop, p)
     c_next, record = step(ca.vertcat(t, h, x, k1), t_start, t_stop, p, d, rtol, atol)
     accepted = record[0] > 0.5
     landed = ca.logic_and(accepted, ca.fabs(c_next[0] - t_stop) <= tol)
@@ -177,14 +210,15 @@ class BatchResult:
 
     names: tuple[str, ...]
     rows: np.ndarray
-    indices: np.ndarray  #: cases x INDICES
+    indices: np.ndarray  #: cases x labels
+    labels: tuple[str, ...]  #: the indices' names (INDICES or ZIGZAG_INDICES)
     steps: np.ndarray  #: accepted steps per case
     calls: int
     wall_time: float  #: s, the compiled calls
     code: str
 
     def __getitem__(self, index: str) -> np.ndarray:
-        return self.indices[:, INDICES.index(index)]
+        return self.indices[:, self.labels.index(index)]
 
 
 class TurningBatch:
@@ -227,12 +261,8 @@ class TurningBatch:
         p0 = model.parameter_values()
         P = np.repeat(p0[:, None], len(rows), axis=1)
         P[index, :] = rows.T
+        refuse_initial_state_parameters(model, names, p0, "the batch starts every case from one")
         s0 = model.initial_state(p0)
-        for j, k in enumerate(index):
-            probe = p0.copy()
-            probe[k] += 1e-6 * max(1.0, abs(probe[k]))
-            if not np.array_equal(model.initial_state(probe), s0):
-                raise AnalysisError(f"{names[j]} changes the initial state: the batch starts every case from one")
         breaks = np.array([model.breakpoints(P[:, i]).full().ravel() for i in range(len(rows))])
         t_exec = breaks.min(axis=1)
         sign = np.sign(P[self.command.index, :]) if self.command else np.ones(len(rows))
@@ -277,13 +307,7 @@ class TurningBatch:
             out[sl, 3] = np.where(found90, ev[7], np.nan)
             out[sl, 4] = np.where(found180, ev[11], np.nan)
             out[sl, 5] = final / ev[4]
-        return BatchResult(tuple(names), rows, out, steps, calls, wall, self.code)
-
-
-def turning_batch(model: ShipModel, names: Sequence[str], rows: np.ndarray,
-                  options: Mapping[str, float] | None = None) -> BatchResult:
-    """The turning indices of many parameter rows of one model, integrated together (see the module)."""
-    return TurningBatch(model, **dict(options or {})).run(names, rows)
+        return BatchResult(tuple(names), rows, out, INDICES, steps, calls, wall, self.code)
 
 
 # -- zig-zags: the reversals located as events ------------------------------------------------------------------
@@ -300,18 +324,6 @@ def _heading_rate(model: ShipModel, s):
     e = euler_angles(s[att] / ca.norm_2(s[att]))
     w = s[vel]
     return (w[4] * ca.sin(e[0]) + w[5] * ca.cos(e[0])) / ca.cos(e[1])
-
-
-def _falsi(g, ga, gb, iterations: int = EVENT_ITERATIONS):
-    """theta in [0, 1] where g changes sign, g(0) = ga and g(1) = gb of opposite signs (regula falsi)."""
-    a, b = 0.0, 1.0
-    for _ in range(iterations):
-        m = a - ga * (b - a) / (gb - ga)
-        gm = g(m)
-        left = gm * ga < 0
-        b, gb, a, ga = ca.if_else(left, m, b), ca.if_else(left, gm, gb), ca.if_else(left, a, m), \
-            ca.if_else(left, ga, gm)
-    return a - ga * (b - a) / (gb - ga)
 
 
 def zigzag_step_function(model: ShipModel) -> ca.Function:
@@ -366,14 +378,13 @@ class ZigzagBatch:
 
     def __init__(self, scenario, batch: int = 250, rtol: float | None = None, atol: float | None = None,
                  compiled: bool = True) -> None:
-        from ..forces.rudder import ConstantCommand, ZigzagCommand
+        from ..forces.rudder import ConstantCommand
 
-        rudder = next((f for f in scenario.forces if f.kind == "rudder"), None)
-        command = rudder.inputs.command if rudder is not None else None
-        if not isinstance(command, ZigzagCommand):
+        command = zigzag_command(scenario)
+        if command is None:
             raise AnalysisError("the zig-zag batch needs a rudder with a zigzag command")
         self.zigzag = command
-        forces = tuple(f.with_command(ConstantCommand(0.0)) if f is rudder else f for f in scenario.forces)
+        forces = tuple(f.with_command(ConstantCommand(0.0)) if f.kind == "rudder" else f for f in scenario.forces)
         model = ShipModel(scenario.replace(forces=forces))
         self.model, self.batch = model, batch
         sim = model.simulation
@@ -398,15 +409,8 @@ class ZigzagBatch:
         p_eff = p + ca.DM(unit) * (z[0] * z[2] * angle - p[self.k_cmd])  # 0 before the execute
         d = model.derived(p)
         tol = 1e-12 * max(1.0, self.t_end)
-        stops = ca.vertcat(t_exec, self.t_end)
-        t_stop = ca.mmin(ca.if_else(stops > t + tol, stops, 1e300))
-        t_start = ca.fmax(ca.mmax(ca.if_else(stops <= t + tol, stops, -1e300)), self.t0)
-        tt, xx, kk, aa, bb = ca.MX.sym("t"), ca.MX.sym("x", ns), ca.MX.sym("k", ns), ca.MX.sym("a"), ca.MX.sym("b")
-        pp = ca.MX.sym("p", model.parameters.size)
-        keep = ca.Function("keep", [tt, xx, kk, aa, bb, pp], [kk])
-        refresh = ca.Function("refresh", [tt, xx, kk, aa, bb, pp],
-                              [model.rhs_core(inside_segment(tt, aa, bb), xx, pp, model.derived(pp))])
-        k1 = ca.Function.conditional("first_stage", [keep], refresh)(fresh > 0.5, t, x, k1, t_start, t_stop, p_eff)
+        t_start, t_stop = segment(ca.vertcat(t_exec, self.t_end), t, tol, self.t0)
+        k1 = first_stage_function(model)(fresh > 0.5, t, x, k1, t_start, t_stop, p_eff)
         c_next, record = step(ca.vertcat(t, h, x, k1), t_start, t_stop, p_eff, d, rtol_, atol_)
         accepted = record[0] > 0.5
         z_next, t_cut, x_cut, cut = after(z, t, record[2], x, record[3 + ns:3 + 5 * ns], accepted, t_exec, switch,
@@ -472,16 +476,14 @@ class ZigzagBatch:
             out[sl, 1] = np.where(z[1] >= 2, np.degrees(z[4]) - switch, np.nan)
             out[sl, 2] = np.where(z[1] >= 3, np.degrees(z[5]) - switch, np.nan)
             out[sl, 3] = self.lpp / z[6]
-        return BatchResult(tuple(names), rows, out, steps, calls, wall, self.code)
+        return BatchResult(tuple(names), rows, out, ZIGZAG_INDICES, steps, calls, wall, self.code)
 
 
 def batch_kind(scenario, model: ShipModel) -> str:
     """"zigzag" or "turning": the manoeuvre a batch can integrate for this scenario (else an AnalysisError)."""
-    from ..forces.rudder import ZigzagCommand
-
-    rudder = next((f for f in scenario.forces if f.kind == "rudder"), None)
-    if rudder is not None and isinstance(rudder.inputs.command, ZigzagCommand):
+    if zigzag_command(scenario) is not None:
         return "zigzag"
+    rudder = next((f for f in scenario.forces if f.kind == "rudder"), None)
     if model.has_discrete:
         raise AnalysisError("the batch integrates turning circles and zig-zags: this model has other switching logic")
     if rudder is None or not model.breakpoints(model.parameter_values()).numel():
@@ -492,10 +494,7 @@ def batch_kind(scenario, model: ShipModel) -> str:
 
 def batch_for(scenario, **options) -> TurningBatch | ZigzagBatch:
     """The batch of a scenario: a zig-zag's (a rudder with a zigzag command) or a turning circle's."""
-    from ..forces.rudder import ZigzagCommand
-
-    rudder = next((f for f in scenario.forces if f.kind == "rudder"), None)
-    if rudder is not None and isinstance(rudder.inputs.command, ZigzagCommand):
+    if zigzag_command(scenario) is not None:
         return ZigzagBatch(scenario, **options)
     return TurningBatch(ShipModel(scenario), **options)
 

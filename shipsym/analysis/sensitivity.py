@@ -25,6 +25,7 @@ from ..errors import AnalysisError, ScenarioError
 from ..scenario.spec import Scenario
 from ..solvers.base import MAX_CHUNK, TimeGrid
 from ..solvers.rk4 import rk4_chunk_function
+from .batch import ZIGZAG_INDICES, refuse_initial_state_parameters, zigzag_command, zigzag_sensitivities
 #: the turning indices this module differentiates through the RK4 run (a zig-zag's overshoots are differentiated
 #: through the batch integrator, which locates the reversals the RK4 run decides between steps)
 TURNING = ("advance", "transfer", "tactical_diameter", "time_to_90", "time_to_180", "speed_ratio")
@@ -237,13 +238,8 @@ def _refuse_undifferentiable(model: ShipModel, wrt: Sequence[str], index: list[i
         if any(ca.is_equal(times[i], P[k]) for i in range(times.numel())):
             raise AnalysisError(f"{name} is the time of a step in the model (a step command's time): the run is "
                                 "not differentiable with respect to it")
-    s0 = model.initial_state(p0)
-    for name, k in zip(wrt, index):
-        p = p0.copy()
-        p[k] += 1e-6 * max(1.0, abs(p[k]))
-        if not np.array_equal(model.initial_state(p), s0):
-            raise AnalysisError(f"{name} changes the initial state (which is computed, not differentiated): "
-                                "differentiate with respect to a parameter of the forces")
+    refuse_initial_state_parameters(model, wrt, p0, "which is computed, not differentiated: differentiate with "
+                                    "respect to a parameter of the forces")
 
 
 def sensitivities(scenario: Scenario | ShipModel, of: Sequence[str], wrt: Sequence[str],
@@ -278,9 +274,7 @@ def sensitivities(scenario: Scenario | ShipModel, of: Sequence[str], wrt: Sequen
     """
     if isinstance(scenario, ShipModel):
         scenario = scenario.scenario
-    from .batch import ZIGZAG_INDICES
-
-    if of and all(q in ZIGZAG_INDICES for q in of) and batch_kind_or_none(scenario) == "zigzag":
+    if of and all(q in ZIGZAG_INDICES for q in of) and zigzag_command(scenario) is not None:
         return _zigzag(scenario, of, wrt, parameters)
     sim = scenario.simulation
     model = ShipModel(scenario.replace(simulation=replace(sim, solver="rk4")))
@@ -310,21 +304,11 @@ def sensitivities(scenario: Scenario | ShipModel, of: Sequence[str], wrt: Sequen
     return Sensitivities(tuple(of), tuple(wrt), np.array(values), np.array(grads), p0[index])
 
 
-def batch_kind_or_none(scenario: Scenario) -> str | None:
-    """The batch's kind of manoeuvre for a scenario whose rudder has a zig-zag command, else None."""
-    from ..forces.rudder import ZigzagCommand
-
-    rudder = next((f for f in scenario.forces if f.kind == "rudder"), None)
-    return "zigzag" if rudder is not None and isinstance(rudder.inputs.command, ZigzagCommand) else None
-
-
 def _zigzag(scenario: Scenario, of: Sequence[str], wrt: Sequence[str],
             parameters: Mapping[str, float] | None) -> Sensitivities:
     """A zig-zag's overshoots and their derivatives: forward AD through the batch's DOPRI5, whose reversals are
     located as events (`batch.zigzag_sensitivities`); the rudder's command angle is the zig-zag's, not a
     parameter here."""
-    from .batch import ZIGZAG_INDICES, zigzag_sensitivities
-
     model = ShipModel(scenario)
     wrt = expand_parameters(model, wrt)
     command = model.control("rudder", "command_angle")
@@ -333,12 +317,7 @@ def _zigzag(scenario: Scenario, of: Sequence[str], wrt: Sequence[str],
                             "of the run")
     index = [model.parameters.index(n) for n in wrt]
     p0 = model.parameter_values(parameters)
-    s0 = model.initial_state(p0)
-    for name, k in zip(wrt, index):
-        p = p0.copy()
-        p[k] += 1e-6 * max(1.0, abs(p[k]))
-        if not np.array_equal(model.initial_state(p), s0):
-            raise AnalysisError(f"{name} changes the initial state (which is computed, not differentiated)")
+    refuse_initial_state_parameters(model, wrt, p0, "which is computed, not differentiated")
     values, grads = zigzag_sensitivities(scenario, wrt, p0[index])
     rows = [ZIGZAG_INDICES.index(q) for q in of]
     return Sensitivities(tuple(of), tuple(wrt), values[rows], grads[rows], p0[index])
