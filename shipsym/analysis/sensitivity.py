@@ -212,8 +212,8 @@ def _quantities(of: Sequence[str], model: ShipModel, grid: TimeGrid) -> tuple[li
                 t = float(when.rstrip("s").strip())
             except ValueError:
                 raise ScenarioError("--of", f"{q!r}: expected VARIABLE@TIME (seconds), e.g. psi@600") from None
-            k = int(np.argmin(np.abs(times - t)))
-            if abs(times[k] - t) > 1e-9 * max(1.0, abs(t)):
+            k = int(np.argmin(np.abs(times - t))) if np.isfinite(t) else 0
+            if not np.isfinite(t) or abs(times[k] - t) > 1e-9 * max(1.0, abs(t)):
                 raise ScenarioError("--of", f"{q!r}: {t:g} s is not an output time (every {grid.output_step:g} s "
                                     f"from {grid.t0:g} s to {times[-1]:g} s)")
             at.append((var, k))

@@ -79,6 +79,8 @@ def test_what_is_not_differentiable_is_refused(turn):
         sensitivities(zigzag, ["first_overshoot"], ["rudder.command_angle"])
     with pytest.raises(ScenarioError, match="not an output time"):
         sensitivities(turn, ["psi@100.25"], ["rudder.area"])
+    with pytest.raises(ScenarioError, match="psi@nan': nan s is not an output time"):
+        sensitivities(turn, ["psi@nan"], ["rudder.area"])
     with pytest.raises(ScenarioError, match="unknown quantity 'overshoot'"):
         sensitivities(turn, ["overshoot"], ["rudder.area"])
     short = turn.replace(simulation=turn.simulation.replace(t_end=100.0))
