@@ -713,8 +713,10 @@ def build_parser() -> argparse.ArgumentParser:
     est = vsub.add_parser("estimate", help="MMG coefficients from main particulars by published regressions")
     est.add_argument("particulars", help="a particulars file (YAML; `shipsym schema particulars` lists its keys)")
     est.add_argument("-o", "--output", required=True, help="the vessel file to write (.yaml)")
-    est.add_argument("--method", default="kijima", choices=("kijima", "clarke"),
-                     help="source of the linear hull derivatives (default kijima: Kijima et al. 1990, with trim)")
+    est.add_argument("--method", default="kijima", choices=("kijima", "yoshimura", "clarke"),
+                     help="hull derivatives: kijima (default; Kijima et al. 1990, full hulls, with trim), yoshimura "
+                     "(Yoshimura & Masumoto 2011, fine hulls, cubic terms) or clarke (Kijima's with the linear "
+                     "ones by Clarke et al. 1983)")
     est.set_defaults(func=_vessel_estimate)
     chk = vsub.add_parser("check", help="displacement, GM, radii of gyration, C', self-propulsion, a 35 deg turn")
     chk.add_argument("vessel", help="a vessel file (YAML), e.g. scenarios/vessels/kvlcc2.yaml")

@@ -49,7 +49,7 @@ def test_example_runs(script, tmp_path):
         assert float(re.search(r"Dieudonné loop width ([\d.]+) deg", out)[1]) > 0.3
     elif script.stem == "own_ship":
         assert "Y'_v = -0.4097, N'_r = -0.0533" in out
-        assert re.search(r"tactical diameter 4\.0[23] L at 15\.5 kn", out), out
+        assert re.search(r"tactical diameter 4\.1[67] L at 15\.5 kn", out), out
     elif script.stem == "sensitivity":
         ranked = re.findall(r"tactical diameter: (\S+) +([-+][\d.]+)", out)
         assert [n for n, _ in ranked][:3] == ["rudder.epsilon", "mmg_hull.N_v", "mmg_hull.N_r"], out

@@ -2,6 +2,7 @@
 # Every value is commented with its formula and source; 'assumed' marks a stated assumption that a test or a
 # better estimate should replace. Body origin: midship, centreline, calm waterline (x fwd, y stbd, z down).
 # C_b = 0.8100, L/B = 5.517, B/d = 2.788, C_b B/L = 0.1468, trim 0 m by the stern
+# WARNING: Yoshimura & Masumoto (2011/2012): C_b = 0.81 (0.51 … 0.65) outside the regression's database (used for X_vv, X_vr, X_rr, X_vvvv)
 name: KVLCC2 (estimated)
 source: estimated from main particulars by shipsym 0.3.0 (vessel estimate, method kijima)
 reference_density: 1025 kg/m^3
@@ -41,27 +42,27 @@ models:
       heave: 0.2
       roll: 0.05
       pitch: 0.2
-  mmg_hull:  # hull derivatives: linear by Kijima et al. (1990), nonlinear by Kijima et al. (1990), surge by Lee et al. (1998); added masses m_y, J_z by Clarke et al. (1983)
+  mmg_hull:  # hull derivatives: linear by Kijima et al. (1990), nonlinear by Kijima et al. (1990), surge by Yoshimura & Masumoto (2011/2012); added masses m_y, J_z by Clarke et al. (1983)
     m_x: 0.0146813  # 0.05 m', m' = 2 C_b B/L [Motora (1959) charts, 5 % taken]
     m_y: 0.243787  # pi (d/L) (1 + 0.16 C_b B/d - 5.1 (B/L)^2) [Clarke, Gedling & Hine (1983); L/B 4 … 9, B/d 2 … 4]
     J_z: 0.0126439  # pi (d/L) (1/12 + 0.017 C_b B/d - 0.33 B/L) [Clarke, Gedling & Hine (1983); L/B 4 … 9, B/d 2 … 4]
     R_0: 0.00869875  # Holtrop & Mennen (1982) R_T at the service speed 7.974 m/s (Fn 0.142; L_wl = 1.02 Lpp, no bulb, S_app = 2 A_R, assumed) / (1/2 rho L d U^2)
-    X_vv: -0.0111656  # 1.15 C_b B/L - 0.18 [Lee, Rhee & Kim (1998)]
-    X_vr: 0.0433748  # m'_y - 1.91 C_b B/L + 0.08 [Lee, Rhee & Kim (1998)]
-    X_rr: -0.00757432  # (-0.0027 + 0.0076 C_b d/B) L/d [Lee, Rhee & Kim (1998)]
-    X_vvvv: 0.119293  # -6.68 C_b B/L + 1.1 [Lee, Rhee & Kim (1998)]
+    X_vv: -0.0111656  # 1.15 C_b B/L - 0.18 [Yoshimura & Masumoto (2011/2012); C_b 0.51 … 0.65, L/B 2.6 … 7.1, B/d 2.17 … 4]
+    X_vr: -0.0433748  # -(m'_y - 1.91 C_b B/L + 0.08) [Yoshimura & Masumoto (2011/2012); C_b 0.51 … 0.65, L/B 2.6 … 7.1, B/d 2.17 … 4]
+    X_rr: -0.0129628  # -0.085 C_b B/L + 0.008 - x'_G m'_y [Yoshimura & Masumoto (2011/2012); C_b 0.51 … 0.65, L/B 2.6 … 7.1, B/d 2.17 … 4]
+    X_vvvv: 0.119293  # -6.68 C_b B/L + 1.1 [Yoshimura & Masumoto (2011/2012); C_b 0.51 … 0.65, L/B 2.6 … 7.1, B/d 2.17 … 4]
     Y_v: -0.409741  # -(pi/2 k + 1.4 C_b B/L)(1 + 0.67 tau'), k = 2d/L [Kijima et al. (1990); C_b 0.5 … 0.83, C_b B/L 0.06 … 0.155]
     Y_r: 0.0880875  # (m' + m'_x) - 1.5 C_b B/L (1 + 0.8 tau') [Kijima et al. (1990); C_b 0.5 … 0.83, C_b B/L 0.06 … 0.155]
-    Y_vvv: 0  # Kijima's form has |v'|v' instead (Y_vav)
+    Y_vvv: 0  # Kijima et al. (1990) has |v'|v' and |r'|r' terms instead
     Y_vvr: -0.214276  # Y'_bbr = 1.5 d C_b/B - 0.65 [Kijima et al. (1990); C_b 0.5 … 0.83, C_b B/L 0.06 … 0.155]
     Y_vrr: -0.405421  # -Y'_brr, Y'_brr = 5.95 d(1 - C_b)/B [Kijima et al. (1990); C_b 0.5 … 0.83, C_b B/L 0.06 … 0.155]
-    Y_rrr: 0  # Kijima's form has |r'|r' instead (Y_rar)
+    Y_rrr: 0  # Kijima et al. (1990) has |v'|v' and |r'|r' terms instead
     N_v: -0.13  # -k (1 - 0.27 tau' / l_beta), l_beta = N'_beta/Y'_beta [Kijima et al. (1990); C_b 0.5 … 0.83, C_b B/L 0.06 … 0.155]
     N_r: -0.0533  # -(0.54 k - k^2)(1 + 0.3 tau') [Kijima et al. (1990); C_b 0.5 … 0.83, C_b B/L 0.06 … 0.155]
-    N_vvv: 0  # Kijima's form has |v'|v' instead (N_vav)
+    N_vvv: 0  # Kijima et al. (1990) has |v'|v' and |r'|r' terms instead
     N_vvr: -0.138  # N'_bbr = -(57.5 (C_b B/L)^2 - 18.4 C_b B/L + 1.6) [Kijima et al. (1990); C_b 0.5 … 0.83, C_b B/L 0.06 … 0.155]
     N_vrr: 0.0952414  # -N'_brr, N'_brr = -(0.5 d C_b/B - 0.05) [Kijima et al. (1990); C_b 0.5 … 0.83, C_b B/L 0.06 … 0.155]
-    N_rrr: 0  # Kijima's form has |r'|r' instead (N_rar)
+    N_rrr: 0  # Kijima et al. (1990) has |v'|v' and |r'|r' terms instead
     Y_vav: -0.670345  # -Y'_bb, Y'_bb = 2.5 d(1 - C_b)/B + 0.5 [Kijima et al. (1990); C_b 0.5 … 0.83, C_b B/L 0.06 … 0.155]
     Y_rar: 0.0296356  # Y'_rr = 0.343 d C_b/B - 0.07 [Kijima et al. (1990); C_b 0.5 … 0.83, C_b B/L 0.06 … 0.155]
     N_vav: -0.000587586  # -N'_bb, N'_bb = -0.96 d(1 - C_b)/B + 0.066 [Kijima et al. (1990); C_b 0.5 … 0.83, C_b B/L 0.06 … 0.155]
@@ -90,7 +91,7 @@ models:
     gamma_R_positive: 0.442434  # 2.06 C_b B/L + 0.14 (one value for both signs of beta_R) [Kijima et al. (1990); C_b 0.5 … 0.83, C_b B/L 0.06 … 0.155]
     l_R: -0.9  # -0.9 [Kijima et al. (1990); C_b 0.5 … 0.83, C_b B/L 0.06 … 0.155]
     epsilon: 0.980679  # -156.2 (C_b B/L)^2 + 41.6 C_b B/L - 1.76 [Kijima et al. (1990); C_b 0.5 … 0.83, C_b B/L 0.06 … 0.155]
-    kappa: 0.5  # slipstream half developed at the rudder (momentum theory; assumed)
+    kappa: 0.5  # slipstream half developed at the rudder (momentum theory) [assumed]
     f_alpha: 3.04375  # 6.13 Lambda / (Lambda + 2.25), Lambda = 2.219 [Fujii & Tsuda (1961)]
     force_depth: 12.9 m  # mid-span of a rudder reaching the keel (assumed)
     rate_limit: 2.34 deg/s  # SOLAS II-1/29: 35 deg to 30 deg the other side in 28 s

@@ -5,6 +5,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ScenarioError
+from ..forces.wind import Sails, SailsInputs
+from ..forces.windage import Windage, WindageInputs
 from ..scenario.keys import Key, table
 from ..scenario.schema import Node
 from ..scenario.yamlfile import key_lines, located_in_file, read_text, read_yaml
@@ -41,6 +43,10 @@ PARTICULARS_INPUT_KEYS = table(
         pitch_ratio=Key("pitch ratio P/D at 0.7 R", between=(0.5, 1.4)),
         area_ratio=Key("expanded blade area ratio A_E/A_0", between=(0.3, 1.05)),
         blades=Key("number of blades", "integer", between=(2, 7)))),
+    windage=Key("the wind areas, for the windage model (Blendermann 1994): written into the vessel file",
+                "mapping", required=False, keys=Windage.KEYS, why_default="no windage model"),
+    sails=Key("the sails, for the sails model (ORC soft sails): written into the vessel file", "mapping",
+              required=False, keys=Sails.KEYS, why_default="no sails"),
 )
 
 
@@ -64,6 +70,8 @@ class Particulars:
     pitch_ratio: float
     area_ratio: float
     blades: int
+    windage: WindageInputs | None = None  #: the wind areas, if given
+    sails: SailsInputs | None = None  #: the sails, if given
 
     @property
     def draught(self) -> float:
@@ -109,6 +117,8 @@ def parse_particulars(node: Node) -> Particulars:
         pitch_ratio=prop.number("pitch_ratio", between=(0.5, 1.4)),
         area_ratio=prop.number("area_ratio", between=(0.3, 1.05)),
         blades=int(prop.number("blades", integer=True, between=(2, 7))),
+        windage=Windage.parse(node.node("windage"), None) if node.has("windage") else None,
+        sails=Sails.parse(node.node("sails"), None) if node.has("sails") else None,
     )
     rudder.finish()
     prop.finish()

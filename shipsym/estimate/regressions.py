@@ -15,8 +15,16 @@ the project's stored material, see the issue note):
   Nakiri (2003, MARSIM) state where the database predicts poorly: full ships with C_b > 0.83, C_b B/L > 0.155.
 - Clarke, Gedling & Hine (1983), "The application of manoeuvring criteria in hull design using linear theory",
   Trans. RINA 125: linear derivatives and the sway and yaw added masses.
-- Lee, Rhee & Kim (1998), "The prediction of ship's manoeuvring performance in the initial design stage",
-  PRADS: the surge derivatives X'_vv, X'_vr, X'_rr, X'_vvvv.
+- Yoshimura & Masumoto (2011), "Hydrodynamic database and manoeuvring prediction method with medium
+  high-speed merchant ships and fishing vessels", J. JASNAOE 14:63-73, doi 10.2534/jjasnaoe.14.63 (in English
+  at MARSIM 2012): the cubic hull terms of fine hulls (their Eqs. 14-16), the surge derivatives X'_vv, X'_vr,
+  X'_rr, X'_vvvv and the interaction set t_R, a_H, x'_H, l'_R, gamma_R, epsilon, kappa (Eqs. 17-18), fitted to
+  captive tests of merchant ships and fishing vessels with C_b 0.51 ... 0.65, L/B 2.6 ... 7.1, d/B 0.25 ... 0.46.
+  Their linear derivatives are Kijima's even-keel ones (Eq. 11, Y'_r - m'_x = 0.5 C_b B/L). They write the
+  drift angle beta = -v': terms odd in beta change sign here. The paper is not in the stored material: the
+  formulas were transcribed from restatements that cite its equation numbers, two of which agree term by term
+  (the sign of N'_vrr and the beta-to-v' mapping of X'_vr included); the trim corrections are left out (one
+  restatement only).
 - Fujii & Tsuda (1961): the rudder's lift gradient; Carlton (2012), Marine Propellers and Propulsion, as
   quoted by MAN Energy Solutions, "Basic principles of ship propulsion": the first estimates w = 0.5 C_b - 0.05
   and t = 0.6 w of a single-screw ship; Holtrop & Mennen (1982): the wetted surface; Kerlen (1970): the midship
@@ -53,28 +61,30 @@ class Range:
         """The range in words: 'C_b 0.5 … 0.83, C_b B/L 0.06 … 0.155'."""
         parts = [(n, r) for n, r in (("C_b", self.c_b), ("C_b B/L", self.cb_b_over_l), ("L/B", self.l_over_b),
                                       ("B/d", self.b_over_d)) if r is not None]
-        return ", ".join(f"{n} {lo:g} … {hi:g}" for n, (lo, hi) in parts)
+        return ", ".join(f"{n} {lo:.3g} … {hi:.3g}" for n, (lo, hi) in parts)
 
     def outside(self, p: Particulars) -> list[str]:
         """The ratios of `p` outside the range, as 'C_b = 0.91 (0.48 … 0.83)'."""
         ratios = {"C_b": (p.block_coefficient, self.c_b),
                   "C_b B/L": (p.block_coefficient * p.beam / p.lpp, self.cb_b_over_l),
                   "L/B": (p.lpp / p.beam, self.l_over_b), "B/d": (p.beam / p.draught, self.b_over_d)}
-        return [f"{name} = {value:.3g} ({rng[0]:g} … {rng[1]:g})" for name, (value, rng) in ratios.items()
+        return [f"{name} = {value:.3g} ({rng[0]:.3g} … {rng[1]:.3g})" for name, (value, rng) in ratios.items()
                 if rng is not None and not rng[0] <= value <= rng[1]]
 
 
 KIJIMA_1990 = "Kijima et al. (1990)"
 CLARKE_1983 = "Clarke, Gedling & Hine (1983)"
-LEE_1998 = "Lee, Rhee & Kim (1998)"
+YOSHIMURA_2012 = "Yoshimura & Masumoto (2011/2012)"
 #: Kijima & Nakiri (2003) on the 1990 database: "difficulties … for full ships whose C_b is over 0.83 and
 #: C_b B/L over 0.155"; the lower limits are the database's finest ships (container ships, C_b about 0.5)
 KIJIMA_RANGE = Range(KIJIMA_1990, c_b=(0.5, 0.83), cb_b_over_l=(0.06, 0.155))
 #: Clarke et al. fitted their formulas to rotating-arm and PMM data of merchant hulls; L/B and B/d as their
 #: database's (as reported in Clarke et al. 1983, Table 1)
 CLARKE_RANGE = Range(CLARKE_1983, l_over_b=(4.0, 9.0), b_over_d=(2.0, 4.0))
+#: Yoshimura & Masumoto's database (their p. 9): C_b 0.51 … 0.65, L/B 2.6 … 7.1, d/B 0.25 … 0.46
+YOSHIMURA_RANGE = Range(YOSHIMURA_2012, c_b=(0.51, 0.65), l_over_b=(2.6, 7.1), b_over_d=(1 / 0.46, 1 / 0.25))
 #: the stated database range of each regression source (those without one are formulas, not regressions)
-RANGES = {KIJIMA_1990: KIJIMA_RANGE, CLARKE_1983: CLARKE_RANGE}
+RANGES = {KIJIMA_1990: KIJIMA_RANGE, CLARKE_1983: CLARKE_RANGE, YOSHIMURA_2012: YOSHIMURA_RANGE}
 
 
 def _ratios(p: Particulars) -> tuple[float, float, float, float]:
@@ -169,17 +179,46 @@ def nonlinear_derivatives_kijima(p: Particulars) -> dict[str, Estimate]:
     }
 
 
-def surge_derivatives_lee(p: Particulars, m_y: float) -> dict[str, Estimate]:
-    """Lee et al. (1998): X'_vv, X'_vr, X'_rr, X'_vvvv (X'_vr as the MMG standard's, the added-mass term
-    m'_y v' r' apart)."""
-    cb, b_l, d_b, _ = _ratios(p)
-    cbl = cb * b_l
+def linear_derivatives_yoshimura(p: Particulars, m_x: float) -> dict[str, Estimate]:
+    """Yoshimura & Masumoto (2011), Eq. 11 (Kijima's even-keel linear set): Y'_v, Y'_r, N'_v, N'_r."""
+    cb, b_l, _, k = _ratios(p)
+    Y = YOSHIMURA_2012
     return {
-        "X_vv": Estimate(1.15 * cbl - 0.18, "1.15 C_b B/L - 0.18", LEE_1998),
-        "X_vr": Estimate(m_y - 1.91 * cbl + 0.08, "m'_y - 1.91 C_b B/L + 0.08", LEE_1998),
-        "X_rr": Estimate((-0.0027 + 0.0076 * cb * d_b) * p.lpp / p.draught, "(-0.0027 + 0.0076 C_b d/B) L/d",
-                         LEE_1998),
-        "X_vvvv": Estimate(-6.68 * cbl + 1.1, "-6.68 C_b B/L + 1.1", LEE_1998),
+        "Y_v": Estimate(-(0.5 * math.pi * k + 1.4 * cb * b_l), "-(pi/2 k + 1.4 C_b B/L), k = 2d/L", Y),
+        "Y_r": Estimate(m_x + 0.5 * cb * b_l, "m'_x + 0.5 C_b B/L", Y),
+        "N_v": Estimate(-k, "-k", Y),
+        "N_r": Estimate(-0.54 * k + k**2, "-0.54 k + k^2", Y),
+    }
+
+
+def cubic_derivatives_yoshimura(p: Particulars) -> dict[str, Estimate]:
+    """Yoshimura & Masumoto (2011), Eqs. 14-16 (even keel), in v' (beta = -v'): the cubic and cross terms."""
+    cb, b_l, _, _ = _ratios(p)
+    cbl, l_b = cb * b_l, 1 / b_l
+    Y = YOSHIMURA_2012
+    return {
+        "Y_vvv": Estimate(-(0.185 * l_b + 0.48), "-(0.185 L/B + 0.48)", Y),
+        "Y_vvr": Estimate(-0.75, "-0.75", Y),
+        "Y_vrr": Estimate(-(0.26 * (1 - cb) * l_b + 0.11), "-(0.26 (1 - C_b) L/B + 0.11)", Y),
+        "Y_rrr": Estimate(-0.051, "-0.051", Y),
+        "N_vvv": Estimate(0.69 * cb - 0.66, "0.69 C_b - 0.66", Y),
+        "N_vvr": Estimate(1.55 * cbl - 0.76, "1.55 C_b B/L - 0.76", Y),
+        "N_vrr": Estimate(-0.075 * (1 - cb) * l_b + 0.098, "-0.075 (1 - C_b) L/B + 0.098", Y),
+        "N_rrr": Estimate(0.25 * cbl - 0.056, "0.25 C_b B/L - 0.056", Y),
+    }
+
+
+def surge_derivatives_yoshimura(p: Particulars, m_y: float, x_G: float) -> dict[str, Estimate]:
+    """Yoshimura & Masumoto (2011), Eq. 14: X'_vv, X'_vr, X'_rr, X'_vvvv; their X'_beta r - m'_y = -1.91 C_b B/L
+    + 0.08 becomes X'_vr = -(X'_beta r) in v'; x'_G = x_G / L."""
+    cb, b_l, _, _ = _ratios(p)
+    cbl = cb * b_l
+    Y = YOSHIMURA_2012
+    return {
+        "X_vv": Estimate(1.15 * cbl - 0.18, "1.15 C_b B/L - 0.18", Y),
+        "X_vr": Estimate(-m_y + 1.91 * cbl - 0.08, "-(m'_y - 1.91 C_b B/L + 0.08)", Y),
+        "X_rr": Estimate(-0.085 * cbl + 0.008 - x_G * m_y, "-0.085 C_b B/L + 0.008 - x'_G m'_y", Y),
+        "X_vvvv": Estimate(-6.68 * cbl + 1.1, "-6.68 C_b B/L + 1.1", Y),
     }
 
 
@@ -198,6 +237,26 @@ def interaction_kijima(p: Particulars) -> dict[str, Estimate]:
         "gamma_R_negative": Estimate(gamma, "2.06 C_b B/L + 0.14 (one value for both signs of beta_R)", K),
         "gamma_R_positive": Estimate(gamma, "2.06 C_b B/L + 0.14 (one value for both signs of beta_R)", K),
         "l_R": Estimate(-0.9, "-0.9", K),
+    }
+
+
+def interaction_yoshimura(p: Particulars, w_P0: float) -> dict[str, Estimate]:
+    """Yoshimura & Masumoto (2011), Eqs. 17-18 (merchant ships, even keel): t_R, a_H, x'_H, gamma_R, l'_R,
+    epsilon, kappa."""
+    cb, b_l, _, _ = _ratios(p)
+    cbl = cb * b_l
+    Y = YOSHIMURA_2012
+    gamma = 2.06 * cbl + 0.14
+    epsilon = 2.26 - 1.82 * (1 - w_P0)
+    return {
+        "t_R": Estimate(0.39, "0.39 (1 - t_R = 0.61, even keel)", Y),
+        "a_H": Estimate(3.6 * cbl, "3.6 C_b B/L (merchant ships)", Y),
+        "x_H": Estimate(-0.4, "-0.4", Y),
+        "gamma_R_negative": Estimate(gamma, "2.06 C_b B/L + 0.14 (one value for both signs of beta_R)", Y),
+        "gamma_R_positive": Estimate(gamma, "2.06 C_b B/L + 0.14 (one value for both signs of beta_R)", Y),
+        "l_R": Estimate(-0.9, "-0.9", Y),
+        "epsilon": Estimate(epsilon, f"2.26 - 1.82 (1 - w_P0), w_P0 = {w_P0:.4f}", Y),
+        "kappa": Estimate(0.55 / epsilon, "0.55 / epsilon", Y),
     }
 
 

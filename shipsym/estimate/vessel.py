@@ -6,14 +6,16 @@ import warnings
 from dataclasses import dataclass, field
 
 from ..forces.holtrop_mennen import HoltropMennenHull, holtrop_mennen_components
-from ..forces.mmg_hull import X_TERMS
+from ..forces.mmg_hull import ABS_TERMS, N_TERMS, X_TERMS, Y_TERMS
 from ..scenario.units import DEGREE
 from ..version import __version__
 from . import regressions as R
 from .particulars import Particulars
 
-#: the hull-derivative methods `--method` chooses: the linear derivatives' source (the rest is Kijima et al.)
-METHODS = ("kijima", "clarke")
+#: the hull-derivative methods `--method` chooses: Kijima et al. (full hulls, with the trim correction),
+#: Yoshimura & Masumoto (fine hulls: cubic terms and their interaction set), or Kijima's with the linear
+#: derivatives by Clarke et al.
+METHODS = ("kijima", "yoshimura", "clarke")
 
 # stated assumptions (not from a regression), each named where it is written
 RUDDER_RATE = 2.34 * DEGREE  # rad/s: 35 deg to 30 deg the other side in 28 s (SOLAS II-1/29)
@@ -32,7 +34,7 @@ class Entry:
     """One key of the vessel file: its value (SI or non-dimensional), how it is written, and why."""
 
     key: str
-    value: float | str | list
+    value: float | str | list | FlowList
     unit: str = ""  #: the unit it is written in ('m', 't', 'deg/s'); '' for a plain number
     comment: str = ""
     scale: float = 1.0  #: SI value / written value (1000 for tonnes)
@@ -45,6 +47,13 @@ class Entry:
         else:
             v = f"{self.value / self.scale:.6g}" + (f" {self.unit}" if self.unit else "")
         return v
+
+
+@dataclass(frozen=True)
+class FlowList:
+    """A YAML block list of flow mappings, each written on its own line."""
+
+    items: tuple[str, ...]
 
 
 @dataclass(frozen=True)
@@ -79,6 +88,23 @@ def _e(key: str, est: R.Estimate, unit: str = "", scale: float = 1.0) -> Entry:
     return Entry(key, est.value, unit, f"{est.formula} [{est.source}" + (f"; {rng.text()}]" if rng else "]"), scale)
 
 
+def outside_databases(p: Particulars, estimates: tuple[dict[str, R.Estimate], ...]) -> list[str]:
+    """One line per regression used whose database the particulars are outside of, naming the ratios and the
+    coefficients it gave."""
+    used: dict[str, list[str]] = {}
+    for group in estimates:
+        for key, est in group.items():
+            used.setdefault(est.source, []).append(key)
+    lines = []
+    for source, keys in used.items():
+        rng = R.RANGES.get(source)
+        outside = rng.outside(p) if rng else []
+        if outside:
+            lines.append(f"{source}: {', '.join(outside)} outside the regression's database (used for "
+                         f"{', '.join(keys)})")
+    return lines
+
+
 def estimate_vessel(p: Particulars, method: str = "kijima") -> EstimatedVessel:
     """Every coefficient of a vessel file from main particulars, by published regressions.
 
@@ -86,9 +112,11 @@ def estimate_vessel(p: Particulars, method: str = "kijima") -> EstimatedVessel:
     ----------
     p : Particulars
         From `read_particulars`.
-    method : {"kijima", "clarke"}
-        Source of the linear hull derivatives (the rest is Kijima et al. 1990 and the sources named in
-        ``shipsym/estimate/regressions.py``).
+    method : {"kijima", "yoshimura", "clarke"}
+        The hull derivatives: Kijima et al. 1990 (full hulls; ``|v'|v'`` and ``|r'|r'`` terms, the trim
+        correction), Yoshimura & Masumoto 2011 (fine hulls; cubic terms and their interaction coefficients, even
+        keel), or Kijima's with the linear ones by Clarke et al. 1983. The sources of every value are named in
+        ``shipsym/estimate/regressions.py``.
 
     Returns
     -------
@@ -103,14 +131,6 @@ def estimate_vessel(p: Particulars, method: str = "kijima") -> EstimatedVessel:
     """
     if method not in METHODS:
         raise ValueError(f"method: expected one of {', '.join(METHODS)}; got {method!r}")
-    out_of_range = []
-    for rng in (R.KIJIMA_RANGE, *((R.CLARKE_RANGE,) if method == "clarke" else ())):
-        outside = rng.outside(p)
-        if outside:
-            out_of_range.append(f"{rng.source}: {', '.join(outside)} outside the regression's database")
-    for w in out_of_range:
-        warnings.warn(w, EstimateWarning, stacklevel=2)
-
     L, B, d = p.lpp, p.beam, p.draught
     mass = p.rho * p.volume
     c_wp = R.waterplane_coefficient(p)
@@ -126,15 +146,34 @@ def estimate_vessel(p: Particulars, method: str = "kijima") -> EstimatedVessel:
     m_x = R.surge_added_mass(p)
     m_y = R.sway_added_mass_clarke(p)
     J_z = R.yaw_added_inertia_clarke(p)
-    linear = R.linear_derivatives_kijima(p, m_x.value) if method == "kijima" else R.linear_derivatives_clarke(p)
-    nonlinear = R.nonlinear_derivatives_kijima(p)
-    surge = R.surge_derivatives_lee(p, m_y.value)
     w_P0 = R.wake_fraction_taylor(p)
     t_P = R.thrust_deduction(w_P0.value)
-    interaction = R.interaction_kijima(p)
-    epsilon = R.Estimate(-156.2 * (p.block_coefficient * B / L) ** 2 + 41.6 * p.block_coefficient * B / L - 1.76,
-                         "-156.2 (C_b B/L)^2 + 41.6 C_b B/L - 1.76", R.KIJIMA_1990)
+    surge = R.surge_derivatives_yoshimura(p, m_y.value, p.lcb_percent / 100)
+    if method == "yoshimura":
+        linear = R.linear_derivatives_yoshimura(p, m_x.value)
+        nonlinear = R.cubic_derivatives_yoshimura(p)
+        interaction = R.interaction_yoshimura(p, w_P0.value)
+    else:
+        linear = R.linear_derivatives_kijima(p, m_x.value) if method == "kijima" else R.linear_derivatives_clarke(p)
+        nonlinear = R.nonlinear_derivatives_kijima(p)
+        cbl = p.block_coefficient * B / L
+        interaction = R.interaction_kijima(p) | {
+            "epsilon": R.Estimate(-156.2 * cbl**2 + 41.6 * cbl - 1.76, "-156.2 (C_b B/L)^2 + 41.6 C_b B/L - 1.76",
+                                  R.KIJIMA_1990),
+            "kappa": R.Estimate(KAPPA, "slipstream half developed at the rudder (momentum theory)", "assumed")}
     f_alpha = R.rudder_lift_gradient_fujii(p)
+    out_of_range = outside_databases(p, (linear, nonlinear, surge, interaction))
+    if method == "yoshimura" and p.trim != 0:
+        out_of_range.append(f"{R.YOSHIMURA_2012}: trim {p.trim:.3g} m not accounted for (even-keel formulas; "
+                            "--method kijima has a trim correction)")
+    for w in out_of_range:
+        warnings.warn(w, EstimateWarning, stacklevel=2)
+
+    def nonlinear_entry(key: str) -> Entry:
+        if key in nonlinear:
+            return _e(key, nonlinear[key])
+        return Entry(key, 0.0, comment=f"{nonlinear['Y_vvr'].source} has |v'|v' and |r'|r' terms instead")
+
     lwl = 1.02 * L
     hm = HoltropMennenHull(L=lwl, B=B, T=d, T_F=p.draught_fore, volume=p.volume,
                            lcb=p.lcb_percent, A_BT=0.0, h_B=0.0, C_M=c_m.value, C_WP=c_wp.value, A_T=0.0,
@@ -148,18 +187,13 @@ def estimate_vessel(p: Particulars, method: str = "kijima") -> EstimatedVessel:
         Entry("R_0", R_0, comment=f"Holtrop & Mennen (1982) R_T at the service speed {p.service_speed:.4g} m/s "
               f"(Fn {p.service_speed / math.sqrt(GRAVITY * L):.3f}; L_wl = 1.02 Lpp, no bulb, S_app = 2 A_R, "
               f"assumed) / (1/2 rho L d U^2)"),
-        *(_e(k, surge[k]) for k in X_TERMS), *(_e(k, linear[k]) for k in ("Y_v", "Y_r")),
-        Entry("Y_vvv", 0.0, comment="Kijima's form has |v'|v' instead (Y_vav)"),
-        *(_e(k, nonlinear[k]) for k in ("Y_vvr", "Y_vrr")),
-        Entry("Y_rrr", 0.0, comment="Kijima's form has |r'|r' instead (Y_rar)"),
-        *(_e(k, linear[k]) for k in ("N_v", "N_r")),
-        Entry("N_vvv", 0.0, comment="Kijima's form has |v'|v' instead (N_vav)"),
-        *(_e(k, nonlinear[k]) for k in ("N_vvr", "N_vrr")),
-        Entry("N_rrr", 0.0, comment="Kijima's form has |r'|r' instead (N_rar)"),
-        *(_e(k, nonlinear[k]) for k in ("Y_vav", "Y_rar", "N_vav", "N_rar")),
+        *(_e(k, surge[k]) for k in X_TERMS),
+        *(_e(k, linear[k]) for k in ("Y_v", "Y_r")), *(nonlinear_entry(k) for k in Y_TERMS[2:]),
+        *(_e(k, linear[k]) for k in ("N_v", "N_r")), *(nonlinear_entry(k) for k in N_TERMS[2:]),
+        *(_e(k, nonlinear[k]) for k in ABS_TERMS if k in nonlinear),
         Entry("force_depth", d / 2, "m", "lateral force at half draught (assumed)"),
-    ), f"hull derivatives: linear by {linear['Y_v'].source}, nonlinear by Kijima et al. (1990), surge by "
-       f"Lee et al. (1998); added masses m_y, J_z by Clarke et al. (1983)")
+    ), f"hull derivatives: linear by {linear['Y_v'].source}, nonlinear by {nonlinear['Y_vvr'].source}, surge by "
+       f"{surge['X_vv'].source}; added masses m_y, J_z by Clarke et al. (1983)")
     propeller = Section("propeller", (
         Entry("diameter", p.propeller_diameter, "m", "given"),
         _e("thrust_deduction", t_P), _e("wake_fraction", w_P0),
@@ -177,8 +211,7 @@ def estimate_vessel(p: Particulars, method: str = "kijima") -> EstimatedVessel:
         *(_e(k, interaction[k]) for k in ("t_R", "a_H", "x_H")),
         Entry("x_R", -0.5, comment="at the aft perpendicular (the MMG standard's convention)"),
         *(_e(k, interaction[k]) for k in ("gamma_R_negative", "gamma_R_positive", "l_R")),
-        _e("epsilon", epsilon),
-        Entry("kappa", KAPPA, comment="slipstream half developed at the rudder (momentum theory; assumed)"),
+        _e("epsilon", interaction["epsilon"]), _e("kappa", interaction["kappa"]),
         _e("f_alpha", f_alpha),
         Entry("force_depth", d - p.rudder_span / 2, "m", "mid-span of a rudder reaching the keel (assumed)"),
         Entry("rate_limit", RUDDER_RATE, "deg/s", "SOLAS II-1/29: 35 deg to 30 deg the other side in 28 s",
@@ -220,9 +253,45 @@ def estimate_vessel(p: Particulars, method: str = "kijima") -> EstimatedVessel:
             Entry("displacement_volume", p.volume, "m^3"), Entry("block_coefficient", p.block_coefficient),
             Entry("lcb_percent", p.lcb_percent), Entry("waterline_length", lwl, "m", "1.02 Lpp (assumed)"),
             _e("wetted_surface", wetted, "m^2"))),
-        Section("models", (hydrostatics, damping, hull, propeller, rudder)),
+        Section("models", (hydrostatics, damping, hull, propeller, rudder, *windage_sections(p))),
     )
     return EstimatedVessel(p, method, sections, tuple(out_of_range))
+
+
+def windage_sections(p: Particulars) -> tuple[Section, ...]:
+    """The windage and sails models' data, as the particulars give them (SI, with units)."""
+    out = []
+    if p.windage is not None:
+        w = p.windage
+        coefficients = (Entry("ship_type", w.ship_type, comment="Blendermann (1994), as tabled by Fossen (2021)")
+                        if w.ship_type != "given" else
+                        Section("coefficients", tuple(Entry(k, v, comment="given") for k, v in
+                                                      zip(("cd_t", "cd_l_af_bow", "cd_l_af_stern", "delta", "kappa"),
+                                                          w.coefficients))))
+        out.append(Section("windage", (
+            Entry("wind", w.wind), Entry("air_density", w.air_density, "kg/m^3"),
+            Entry("frontal_area", w.frontal_area, "m^2", "given"), Entry("lateral_area", w.lateral_area, "m^2",
+                                                                         "given"),
+            Entry("length_overall", w.length_overall, "m", "given"), Entry("centre_x", w.centre_x, "m", "given"),
+            Entry("centre_height", w.centre_height, "m", "given"), coefficients),
+            "wind load on the hull and superstructure (add `model: wind` and `model: windage` to a scenario)"))
+    if p.sails is not None:
+        s = p.sails
+        sails = []
+        for sail in s.sails:
+            items = [f"area: {sail.area:.6g} m^2", *(f"{c}: {v:.6g} m" for c, v in zip("xyz", sail.position))]
+            if sail.effective_height is not None:
+                items.append(f"effective_height: {sail.effective_height:.6g} m")
+            sails.append("{" + ", ".join(items) + "}")
+        entries = [Entry("wind", s.wind), Entry("air_density", s.air_density, "kg/m^3"),
+                   Entry("induced_drag", "true" if s.induced_drag else "false"),
+                   Entry("parasitic_drag_factor", s.parasitic_drag_factor), Entry("flat", s.flat)]
+        if s.effective_height is not None:
+            entries.append(Entry("effective_height", s.effective_height, "m", "given"))
+        entries.append(Entry("sails", FlowList(tuple(sails)), comment="given"))
+        out.append(Section("sails", tuple(entries), "soft sails (add `model: wind` and `model: sails` to a "
+                                                    "scenario)"))
+    return tuple(out)
 
 
 def vessel_file_text(v: EstimatedVessel) -> str:
@@ -255,6 +324,9 @@ def vessel_file_text(v: EstimatedVessel) -> str:
             if isinstance(item, Section):
                 lines.append(f"{indent}{item.key}:" + (f"  # {item.comment}" if item.comment else ""))
                 emit(item.entries, indent + "  ")
+            elif isinstance(item.value, FlowList):
+                lines.append(f"{indent}{item.key}:" + (f"  # {item.comment}" if item.comment else ""))
+                lines.extend(f"{indent}  - {flow}" for flow in item.value.items)
             else:
                 text = item.text()
                 if isinstance(item.value, str) and (":" in text or "#" in text or text != text.strip()):

@@ -14,6 +14,7 @@ from .propeller import Propeller
 from .radiation import Radiation
 from .rudder import Rudder
 from .wind import Sails, Wind
+from .windage import Windage
 
 MODELS: tuple[type[ForceModel], ...] = (
     Gravity,
@@ -28,6 +29,7 @@ MODELS: tuple[type[ForceModel], ...] = (
     Rudder,
     Wind,
     Sails,
+    Windage,
     Radiation,
     Diffraction,
 )

@@ -50,9 +50,11 @@ class Wind(ForceModel):
     Inputs = WindInputs
     inputs: WindInputs  #: the model's inputs, typed
     KEYS = table(
-        "wind", "A uniform true wind (speed and direction it comes from) that other models (sails) read.",
+        "wind", "A uniform true wind (speed and the direction it blows towards) that other models (sails, "
+        "windage) read.",
         speed=Key("true wind speed", "speed", nonnegative=True),
-        direction=Key("direction the wind comes from (NED, clockwise from north)", "angle"),
+        direction=Key("direction the wind blows towards (NED, clockwise from north: 90 deg blows towards the "
+                      "East, i.e. comes from the West)", "angle"),
     )
 
     @classmethod

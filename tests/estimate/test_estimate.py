@@ -116,9 +116,103 @@ def test_particulars_outside_the_database_warn_naming_them():
         v = estimate_vessel(full)
     assert any("C_b = 0.88" in w for w in v.warnings)
     assert "# WARNING: Kijima et al. (1990): C_b = 0.88" in vessel_file_text(v)
+
+
+def test_the_kvlcc2_is_outside_only_the_fine_hulls_surge_regression():
+    """The KVLCC2 is inside Kijima's database; the surge derivatives come from Yoshimura & Masumoto's fine hulls
+    (no full-hull regression for them among the sources), which the warning names with the keys it gave."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        v = estimate_vessel(KV)
+    assert [str(w.message) for w in caught] == list(v.warnings) == [
+        "Yoshimura & Masumoto (2011/2012): C_b = 0.81 (0.51 … 0.65) outside the regression's database (used for "
+        "X_vv, X_vr, X_rr, X_vvvv)"]
+
+
+# an S175-like container ship (scenarios/vessels/s175_particulars.yaml), by hand: L/B = 6.889764,
+# C_b B/L = 0.0830217, k = 2 d/L = 0.1085714, 1 - C_b = 0.428, w_P0 = 0.5 C_b - 0.05 = 0.236
+S175 = read_particulars(ROOT / "scenarios/vessels/s175_particulars.yaml")
+
+
+def test_yoshimura_masumoto_regressions_by_hand():
+    cubic = R.cubic_derivatives_yoshimura(S175)
+    assert cubic["Y_vvv"].value == pytest.approx(-(0.185 * 6.889764 + 0.48), rel=1e-6)  # -1.754606
+    assert cubic["Y_vrr"].value == pytest.approx(-(0.26 * 0.428 * 6.889764 + 0.11), rel=1e-6)  # -0.876694
+    assert cubic["N_vvv"].value == pytest.approx(0.39468 - 0.66)
+    assert cubic["N_vvr"].value == pytest.approx(1.55 * 0.0830217 - 0.76, rel=1e-6)  # -0.631316
+    assert cubic["N_vrr"].value == pytest.approx(-0.075 * 0.428 * 6.889764 + 0.098, rel=1e-5)  # -0.123161
+    assert cubic["N_rrr"].value == pytest.approx(0.25 * 0.0830217 - 0.056, rel=1e-5)  # -0.0352446
+    linear = R.linear_derivatives_yoshimura(S175, m_x=0.0)
+    assert linear["Y_v"].value == pytest.approx(-(math.pi / 2 * 0.1085714 + 1.4 * 0.0830217), rel=1e-6)
+    assert linear["Y_r"].value == pytest.approx(0.0415109, rel=1e-5)
+    assert linear["N_r"].value == pytest.approx(-0.54 * 0.1085714 + 0.1085714**2, rel=1e-6)  # -0.0468409
+    surge = R.surge_derivatives_yoshimura(S175, m_y=0.2, x_G=-0.014)
+    assert surge["X_vv"].value == pytest.approx(-0.084525, rel=1e-5)
+    assert surge["X_vvvv"].value == pytest.approx(0.545415, rel=1e-5)
+    assert surge["X_vr"].value == pytest.approx(-0.2 + 1.91 * 0.0830217 - 0.08, rel=1e-6)
+    assert surge["X_rr"].value == pytest.approx(-0.085 * 0.0830217 + 0.008 + 0.014 * 0.2, rel=1e-6)
+    inter = R.interaction_yoshimura(S175, w_P0=0.236)
+    assert inter["a_H"].value == pytest.approx(0.298878, rel=1e-5)
+    assert inter["epsilon"].value == pytest.approx(2.26 - 1.82 * 0.764)  # 0.86952
+    assert inter["kappa"].value == pytest.approx(0.55 / 0.86952, rel=1e-6)  # 0.632533
+    assert (inter["t_R"].value, inter["x_H"].value, inter["l_R"].value) == (0.39, -0.4, -0.9)
+
+
+def test_yoshimura_masumotos_linear_set_is_kijimas_even_keel_one():
+    """Two transcriptions, one set: Kijima writes Y'_r = m' + m'_x - 1.5 C_b B/L, Yoshimura & Masumoto
+    Y'_r - m'_x = 0.5 C_b B/L; with m' = 2 C_b B/L they are the same number (and Y'_v, N'_v, N'_r alike)."""
+    for ship in (KV, S175):
+        kijima, yoshimura = R.linear_derivatives_kijima(ship, 0.01), R.linear_derivatives_yoshimura(ship, 0.01)
+        for key in ("Y_v", "Y_r", "N_v", "N_r"):
+            assert yoshimura[key].value == pytest.approx(kijima[key].value, rel=1e-12), key
+
+
+def test_a_fine_hull_is_inside_yoshimura_masumotos_database_only():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        estimate_vessel(KV)  # the KVLCC2 is inside
+        v = estimate_vessel(S175, "yoshimura")
+    assert v.value("models.mmg_hull.Y_vvv") == pytest.approx(-1.754606, rel=1e-6)
+    assert v.value("models.rudder.epsilon") == pytest.approx(0.86952, rel=1e-5)
+    finer = replace(S175, volume=0.45 / 0.572 * S175.volume)  # C_b 0.45
+    with pytest.warns(EstimateWarning, match=r"Yoshimura & Masumoto \(2011/2012\): C_b = 0\.45 \(0\.51 … 0\.65\)"):
+        estimate_vessel(finer, "yoshimura")
+    with pytest.warns(EstimateWarning, match=r"Kijima et al\. \(1990\): C_b = 0\.45 \(0\.5 … 0\.83\)"):
+        estimate_vessel(finer)
+    with pytest.warns(EstimateWarning, match=r"Yoshimura & Masumoto \(2011/2012\): C_b = 0\.81 \(0\.51 … 0\.65\) "
+                      r"outside the regression's database \(used for Y_v, Y_r, N_v, N_r, Y_vvv"):
+        estimate_vessel(KV, "yoshimura")
+
+
+def test_yoshimura_masumoto_say_their_formulas_ignore_trim():
+    trimmed = replace(S175, draught_fore=9.0, draught_aft=10.0)
+    with pytest.warns(EstimateWarning, match="trim 1 m not accounted for"):
+        estimate_vessel(trimmed, "yoshimura")
+
+
+def test_the_command_offers_every_method():
+    from shipsym.cli import build_parser
+    from shipsym.estimate.vessel import METHODS
+
+    vessel = next(a for a in build_parser()._subparsers._group_actions[0].choices["vessel"]._actions
+                  if a.dest == "vessel_command").choices["estimate"]
+    assert next(a for a in vessel._actions if a.dest == "method").choices == METHODS
+
+
+def test_committed_s175_estimate_is_the_generated_one_and_turns_within_imo():
+    """scenarios/vessels/s175_estimated.yaml is `shipsym vessel estimate s175_particulars.yaml --method
+    yoshimura`; its 35° turn (at the estimated self-propulsion point) meets the IMO criteria."""
+    from shipsym.analysis.manoeuvres import indices
+    from shipsym.core.model import ShipModel
+    from shipsym.loading.scenario_file import load_scenario
+    from shipsym.solvers.simulate import simulate
+
+    text = vessel_file_text(estimate_vessel(S175, "yoshimura"))
+    assert (ROOT / "scenarios/vessels/s175_estimated.yaml").read_text() == text
+    sc = load_scenario(ROOT / "scenarios/s175_estimated_turning_35_stbd.yaml")
+    values = indices(simulate(ShipModel(sc), progress=False).to_dataset()).values
+    assert values["advance"] == pytest.approx(3.49, abs=0.01)
+    assert values["tactical_diameter"] == pytest.approx(3.47, abs=0.01)
+    assert values["advance"] < 4.5 and values["tactical_diameter"] < 5.0
 
 
 def test_committed_estimate_is_the_generated_one():
@@ -169,10 +263,10 @@ def test_absurd_particulars_are_refused(tmp_path, capsys, old, new, message):
 
 
 @pytest.mark.parametrize("name, captive, estimated", [
-    ("turning_35_stbd", {"tactical_diameter": 3.11, "advance": 3.08}, {"tactical_diameter": 4.03, "advance": 3.95}),
+    ("turning_35_stbd", {"tactical_diameter": 3.11, "advance": 3.08}, {"tactical_diameter": 4.16, "advance": 3.97}),
     ("zigzag_10_stbd", {"first_overshoot": 5.03, "second_overshoot": 13.97},
-     {"first_overshoot": 3.57, "second_overshoot": 5.34}),
-    ("zigzag_20_stbd", {"first_overshoot": 10.62}, {"first_overshoot": 7.79}),
+     {"first_overshoot": 3.57, "second_overshoot": 5.32}),
+    ("zigzag_20_stbd", {"first_overshoot": 10.62}, {"first_overshoot": 7.76}),
 ])
 def test_estimated_model_manoeuvres_beside_the_captive_models(name, captive, estimated):
     """The estimated model turns wider and overshoots less than the captive one: its larger |Y'_v| and N'_r
@@ -188,3 +282,59 @@ def test_estimated_model_manoeuvres_beside_the_captive_models(name, captive, est
         values = indices(simulate(ShipModel(sc), progress=False).to_dataset()).values
         for key, value in expected.items():
             assert values[key] == pytest.approx(value, abs=0.01), (prefix, key)
+
+
+WIND_PARTICULARS = """
+windage: {frontal_area: 700 m^2, lateral_area: 3000 m^2, length_overall: 183 m, centre_x: -5 m,
+          centre_height: 10 m, ship_type: container_loaded}
+sails:
+  effective_height: 40 m
+  sails:
+    - {area: 500 m^2, x: 40 m, y: 0 m, z: -30 m}
+    - {area: 500 m^2, x: -40 m, y: 0 m, z: -30 m}
+"""
+
+
+def test_wind_areas_and_sails_go_into_the_vessel_file(tmp_path):
+    """The particulars' windage and sails become the vessel file's models; a scenario adding `wind`, `windage`
+    and `sails` feels them: a 20 m/s beam wind from starboard on the ship at rest gives Blendermann's side force
+    -q A_L CD_t (container ship loaded: CD_t 0.90) and the sails' force."""
+    from shipsym.core.model import ShipModel
+    from shipsym.loading.scenario_file import parse_scenario
+
+    particulars = tmp_path / "p.yaml"
+    particulars.write_text((ROOT / "scenarios/vessels/s175_particulars.yaml").read_text() + WIND_PARTICULARS)
+    vessel = tmp_path / "v.yaml"
+    assert main(["vessel", "estimate", str(particulars), "-o", str(vessel), "--method", "yoshimura"]) == 0
+    text = vessel.read_text()
+    assert "ship_type: container_loaded" in text and "- {area: 500 m^2, x: -40 m, y: 0 m, z: -30 m}" in text
+    scenario = f"""
+name: windy
+vessel: {{file: {vessel}}}
+forces:
+  - model: gravity
+  - model: linear_hydrostatics
+  - {{model: wind, speed: 20 m/s, direction: 270 deg}}
+  - model: windage
+  - model: sails
+initial: {{u: 0 m/s}}
+simulation: {{t_end: 1 s, dt: 0.1 s}}
+"""
+    model = ShipModel(parse_scenario(scenario, tmp_path / "windy.yaml"))
+    p = model.parameter_values()
+    y = model.outputs(0.0, model.initial_state(p), p).full().ravel()
+    out = {c.name: v for c, v in zip(model.channels, y)}
+    assert out["windage_Y"] == pytest.approx(-0.5 * 1.225 * 20.0**2 * 3000 * 0.90, rel=1e-12)
+    assert out["windage_N"] == pytest.approx(-5 * out["windage_Y"], rel=1e-12)
+    assert out["sails_sail1_awa"] == pytest.approx(math.pi / 2)
+    assert out["sails_X"] > 0  # a beam reach drives the ship forward
+
+
+def test_bad_wind_areas_name_the_particulars_key(tmp_path, capsys):
+    bad = tmp_path / "p.yaml"
+    bad.write_text((ROOT / "scenarios/vessels/s175_particulars.yaml").read_text()
+                   + WIND_PARTICULARS.replace("lateral_area: 3000 m^2", "lateral_area: 3000 m"))
+    assert main(["vessel", "estimate", str(bad), "-o", str(tmp_path / "v.yaml")]) == 2
+    line = next(k + 1 for k, t in enumerate(bad.read_text().splitlines()) if t.startswith("windage:"))
+    assert f"p.yaml:{line}: windage.lateral_area: wrong unit" in capsys.readouterr().err
+    assert not (tmp_path / "v.yaml").exists()
