@@ -168,6 +168,28 @@ def test_readme_python_api_example_runs():
     assert namespace["psi"].shape == res.t.shape and "psi" in namespace["ds"]
 
 
+def test_readme_own_ship_commands_run(tmp_path, capsys):
+    """The README's three own-ship commands, as they stand (outputs moved to a temporary folder)."""
+    import os
+    import shlex
+
+    from shipsym.cli import main
+
+    block = _readme_section("Your own ship").split("```sh\n", 1)[1].split("```", 1)[0]
+    commands = [shlex.split(line.split("#")[0].replace("out/", f"{tmp_path}/")) for line in block.splitlines()]
+    assert [c[:2] for c in commands] == [["shipsym", "vessel"], ["shipsym", "vessel"], ["shipsym", "run"]]
+    cwd = os.getcwd()
+    os.chdir(ROOT)
+    try:
+        for command in commands:
+            assert main(command[1:]) == 0, command
+    finally:
+        os.chdir(cwd)
+    out = capsys.readouterr().out
+    assert "tactical diameter / Lpp        3.47 <=   5.00  pass" in out
+    assert (tmp_path / "s175_turn.nc").is_file()
+
+
 #: shipsym's domain packages, lowest first: each imports only packages before it (lazy imports included), along
 #: the data path scenario records → the equations and the force-model contract → files and results → hydrodynamic
 #: data → force models → solvers → the scenario loader → analyses → the towing tank → the studies (the independent
