@@ -60,3 +60,27 @@ def cache_dir() -> Path:
                       RuntimeWarning, stacklevel=2)
     fallback.mkdir(parents=True, exist_ok=True)
     return fallback
+
+
+def installed_version(name: str) -> str:
+    """The installed version of a distribution, '-' if none: read from its `NAME-VERSION.dist-info` folder
+    beside the package, which costs one directory listing where importlib.metadata costs 25-60 ms of imports at
+    every start (it is the fallback when the folder is not found, e.g. an egg or a renamed distribution)."""
+    import importlib.util
+
+    spec = importlib.util.find_spec(name)
+    if spec is not None and spec.origin:
+        site = Path(spec.origin).parent.parent
+        prefix = name.replace("-", "_").lower() + "-"
+        try:
+            found = [e for e in os.listdir(site) if e.lower().startswith(prefix) and e.endswith(".dist-info")]
+        except OSError:
+            found = []
+        if len(found) == 1:
+            return found[0][len(prefix):-len(".dist-info")]
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version(name)
+    except PackageNotFoundError:
+        return "-"

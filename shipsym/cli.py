@@ -74,7 +74,9 @@ def _run(args: argparse.Namespace) -> int:
     result = simulate(model, t_end=args.t_end, dt=args.dt, solver=args.solver, compiled=not args.interpreted)
     items = [(outputs["nc"], simulation_netcdf_writer(result))]  # without xarray: a short run starts faster
     if "csv" in outputs or "png" in outputs:
-        ds = result.to_dataset()
+        from .io.results import RunTable
+
+        ds = RunTable(result)  # the figure and the CSV without xarray
         if "csv" in outputs:
             items.append((outputs["csv"], csv_writer(ds)))
         if "png" in outputs:
@@ -563,7 +565,9 @@ def _sweep_arguments(parser: argparse.ArgumentParser, what: str, csv_rows: str) 
     parser.add_argument("--dask", help="address of a Dask scheduler (default: a local process pool)")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(plugins: bool = True) -> argparse.ArgumentParser:
+    """The command line; `plugins`: also the commands installed packages add (read from their entry points,
+    which costs a built-in command 60-80 ms of importlib.metadata at every start)."""
     from .solvers.names import SOLVER_NAMES
 
     from .version import __version__
@@ -730,11 +734,20 @@ def build_parser() -> argparse.ArgumentParser:
     bench = sub.add_parser("bench", help="measure compiled C vs interpreter vs numpy, and RK4 steps/s")
     bench.add_argument("--quick", action="store_true", help="fewer repetitions")
     bench.set_defaults(func=_bench)
-    from .plugins import plugin_entry_points
+    if plugins:
+        from .plugins import plugin_entry_points
 
-    for register in plugin_entry_points("shipsym.commands"):
-        register(sub)
+        for register in plugin_entry_points("shipsym.commands"):
+            register(sub)
     return parser
+
+
+def parser_for(argv: list[str]) -> argparse.ArgumentParser:
+    """The parser a command line needs: without the plug-in commands when it names a built-in one."""
+    command = next((a for a in argv if not a.startswith("-")), None)
+    built_in = build_parser(plugins=False)
+    choices = next(a for a in built_in._subparsers._group_actions if a.dest == "command").choices
+    return built_in if command in choices else build_parser()
 
 
 def _on_sigterm(signum, frame) -> None:
@@ -766,7 +779,7 @@ def main(argv: list[str] | None = None) -> int:
     import signal
     import warnings
 
-    args = build_parser().parse_args(argv)
+    args = parser_for(sys.argv[1:] if argv is None else argv).parse_args(argv)
     warnings.showwarning = _plain_warning
     stopping.clear()  # a stop belongs to one command (main may run several in one process)
     previous = signal.signal(signal.SIGTERM, _on_sigterm) if _main_thread() else None

@@ -1,9 +1,6 @@
-"""The installed shipsym version (recorded in every result file)."""
+"""The shipsym version (recorded in every result file; the package's metadata takes it from here)."""
 from __future__ import annotations
 
-from importlib.metadata import PackageNotFoundError, version
-
-try:
-    __version__ = version("shipsym")
-except PackageNotFoundError:  # running from a source tree that is not installed
-    __version__ = "0.3.0.dev0"
+# one literal, read by setuptools at build time (pyproject.toml, tool.setuptools.dynamic): no
+# importlib.metadata at start-up, which costs a user 40 ms on every command
+__version__ = "0.3.0"

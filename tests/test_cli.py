@@ -86,3 +86,16 @@ def test_tabulated_motion_is_interpolated_with_two_derivatives(tmp_path):
         xi, xi_dot = (v.full().ravel() for v in model.prescribed(t, p))
         assert xi[5] == pytest.approx(np.radians(15 + 3 * np.sin(w * t)), abs=2e-5)
         assert xi_dot[5] == pytest.approx(np.radians(3 * w * np.cos(w * t)), abs=2e-5)
+
+
+def test_a_built_in_command_skips_the_plug_in_entry_points():
+    """`shipsym run` does not read the installed packages' entry points (60-80 ms at every start); `shipsym ocp`,
+    which the ocp package adds, and `shipsym --help` do."""
+    from shipsym.cli import parser_for
+
+    def commands(parser):
+        return set(next(a for a in parser._subparsers._group_actions if a.dest == "command").choices)
+
+    assert "ocp" not in commands(parser_for(["run", "x.yaml", "--no-plot"]))
+    assert {"ocp", "rudder-design"} <= commands(parser_for(["ocp", "x.yaml"]))
+    assert {"ocp", "run"} <= commands(parser_for(["--help"]))

@@ -280,6 +280,9 @@ class ShipModel:
             self._build(scenario)
             if digest and time.perf_counter() - start > model_cache.MIN_BUILD_SECONDS:
                 model_cache.store(digest, self._built_state())
+        #: the digest of what the model is built from (`model_cache.scenario_digest`; None with the cache off):
+        #: the compiled loops' libraries are recorded under it
+        self.digest = digest
         #: the time the model took to build or load, s
         self.build_seconds = time.perf_counter() - start
         self._frozen = True

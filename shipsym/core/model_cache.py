@@ -21,12 +21,13 @@ from typing import Any
 
 import numpy as np
 
-from ..cachedir import cache_dir, write_entry
+from ..cachedir import cache_dir, installed_version, write_entry
 
 #: a file a record names is hashed by content up to this size, above it by size and modification time
 CONTENT_HASH_BYTES = 20_000_000
-#: only models that took longer than this to build are kept (a quick one is rebuilt: no disk for nothing)
-MIN_BUILD_SECONDS = 0.5  # s
+#: only models that took longer than this to build are kept (a quicker one is rebuilt: no disk for nothing); the
+#: KVLCC2's 6-DOF MMG model builds in 40 ms and loads in 5 ms, an eighth of a warm `shipsym run`
+MIN_BUILD_SECONDS = 0.02  # s
 #: models larger than this (serialized) are not kept
 MAX_ENTRY_BYTES = 200_000_000
 #: the most models kept; the least recently stored go first
@@ -42,24 +43,39 @@ class Uncacheable(Exception):
 @lru_cache(maxsize=1)
 def code_digest() -> str:
     """A digest of shipsym's source and data files and of the versions of Python and of the libraries a build
-    computes with (CasADi, numpy, SciPy): a changed line or an upgraded library rebuilds."""
+    computes with (CasADi, numpy, SciPy): a changed line or an upgraded library rebuilds. The files' digest is
+    remembered in the cache folder under their names, sizes and modification times, so that a warm start does
+    not read them all again (20 ms); any change to one of those reads them."""
+    import json
     import platform
-    from importlib.metadata import PackageNotFoundError, version
-
-    def installed(name: str) -> str:
-        try:
-            return version(name)
-        except PackageNotFoundError:
-            return "-"
 
     root = Path(__file__).resolve().parents[1]
-    h = hashlib.sha256(" ".join([platform.python_version(), *(installed(n) for n in ("casadi", "numpy", "scipy"))])
-                       .encode())
-    for path in sorted(root.rglob("*")):
-        if path.suffix in (".py", ".csv") and "__pycache__" not in path.parts:
+    files = []
+    for folder, subfolders, names in os.walk(root):  # os.walk: a third of Path.rglob's time
+        subfolders[:] = sorted(d for d in subfolders if d != "__pycache__")
+        files += [Path(folder, n) for n in sorted(names) if n.endswith((".py", ".csv"))]
+    stats = hashlib.sha256()
+    for path in files:
+        st = path.stat()
+        stats.update(f"{path.relative_to(root)}\0{st.st_size}\0{st.st_mtime_ns}\0".encode())
+    memo = cache_dir() / "code-digest.json"
+    try:
+        known = json.loads(memo.read_text())
+    except (OSError, ValueError):
+        known = {}
+    sources = known.get("sources") if known.get("stats") == stats.hexdigest() else None
+    if not isinstance(sources, str):
+        h = hashlib.sha256()
+        for path in files:
             h.update(str(path.relative_to(root)).encode())
             h.update(path.read_bytes())
-    return h.hexdigest()
+        sources = h.hexdigest()
+        try:
+            write_entry(memo, json.dumps({"stats": stats.hexdigest(), "sources": sources}).encode())
+        except OSError:
+            pass  # a cache that cannot be written reads the files next time too
+    versions = " ".join([platform.python_version(), *(installed_version(n) for n in ("casadi", "numpy", "scipy"))])
+    return hashlib.sha256(f"{versions}\0{sources}".encode()).hexdigest()
 
 
 def _feed(h, obj: Any, depth: int, seen: set[int]) -> None:

@@ -9,9 +9,9 @@ as the zero it is, and no axis carries an offset.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 from matplotlib.figure import Figure
 
 from .files import atomic_write
@@ -19,13 +19,24 @@ from ..scenario.units import KNOT
 from ..core.forcing import FORCE_COMPONENTS
 from ..core.names import EXTRA_FORCE, force_of_kind, output_name, prescribed_name, state_variable_name
 
+if TYPE_CHECKING:
+    import xarray as xr
+
+    from .results import RunTable
+
 #: below these a motion is round-off, shown as zero (m, rad)
 ROUND_OFF = {"m": 1e-9, "rad": 1e-9}
 
 
+#: a figure that lays itself out (the run figure: fixed margins) carries this attribute; the others get
+#: matplotlib's tight layout, which draws the figure once more (half a second for the run figure)
+LAID_OUT = "_shipsym_laid_out"
+
+
 def figure_writer(fig: Figure, dpi: int = 110):
     """A writer (tmp path -> None) of the figure as PNG, for `write_all`."""
-    fig.tight_layout()
+    if not getattr(fig, LAID_OUT, False):
+        fig.tight_layout()
     return lambda tmp: fig.savefig(tmp, dpi=dpi, format="png")
 
 
@@ -65,7 +76,7 @@ def _plain(ax) -> None:
             ax.set_ylim(mid - pad, mid + pad)
 
 
-def _motion(ds: xr.Dataset, name: str) -> tuple[np.ndarray, str]:
+def _motion(ds: "xr.Dataset | RunTable", name: str) -> tuple[np.ndarray, str]:
     unit = ds[name].attrs.get("units", "")
     values = _clean(ds[name].values, unit)
     if unit == "rad":
@@ -73,7 +84,7 @@ def _motion(ds: xr.Dataset, name: str) -> tuple[np.ndarray, str]:
     return values, unit
 
 
-def _variable(ds: xr.Dataset, kind: str, key: str, state: bool = False) -> str | None:
+def _variable(ds: "xr.Dataset | RunTable", kind: str, key: str, state: bool = False) -> str | None:
     """The name of a variable of the run's first force model of a kind (None if it has none such)."""
     owner = force_of_kind(ds.attrs, kind)
     if owner is None:
@@ -82,21 +93,21 @@ def _variable(ds: xr.Dataset, kind: str, key: str, state: bool = False) -> str |
     return name if name in ds else None
 
 
-def _is_manoeuvre(ds: xr.Dataset) -> bool:
+def _is_manoeuvre(ds: "xr.Dataset | RunTable") -> bool:
     L = float(ds.attrs.get("vessel_lpp", 0.0))
     span = max(np.ptp(ds["x"].values), np.ptp(ds["y"].values))
     rudder = _variable(ds, "rudder", "delta", state=True)
     return rudder is not None and L > 0 and np.ptp(ds["y"].values) > 0.05 * L and span > 0
 
 
-def run_figure(ds: xr.Dataset) -> Figure:
+def run_figure(ds: "xr.Dataset | RunTable") -> Figure:
     """The figure of a run: the track of a manoeuvre (or the motions), speed, rudder and propeller, and the
     forcing's extra force when there is one.
 
     Parameters
     ----------
-    ds : xarray.Dataset
-        A run's Dataset (``res.to_dataset()`` or a results file).
+    ds : xarray.Dataset or RunTable
+        A run's Dataset (``res.to_dataset()`` or a results file), or its `RunTable`.
 
     Returns
     -------
@@ -121,8 +132,13 @@ def run_figure(ds: xr.Dataset) -> Figure:
         extra = [c for c in FORCE_COMPONENTS if np.nanmax(np.abs(ds[output_name(EXTRA_FORCE, c)].values)) > 0]
         panels += [f"tau_hat {c}" for c in extra]
     rows = -(-len(panels) // 2)
-    fig = Figure(figsize=(11, 2.3 * rows + 0.8))
+    height = 2.3 * rows + 0.8  # in
+    fig = Figure(figsize=(11, height))
     axes = np.atleast_2d(fig.subplots(rows, 2, squeeze=False)).ravel()
+    # fixed margins (in inches, whatever the number of rows) instead of a tight layout, which draws it twice
+    fig.subplots_adjust(left=0.085, right=0.985, bottom=0.45 / height, top=1 - 0.6 / height, wspace=0.3,
+                        hspace=0.55)
+    setattr(fig, LAID_OUT, True)
     for ax, panel in zip(axes, panels):
         if panel == "track":
             L = float(ds.attrs["vessel_lpp"])
@@ -171,7 +187,7 @@ def run_figure(ds: xr.Dataset) -> Figure:
     return fig
 
 
-def plot_run(ds: xr.Dataset, path: str | Path) -> None:
+def plot_run(ds: "xr.Dataset | RunTable", path: str | Path) -> None:
     """The run's figure, written to `path` (PNG)."""
     save_figure(run_figure(ds), path)
 
@@ -212,7 +228,7 @@ def spiral_figure(reverse, dieudonne, title: str) -> Figure:
     return fig
 
 
-def polar_figure(ds: xr.Dataset) -> Figure:
+def polar_figure(ds: "xr.Dataset") -> Figure:
     """Sailing polars, a row per condition: speed (propeller speed held) or delivered power (ship speed held) and
     the power saving against the true wind angle on polar axes, one curve per true wind speed; rudder angle and
     drift angle against the wind angle. Furled points are hollow; points without a balanced state are marked.
@@ -279,7 +295,7 @@ def polar_figure(ds: xr.Dataset) -> Figure:
     return fig
 
 
-def captive_figure(ds: xr.Dataset) -> Figure:
+def captive_figure(ds: "xr.Dataset") -> Figure:
     """The standard captive diagrams: X', Y', N' against the drift angle (static drift) and the rudder angle
     (static rudder), against r' for each drift angle (circular motion), and the PMM added masses against w'.
 

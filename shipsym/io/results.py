@@ -67,6 +67,31 @@ def simulation_variables(result: SimulationResult) -> tuple[dict, dict, dict]:
     return coords, data, attrs
 
 
+class Variable:
+    """One variable of a `RunTable`: its values and attributes (as an xarray DataArray gives them)."""
+
+    def __init__(self, values: np.ndarray, attrs: dict) -> None:
+        self.values, self.attrs = values, attrs
+
+
+class RunTable:
+    """A run's variables with the part of the Dataset interface the run figure and the CSV writer read
+    (``table[name].values``, ``.attrs``, ``name in table``, ``table.attrs``, ``table.data_vars``): `shipsym run`
+    writes its figure and CSV without importing xarray and pandas (a second of start-up)."""
+
+    def __init__(self, result: SimulationResult) -> None:
+        coords, data, self.attrs = simulation_variables(result)
+        self._variables = {name: Variable(np.asarray(values), attrs)
+                           for name, (_, values, attrs) in {**coords, **data}.items()}
+        self.data_vars = tuple(data)
+
+    def __getitem__(self, name: str) -> Variable:
+        return self._variables[name]
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._variables
+
+
 def simulation_dataset(result: SimulationResult) -> "xr.Dataset":
     """The dataset of a run: coordinate `time`, states, Euler angles, forces, extra force and mu."""
     import xarray as xr
@@ -89,6 +114,7 @@ def simulation_netcdf_writer(result: SimulationResult):
             for name, (dim, values, var_attrs) in {**coords, **data}.items():
                 # xarray's default encoding of a float variable: NaN as its fill value
                 var = nc.createVariable(name, "f8", (dim,), fill_value=np.nan)
+                var.set_auto_maskandscale(False)  # the arrays go in as they are: no masked-array pass (30 ms)
                 var.setncatts(var_attrs)
                 var[:] = np.asarray(values, float)
             nc.setncatts(attrs)

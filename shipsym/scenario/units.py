@@ -89,11 +89,10 @@ class QuantityMemo:
 
     @staticmethod
     def path() -> Path:
-        from importlib.metadata import version
-
+        from ..cachedir import installed_version
         from ..version import __version__
 
-        return cache_dir() / f"quantities-{__version__}-pint{version('pint')}.json"
+        return cache_dir() / f"quantities-{__version__}-pint{installed_version('pint')}.json"
 
     def _load(self) -> dict[str, float]:
         if self.values is None:

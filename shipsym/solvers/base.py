@@ -59,16 +59,32 @@ class LoopCache:
     def count(self, model: ShipModel) -> int:
         return len(self._by_model.get(model, {}))
 
-    def get(self, model: ShipModel, key: tuple, build: Callable[[], ca.Function]) -> ca.Function:
+    def get(self, model: ShipModel, key: tuple, build: Callable[[], Any]) -> Any:
         entries = self._by_model.setdefault(model, {})
         if key not in entries:
             entries[key] = build()
         return entries[key]
 
+    def compiled(self, model: ShipModel, key: tuple, function: Callable[[], ca.Function], compiled: bool,
+                 announce: Callable[[str], None] | None) -> LoopBuild:
+        """The loop `function()` makes, as a LoopBuild kept per model and key; a warm start whose model has a
+        structure digest loads its library without building or generating the loop (`loop_build`)."""
+        digest = getattr(model, "digest", None)
+        ref = None if digest is None else (digest, *key)
+        return self.get(model, (*key, compiled), lambda: loop_build(function, compiled, announce, ref))
 
-def loop_build(fn: ca.Function, compiled: bool, announce: Callable[[str], None] | None) -> LoopBuild:
-    """The function as generated C (from the cache, or built: see `LoopBuild`), or for CasADi's interpreter."""
-    return LoopBuild([fn], fn.name(), compiled, announce)
+
+def loop_build(function: Callable[[], ca.Function], compiled: bool, announce: Callable[[str], None] | None,
+               ref: tuple | None = None) -> LoopBuild:
+    """The function as generated C (from the cache, or built: see `LoopBuild`), or for CasADi's interpreter.
+    `ref`: what determines the function's source (the model's structure digest and the loop's shape): a library
+    recorded under it is loaded at once, without building the function or generating its C."""
+    if compiled and ref is not None:
+        known = LoopBuild.recorded(ref)
+        if known is not None:
+            return known
+    fn = function()
+    return LoopBuild([fn], fn.name(), compiled, announce, ref=ref)
 
 
 #: the most output steps a time grid may have (its results would not fit any memory long before)

@@ -11,6 +11,7 @@ results, slower), with one warning.
 from __future__ import annotations
 
 import hashlib
+import json
 import os
 import shlex
 import shutil
@@ -23,7 +24,7 @@ from pathlib import Path
 
 import casadi as ca
 
-from ..cachedir import cache_dir
+from ..cachedir import cache_dir, write_entry
 
 DEFAULT_FLAGS = ("-O2", "-fPIC", "-shared")
 QUICK_FLAGS = ("-O0",)
@@ -241,11 +242,13 @@ class LoopBuild:
 
     def __init__(self, functions: list[ca.Function], name: str, compiled: bool = True,
                  announce: Callable[[str], None] | None = None, flags: tuple[str, ...] | None = None,
-                 quick: str = "-O0") -> None:
+                 quick: str = "-O0", ref: tuple | None = None) -> None:
         """`quick`: what runs while a large source's optimised build is under way: "-O0" (a quick build, the
         better choice for long time loops) or "interpreted" (no wait at all: for a few evaluations of a large
-        function, such as an OCP's interval map over a handful of IPOPT iterations)."""
+        function, such as an OCP's interval map over a handful of IPOPT iterations). `ref`: what determines
+        the functions' source (see `recorded`): the optimised library is recorded under it."""
         self._functions = functions
+        self._ref = ref
         self._pending: Path | None = None
         self._level = next((f for f in _flags(flags) if f.startswith("-O")), "-O2")
         self._current = {f.name(): f for f in functions}
@@ -263,12 +266,14 @@ class LoopBuild:
         cached = _cached(functions, lib)
         if cached is not None:
             self._current, self.code = cached, f"C {level} (cached)"
+            _record(ref, lib, functions, level)
             return
         size = len(source.encode()) / 1e6
         if len(source) <= QUICK_FIRST_BYTES:
             built = _compiled(functions, source, lib, fl, cc)
             if built is not None:
                 self._current, self.code = built, f"C {level}"
+                _record(ref, lib, functions, level)
             return
         started = _start_background(source, lib, fl, cc)
         self._pending = lib
@@ -294,5 +299,50 @@ class LoopBuild:
         """The best available version of a function (the optimised one once its build has landed)."""
         if self._pending is not None and self._pending.exists() and _intact(self._pending):
             self._current = _load(self._functions, self._pending)
+            _record(self._ref, self._pending, self._functions, self._level)
             self.code, self._pending = f"C {self._level}", None
         return self._current[name]
+
+    @classmethod
+    def recorded(cls, ref: tuple, flags: tuple[str, ...] | None = None) -> "LoopBuild | None":
+        """The functions of the optimised library recorded under `ref` (see `_record`), loaded without building
+        them or generating their C; None if there is no record, or its library is gone or damaged."""
+        cc = compiler()
+        if cc is None:
+            return None
+        path = _record_path(ref, _flags(flags), cc)
+        try:
+            record = json.loads(path.read_text())
+            lib, names, level = cache_dir() / record["library"], list(record["functions"]), record["level"]
+        except (OSError, ValueError, KeyError, TypeError):
+            return None
+        if not (lib.exists() and _intact(lib)):
+            path.unlink(missing_ok=True)
+            return None
+        try:
+            current = {n: ca.external(n, str(lib)) for n in names}
+        except RuntimeError:
+            return None
+        self = cls.__new__(cls)
+        self._functions, self._ref, self._pending, self._level = None, ref, None, level
+        self._current, self.code = current, f"C {level} (cached)"
+        return self
+
+
+def _record_path(ref: tuple, flags: list[str], cc: str) -> Path:
+    digest = hashlib.sha256(repr((ref, flags, cc)).encode()).hexdigest()[:24]
+    return cache_dir() / f"loop_{digest}.json"
+
+
+def _record(ref: tuple | None, lib: Path, functions: list[ca.Function], level: str,
+            flags: tuple[str, ...] | None = None) -> None:
+    """Note which optimised library holds the functions `ref` determines (best effort: a cache that cannot be
+    written only costs the next start the code generation)."""
+    cc = compiler()
+    if ref is None or cc is None:
+        return
+    text = json.dumps({"library": lib.name, "functions": [f.name() for f in functions], "level": level})
+    try:
+        write_entry(_record_path(ref, _flags(flags), cc), text.encode())
+    except OSError:
+        pass

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..core.model import ShipModel
 from .base import (MAX_CHUNK, AdaptiveSolver, BufferedCall, LoopCache, Run, TimeGrid, checked_outputs,
-                   loop_build, outputs_function)
+                   outputs_function)
 from .compiled import LoopBuild
 
 
@@ -48,8 +48,8 @@ class Cvodes(AdaptiveSolver):
         h = grid.output_step
         integ, code = _LOOPS.get(model, ("cvodes", h, K, self.rtol, self.atol, compiled),
                                  lambda: cvodes_function(model, h, K, self.rtol, self.atol, compiled, announce))
-        outputs_build = _LOOPS.get(model, ("outputs", K, compiled),
-                                   lambda: loop_build(outputs_function(model, K), compiled, announce))
+        outputs_build = _LOOPS.compiled(model, ("outputs", K), lambda: outputs_function(model, K), compiled,
+                                        announce)
 
         def run(s0: np.ndarray, p: np.ndarray, progress) -> Run:
             states, ys, out_fn = [], [], BufferedCall(outputs_build.get("outputs_map"))

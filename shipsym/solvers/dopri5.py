@@ -24,7 +24,7 @@ import numpy as np
 from ..core.model import ShipModel
 from ..errors import DivergenceError, SolverError
 from .base import (MAX_CHUNK, AdaptiveSolver, BufferedCall, LoopCache, Run, TimeGrid, checked_outputs,
-                   first_non_finite, loop_build, outputs_function, step_symbols)
+                   first_non_finite, outputs_function, step_symbols)
 
 # Butcher tableau of DOPRI5
 C = (0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0)
@@ -137,8 +137,8 @@ _LOOPS = LoopCache()
 
 def compiled_loop(model: ShipModel, attempts: int, compiled: bool = True, announce=None):
     """The attempts loop of this model, built and compiled once (cached per model): a LoopBuild."""
-    return _LOOPS.get(model, ("dopri5", attempts, compiled),
-                      lambda: loop_build(dopri5_loop_function(model, attempts), compiled, announce))
+    return _LOOPS.compiled(model, ("dopri5", attempts), lambda: dopri5_loop_function(model, attempts), compiled,
+                           announce)
 
 
 def dense_output(records: np.ndarray, ns: int, t_out: np.ndarray) -> np.ndarray:
@@ -213,8 +213,8 @@ class Dopri5(AdaptiveSolver):
         loop = compiled_loop(model, ATTEMPTS, compiled, announce)  # built and loaded here, outside the wall time
         n_chunks = -(-grid.n // MAX_CHUNK)
         K = -(-grid.n // n_chunks)
-        outputs_build = _LOOPS.get(model, ("outputs", K, compiled),
-                                   lambda: loop_build(outputs_function(model, K), compiled, announce))
+        outputs_build = _LOOPS.compiled(model, ("outputs", K), lambda: outputs_function(model, K), compiled,
+                                        announce)
         T = grid.times[1:]
 
         def run(s0: np.ndarray, p: np.ndarray, progress) -> Run:

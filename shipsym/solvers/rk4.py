@@ -14,7 +14,7 @@ import numpy as np
 
 from ..core.model import ShipModel
 from ..errors import SolverError
-from .base import (MAX_CHUNK, LoopCache, Run, Solver, TimeGrid, check_chunk, loop_build, solver_option,
+from .base import (MAX_CHUNK, LoopCache, Run, Solver, TimeGrid, check_chunk, solver_option,
                    step_symbols)
 
 
@@ -124,8 +124,8 @@ class RK4(Solver):
         check_steps_per_output(every, grid.output_step, self.dt)
         n_chunks = -(-grid.n // MAX_CHUNK)
         K = -(-grid.n // n_chunks)  # equal chunks: the last one computes no waste
-        build = _LOOPS.get(model, (every, K, compiled),
-                           lambda: loop_build(rk4_chunk_function(model, every, K), compiled, announce))
+        build = _LOOPS.compiled(model, ("rk4", every, K), lambda: rk4_chunk_function(model, every, K), compiled,
+                                announce)
         dt = self.dt
 
         def run(s0: np.ndarray, p: np.ndarray, progress) -> Run:

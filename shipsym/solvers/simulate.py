@@ -67,6 +67,30 @@ def solver_for(solver: str | Solver | None, model: ShipModel, dt: float | None =
     return solver.with_defaults(sim)
 
 
+class DelayedBar:
+    """A progress bar that appears once a run has taken `delay` seconds, as tqdm's `delay` does, and imports tqdm
+    only then: importing it costs a short run 40 ms (its version lookup), for a bar it never shows."""
+
+    def __init__(self, total: int, desc: str, enabled: bool = True, delay: float = 2.0) -> None:
+        self.total, self.desc, self.enabled, self.delay = total, desc, enabled, delay
+        self.done = 0
+        self.start = time.perf_counter()
+        self.bar = None
+
+    def update(self, n: int) -> None:
+        self.done += n
+        if self.bar is not None:
+            self.bar.update(n)
+        elif self.enabled and time.perf_counter() - self.start >= self.delay:
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=self.total, initial=self.done, unit="out", desc=self.desc, leave=False)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
 def simulate(
     model: ShipModel,
     *,
@@ -205,9 +229,7 @@ class PreparedRun:
             s0 = np.array(s0, dtype=float)
         model.check_forcing(grid.t0, s0, p)
         check_finite_start(model, grid.t0, s0, p)
-        from tqdm import tqdm
-
-        bar = tqdm(total=grid.n, unit="out", desc=model.name, delay=2.0, disable=not self.progress, leave=False)
+        bar = DelayedBar(grid.n, model.name, enabled=self.progress)
         tic = time.perf_counter()
         y0 = model.outputs(grid.t0, s0, p).full().ravel()
         out = self.loop(s0, p, bar.update)

@@ -480,11 +480,14 @@ STARTUP_GOALS = {"import shipsym": 1.5, "shipsym --help": 1.5, "run --no-plot (w
 
 
 def _best_command(argv: list[str], cache: Path, repeat: int) -> float:
-    """The best wall time of a command in fresh interpreters (the compile cache given)."""
+    """The best wall time of a command in fresh interpreters (the compile cache given), with Python's bytecode
+    kept (beside the cache), as an installed package has it: an environment that turns bytecode off
+    (PYTHONDONTWRITEBYTECODE, as CI machines often do) would time the compilation of every module instead."""
     import os
     import subprocess
 
-    env = dict(os.environ, SHIPSYM_CACHE=str(cache))
+    env = dict(os.environ, SHIPSYM_CACHE=str(cache), PYTHONPYCACHEPREFIX=str(cache / "bytecode"))
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
     best = np.inf
     for _ in range(repeat):
         start = time.perf_counter()

@@ -103,3 +103,34 @@ def test_the_cache_keeps_a_bounded_number_of_models(cache, monkeypatch):
     for k in range(4):
         shipsym.ShipModel(sc.with_force(damping.replace(B=damping.inputs.B * (1 + k))))
     assert len(list((cache / "models").glob("*.pkl"))) == 2
+
+
+def test_the_code_digest_is_remembered_by_the_files_stats_and_recomputed_when_they_change(cache):
+    """A warm start takes the sources' digest from the cache folder; a memo whose file statistics do not match
+    (a file edited, added or removed) is ignored and rewritten, so a stale memo never names old code."""
+    import json
+
+    from shipsym.core import model_cache
+
+    model_cache.code_digest.cache_clear()
+    first = model_cache.code_digest()
+    memo = cache / "code-digest.json"
+    stored = json.loads(memo.read_text())
+    memo.write_text(json.dumps({"stats": stored["stats"], "sources": "0" * 64}))  # the memo is what it reads
+    model_cache.code_digest.cache_clear()
+    assert model_cache.code_digest() != first
+    memo.write_text(json.dumps({"stats": "another tree", "sources": "0" * 64}))  # stale: recomputed
+    model_cache.code_digest.cache_clear()
+    assert model_cache.code_digest() == first
+    assert json.loads(memo.read_text()) == stored
+    model_cache.code_digest.cache_clear()
+
+
+def test_installed_versions_are_importlib_metadatas():
+    from importlib.metadata import version
+
+    from shipsym.cachedir import installed_version
+
+    for name in ("casadi", "numpy", "scipy", "pint", "netCDF4", "xarray", "PyYAML", "shipsym"):
+        assert installed_version(name) == version(name), name
+    assert installed_version("no-such-distribution-here") == "-"

@@ -1,4 +1,6 @@
 """Generated C against CasADi's interpreter, and the fallback without a C compiler."""
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -7,6 +9,8 @@ from shipsym.solvers.compiled import (LoopBuild, compile_functions, reset_compil
                                       wait_for_background_builds)
 from shipsym.solvers.rk4 import RK4
 from shipsym.solvers.simulate import simulate
+
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_compiled_and_interpreted_runs_agree(towed_box):
@@ -77,3 +81,51 @@ def test_a_cold_cache_starts_with_a_quick_build_and_switches_to_the_optimised_on
     assert inter.code == "interpreted (optimised build in the background)"
     assert inter.get("rhs").class_name() == "SXFunction"
     wait_for_background_builds()
+
+
+def test_a_warm_start_loads_the_recorded_loop_without_generating_it(monkeypatch, tmp_path):
+    """The second model of the same scenario finds its loops' libraries by the model's structure digest: no loop
+    is built or generated (code generation would raise here), and the run is the first run, bit for bit. A
+    damaged library is not taken from the record: the loop is generated again and the library rebuilt."""
+    import shipsym
+
+    monkeypatch.setenv("SHIPSYM_CACHE", str(tmp_path))
+    scenario = shipsym.load_scenario(ROOT / "scenarios/towed_box.yaml")
+    simulate(shipsym.ShipModel(scenario), t_end=20.0, progress=False)  # a cold cache: -O0, -O2 in the background
+    wait_for_background_builds()
+    first = simulate(shipsym.ShipModel(scenario), t_end=20.0, progress=False)
+    assert first.code == "C -O2 (cached)" and list(tmp_path.glob("loop_*.json"))
+
+    def no_generation(*args, **kwargs):
+        raise AssertionError("the loop was generated again")
+
+    with monkeypatch.context() as m:
+        m.setattr(compiled, "generate_source", no_generation)
+        second = simulate(shipsym.ShipModel(scenario), t_end=20.0, progress=False)
+    assert second.code == "C -O2 (cached)"
+    np.testing.assert_array_equal(second.states, first.states)
+    np.testing.assert_array_equal(second.outputs, first.outputs)
+    for lib in tmp_path.glob("chunk_*.so"):  # damaged: its hash no longer matches its record (a new file renamed
+        damaged = lib.with_suffix(".damaged")  # over it: the loaded library's pages stay as they were)
+        data = bytearray(lib.read_bytes())
+        data[-1] ^= 0xFF
+        damaged.write_bytes(bytes(data))
+        damaged.replace(lib)
+    with pytest.warns(RuntimeWarning, match="damaged compile-cache entry"):
+        third = simulate(shipsym.ShipModel(scenario), t_end=20.0, progress=False)
+    np.testing.assert_array_equal(third.states, first.states)
+
+
+def test_another_structure_does_not_take_a_recorded_loop(monkeypatch, tmp_path):
+    import shipsym
+
+    monkeypatch.setenv("SHIPSYM_CACHE", str(tmp_path))
+    a = shipsym.ShipModel(shipsym.load_scenario(ROOT / "scenarios/towed_box.yaml"))
+    b = shipsym.ShipModel(shipsym.load_scenario(ROOT / "scenarios/floating_box.yaml"))
+    assert a.digest != b.digest
+    simulate(a, t_end=20.0, progress=False)
+    calls = []
+    original = compiled.generate_source
+    monkeypatch.setattr(compiled, "generate_source", lambda *x, **k: calls.append(1) or original(*x, **k))
+    simulate(b, t_end=20.0, progress=False)
+    assert calls  # b's loops were generated (and compiled), not taken from a's record
