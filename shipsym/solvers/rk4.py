@@ -27,7 +27,11 @@ def rk4_step(model: ShipModel) -> ca.Function:
     p, d = S.sym("p", model.parameters.size), S.sym("d", model.derived.numel_out())
     s, k = sa[:ns], sa[ns]
     t = t0 + k * dt
-    f = model.rhs_core
+    if S is ca.MX:  # a large model is called, not inlined: call the function the outputs use too (one copy of
+        def f(*args):  # its C in the loop, half the code to compile; its outputs cost a few % more per stage)
+            return model.rhs_outputs_core(*args)[0]
+    else:
+        f = model.rhs_core
     k1 = f(t, s, p, d)
     k2 = f(t + dt / 2, s + dt / 2 * k1, p, d)
     k3 = f(t + dt / 2, s + dt / 2 * k2, p, d)
@@ -72,7 +76,11 @@ def rk4_chunk_function(model: ShipModel, output_every: int, chunk_size: int) -> 
     macro = repeated_step(step, output_every, ns, d.numel()) if output_every > 1 else step
     S = macro.mapaccum("rk4_loop", chunk_size)(sa, t0, dt, p, d)
     T = t0 + dt * S[ns, :]
-    outs = [S, model.outputs_core.map(chunk_size)(T, S[:ns, :], p, d)]
+    if step_symbols(model) is ca.MX:
+        Y = model.rhs_outputs_core.map(chunk_size)(T, S[:ns, :], p, d)[1]
+    else:
+        Y = model.outputs_core.map(chunk_size)(T, S[:ns, :], p, d)
+    outs = [S, Y]
     names = ["S", "Y"]
     if model.W is not None:
         outs.append(model.W_core.map(chunk_size)(T, S[:ns, :], p, d))  # 6 x 6K

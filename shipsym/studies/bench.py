@@ -481,12 +481,13 @@ STARTUP_GOALS = {"import shipsym": 1.5, "shipsym --help": 1.5, "run --no-plot (w
 
 def _best_command(argv: list[str], cache: Path, repeat: int) -> float:
     """The best wall time of a command in fresh interpreters (the compile cache given), with Python's bytecode
-    kept (beside the cache), as an installed package has it: an environment that turns bytecode off
-    (PYTHONDONTWRITEBYTECODE, as CI machines often do) would time the compilation of every module instead."""
+    written and used as an installed package has it (pip compiles the libraries' at install; shipsym's own is
+    written at its first import): an environment that turns bytecode off (PYTHONDONTWRITEBYTECODE, as CI
+    machines often do) would time the compilation of every module of shipsym at every start instead."""
     import os
     import subprocess
 
-    env = dict(os.environ, SHIPSYM_CACHE=str(cache), PYTHONPYCACHEPREFIX=str(cache / "bytecode"))
+    env = dict(os.environ, SHIPSYM_CACHE=str(cache))
     env.pop("PYTHONDONTWRITEBYTECODE", None)
     best = np.inf
     for _ in range(repeat):
