@@ -19,8 +19,9 @@ import casadi as ca
 import numpy as np
 
 from shipsym import ShipModel, load_scenario, simulate
-from shipsym.extend import DEGREE, parallel_map, save_figure
+from shipsym.extend import DEGREE, forcing_force_name, parallel_map, save_figure
 
+from .compare import is_side_force_forcing
 from .heading import heading_error, load_ocp_spec, solve_heading_ocp
 
 HEADING_TOLERANCE = 1.0 * DEGREE
@@ -42,19 +43,19 @@ class AreaResult:
 def required_angle_from_forcing(forcing_scenario: Path, area: float, horizon: float) -> np.ndarray:
     """(a): delta(t) with Y_R(delta) = Y_R(0) + mu(t) along the perfect-rudder forcing run, for this area."""
     model = ShipModel(load_scenario(forcing_scenario))
-    p = model.parameter_values({"rudder.area": area})
+    rudder = model.first_force("rudder")
+    p = model.parameter_values({rudder.parameter("area"): area})
     res = simulate(model, p=p, t_end=model.simulation.t_start + horizon, progress=False)
-    names = [c.name for c in model.channels]
-    iY = names.index("rudder_Y")
-    target = res.outputs[:, iY] + res.outputs[:, names.index("mu_psi")]
-    i_delta = model.state_names.index("rudder_delta")
+    iY = model.channel_index(rudder.output("Y"))
+    target = res.outputs[:, iY] + res.outputs[:, model.channel_index(forcing_force_name("psi"))]
+    i_delta = model.states[rudder.state("delta")].index
     delta = ca.SX.sym("delta")
     s = ca.SX.sym("s", model.n_states)
     s_d = ca.vertcat(s[:i_delta], delta, s[i_delta + 1:])
     Y = model.outputs(0.0, s_d, p)[iY]
     g = ca.Function("g", [delta, s], [Y, ca.jacobian(Y, delta)]).map(len(res.t))
     d = np.zeros(len(res.t))
-    limit = model.forces[[f.kind for f in model.forces].index("rudder")].inputs.max_angle
+    limit = rudder.inputs.max_angle
     for _ in range(40):  # Newton on all times at once, within the stall-free range +-60 deg
         y, dy = (v.full().ravel() for v in g(d, res.states.T))
         step = (y - target) / np.where(np.abs(dy) > 1e-9, dy, np.nan)
@@ -71,11 +72,10 @@ def study_area(args: tuple[str, float]) -> AreaResult:
     """Both methods for one rudder area (a picklable unit of work for the executors)."""
     spec_path, area = args
     spec = load_ocp_spec(spec_path)
-    perfect = next(p for p in spec.compare if "perfect_rudder" in p.stem)
+    perfect = next(p for p in spec.compare if is_side_force_forcing(load_scenario(p)))
     d_forcing = required_angle_from_forcing(perfect, area, spec.horizon)
-    res = solve_heading_ocp(spec, {"rudder.area": area})
-    i_delta = res.model.state_names.index("rudder_delta")
-    return AreaResult(area, float(np.max(np.abs(d_forcing))), float(np.max(np.abs(res.states[:, i_delta]))),
+    res = solve_heading_ocp(spec, {load_scenario(spec.ship).first_force("rudder").parameter("area"): area})
+    return AreaResult(area, float(np.max(np.abs(d_forcing))), float(np.max(np.abs(res.rudder_angle()))),
                       float(np.max(np.abs(heading_error(res.psi(), spec.heading)))), res.success)
 
 

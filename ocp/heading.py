@@ -109,8 +109,10 @@ def rate_controlled(scenario: Scenario) -> tuple[Scenario, Rudder]:
 
 def _state_scale(model: ShipModel) -> np.ndarray:
     scale = {"x": 1000, "y": 100, "z": 0.1, "qr": 1, "qi": 0.01, "qj": 0.01, "qk": 0.1, "u": 10, "v": 1, "w": 0.01,
-             "p": 0.001, "q": 0.001, "r": 0.001, "rudder_delta": 0.1}
-    return np.array([scale.get(n, 1.0) for n in model.state_names], dtype=float)
+             "p": 0.001, "q": 0.001, "r": 0.001}
+    out = np.array([scale.get(n, 1.0) for n in model.state_names], dtype=float)
+    out[model.states[model.first_force("rudder").state("delta")].index] = 0.1  # rad
+    return out
 
 
 def heading_error(psi, reference: float):
@@ -143,8 +145,7 @@ class OCPResult:
 
     def rudder_angle(self) -> np.ndarray:
         """The rudder angle delta at the nodes [rad] (the model's first rudder)."""
-        rudder = next(f for f in self.model.forces if f.kind == "rudder")
-        return self.states[:, self.model.states[rudder.state("delta")].index]
+        return self.states[:, self.model.states[self.model.first_force("rudder").state("delta")].index]
 
     def psi(self) -> np.ndarray:
         q = self.states[:, self.model.states.attitude.indices]
@@ -318,7 +319,7 @@ def solve_heading_ocp(spec: OCPSpec, overrides: dict[str, float] | None = None) 
 def node_outputs(res: OCPResult) -> dict[str, np.ndarray]:
     """The model's output channels at the OCP nodes (rudder forces, Euler angles, …), by name."""
     model, ocp_rate = res.model, np.append(res.rate, res.rate[-1])
-    k = model.parameters.index([n for n in model.parameters.names if n.endswith(".command_rate")][0])
+    k = model.parameters.index(model.first_force("rudder").parameter("command_rate"))
     P = np.tile(res.p[:, None], (1, len(res.t)))
     P[k, :] = ocp_rate
     Y = model.outputs.map(len(res.t))(res.t, res.states.T, P).full()

@@ -31,13 +31,13 @@ def _comparison_figure(c, horizon: float) -> Figure:
     axes[0, 0].set_ylabel("ψ [deg]")
     axes[0, 1].plot(t, np.degrees(res.rudder_angle()))
     axes[0, 1].set_ylabel("optimal rudder angle δ [deg]")
-    pr, ym = c.forced["forced_heading_perfect_rudder"], c.forced["forced_heading_yaw_moment"]
-    axes[1, 0].plot(t, (c.ocp_out["rudder_Y"] - pr["rudder_Y"]) / 1e3, label="optimal rudder: Y_R − Y_R(δ = 0)")
-    axes[1, 0].plot(t, pr["mu_psi"] / 1e3, "--", label="μ, perfect-rudder forcing")
+    pr, ym = c.forced_by(side_force=True), c.forced_by(side_force=False)
+    axes[1, 0].plot(t, (c.ocp_rudder("Y") - pr.rudder_Y) / 1e3, label="optimal rudder: Y_R − Y_R(δ = 0)")
+    axes[1, 0].plot(t, pr.mu / 1e3, "--", label="μ, perfect-rudder forcing")
     axes[1, 0].set_ylabel("side force [kN]")
-    axes[1, 1].plot(t, (c.ocp_out["rudder_N"] - pr["rudder_N"]) / 1e6, label="optimal rudder: N_R − N_R(δ = 0)")
-    axes[1, 1].plot(t, pr["extra_force_N"] / 1e6, "--", label="perfect-rudder forcing: χ_rd μ")
-    axes[1, 1].plot(t, ym["mu_psi"] / 1e6, ":", label="μ, pure-yaw-moment forcing")
+    axes[1, 1].plot(t, (c.ocp_rudder("N") - pr.rudder_N) / 1e6, label="optimal rudder: N_R − N_R(δ = 0)")
+    axes[1, 1].plot(t, pr.extra_force_N / 1e6, "--", label="perfect-rudder forcing: χ_rd μ")
+    axes[1, 1].plot(t, ym.mu / 1e6, ":", label="μ, pure-yaw-moment forcing")
     axes[1, 1].set_ylabel("yaw moment at G [MN m]")
     for ax in axes.ravel():
         ax.grid(alpha=0.3)
@@ -74,7 +74,7 @@ def ocp_section(out: Path) -> list[str]:
         lines.append("")
         save_figure(_comparison_figure(c, horizon), out / f"ocp_vs_forcing_{horizon:.0f}s.png")
     ship = scenario("forced_heading_perfect_rudder")
-    rudder = ship.force("rudder")
+    rudder = ship.first_force("rudder")
     arm = effective_lever_arm(rudder, float(ship.vessel.cog[0]))
     chi_rd = float(ship.forcing.T_tau_mu[5, 0])
     lines += [

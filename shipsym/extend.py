@@ -10,7 +10,9 @@ uses only these and `shipsym`'s own exports; a test checks it).
 - the command line and the report: `register_command` is the contract of a `shipsym.commands` entry point
   (a function adding subparsers), `positive_seconds` and `announce` its helpers; `committed_scenario` and
   `scenarios_dir` read the committed scenarios a `shipsym.report_sections` entry point reproduces;
-- units: `KNOT`, `DEGREE`.
+- units: `KNOT`, `DEGREE`;
+- the model's names of the forcing's outputs: `forcing_force_name` ('mu_psi'), `extra_force_name` ('extra_force_N')
+  (a force model's own are `rudder.output("Y")`, `rudder.state("delta")`, `rudder.parameter("area")`).
 
 Names are imported on first use, so that registering a command does not load the numerics.
 """
@@ -39,6 +41,8 @@ _NAMES = {
     "KNOT": ("shipsym.scenario.units", "KNOT"),
     "DEGREE": ("shipsym.scenario.units", "DEGREE"),
     "lazy_exports": ("shipsym.lazy", "lazy_exports"),
+    "forcing_force_name": ("shipsym.core.names", "forcing_force_name"),
+    "extra_force_name": ("shipsym.core.names", "extra_force_name"),
 }
 
 __all__ = sorted(_NAMES)

@@ -314,6 +314,25 @@ def test_the_model_is_addressed_by_name():
     assert not found, "use model.states / model.controls / the force model's names instead:\n" + "\n".join(found)
 
 
+def test_no_model_name_is_spelled_out():
+    """Nor by a literal: a force model's or the forcing's parameter, output or state name written out
+    ('rudder_delta', 'rudder.area', 'mu_psi', 'environment.water_density') breaks when a scenario names its
+    rudder otherwise; the names come from `model.first_force(kind).output(key)`, `forcing_force_name`,
+    `model.environment_parameter`. The captive-test data format's column names ('rudder_normal_force', a
+    documented file format, `captive/measured.py`) are not model names."""
+    from shipsym.captive.measured import COLUMNS
+
+    generic = {n for n in _model_names() if "_" not in n and "." not in n}  # x, u, psi, …: the vessel's own
+    owned = _model_names() - generic - {c.variable for c in COLUMNS.values()}
+    found = []
+    for pkg in MODEL_USERS:
+        for path in sorted(ROOT.glob(f"{pkg}/**/*.py")):
+            found += [f"{path.relative_to(ROOT)}:{node.lineno}: {node.value!r}"
+                      for node in ast.walk(ast.parse(path.read_text()))
+                      if isinstance(node, ast.Constant) and isinstance(node.value, str) and node.value in owned]
+    assert not found, "ask the model for these names:\n" + "\n".join(found)
+
+
 def test_the_hand_built_finder_finds_both_kinds():
     tree = ast.parse('v = s[7:13]\nz = s[2]\nr = y[13:]\nname = f"{prop}.speed"\nok = f"{a} and {b}"\n'
                      'w = x[0:2]\nfile = f"{name}.nc"\ncog = f"vessel.cog[{i}]"\n')

@@ -342,7 +342,7 @@ def course_stability(eq: Equilibrium, linear: LinearModel, e: np.ndarray) -> Cou
     draught = model.scenario.vessel.particulars.get("draught")
     if draught is None:
         raise AnalysisError("the course-stability criterion needs vessel.particulars.draught")
-    rho = eq.p[model.parameters.index("environment.water_density")]
+    rho = eq.p[model.environment_parameter("water_density")]
     U = float(np.hypot(eq["u"], eq["v"]))
     q = 0.5 * rho * L * draught * U
     derivatives = {"Y'_v": D[0, 0] / q, "Y'_r": D[0, 1] / (q * L), "N'_v": D[1, 0] / (q * L),

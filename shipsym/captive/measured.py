@@ -73,6 +73,7 @@ COLUMNS: dict[str, Column] = {
     "d": Column("draught", "length", "m", constant=True, positive=True, required=True),
     "rho": Column("water_density", "density", "kg/m^3", constant=True, between=WATER_DENSITY_RANGE, required=True),
     "X_P": Column("propeller_surge_force", "force", "N"),
+    "T": Column("propeller_thrust", "force", "N"),
     "F_N": Column("rudder_normal_force", "force", "N"),
     "u_R": Column("rudder_inflow_speed", "speed", "m/s", positive=True),
     "A_R": Column("rudder_area", "area", "m^2", constant=True, positive=True),

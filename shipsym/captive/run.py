@@ -138,7 +138,7 @@ def reduce_test(rig: CaptiveRig, test: CaptiveTest, series: dict[str, np.ndarray
     """The steady values of one test (SI, and non-dimensional X', Y', N')."""
     spec, m = rig.spec, rig.model
     t, S, Y, F = series["t"], series["S"], series["Y"], series["F"]
-    rho = series["p"][m.parameters.index("environment.water_density")]
+    rho = series["p"][m.environment_parameter("water_density")]
     L, d = spec.length, float(spec.ship.vessel.particulars["draught"])
     U = test.speed
     q = 0.5 * rho * L * d * U**2
@@ -317,7 +317,7 @@ def captive_dataset(spec: CaptiveSpec, rig: CaptiveRig,
     attrs.update({
         "programme": spec.text,
         "ship_scenario": spec.ship.text, "lpp": spec.length, "draught": float(spec.ship.vessel.particulars["draught"]),
-        "water_density": float(rig.model.parameter_values()[m.parameters.index("environment.water_density")]),
+        "water_density": float(rig.model.parameter_values()[m.environment_parameter("water_density")]),
         "mass": rig.mass, "cog_x": rig.cog[0], "free_dofs": " ".join(spec.free) or "none",
         "reference_point": "midship (the body origin), body axes",
         "force_definition": "hydrodynamic force F = M_RB V_dot - C(V) V - tau_hat (rig force minus the rigid-body "

@@ -33,8 +33,8 @@ from .forcing import (
     solve_forcing_reduced,
 )
 from . import model_cache
-from .names import (EXTRA_FORCE, FORCE_MODELS_ATTRIBUTE, VESSEL, force_models_attribute, forcing_force_name,
-                    motion_owner, output_name, parameter_name, prescribed_name,
+from .names import (ENVIRONMENT, EXTRA_FORCE, FORCE_MODELS_ATTRIBUTE, VESSEL, force_models_attribute,
+                    forcing_force_name, motion_owner, output_name, parameter_name, prescribed_name,
                     state_block_name, state_variable_name)
 from .kinematics import (
     T_qw,
@@ -414,7 +414,7 @@ class ShipModel:
         A_vessel = np.array(vessel.added_mass)
         A_vessel[np.ix_(replaced, replaced)] = 0.0  # e.g. a radiation database's A(inf) replaces them
         A = Scope(p, VESSEL).matrix("added_mass", A_vessel)
-        rho = p.add("environment.water_density", env.rho, "kg/m^3", {"positive": True})
+        rho = p.add(parameter_name(ENVIRONMENT, "water_density"), env.rho, "kg/m^3", {"positive": True})
         g = p.add("environment.gravity", env.g, "m/s^2", {"positive": True})
         sim = scenario.simulation
         k_q = p.add("numerics.quaternion_gain", quaternion_gain(sim.quaternion_gain, sim.solver == "rk4"), "1/s",
@@ -579,6 +579,14 @@ class ShipModel:
     def control(self, kind: str, key: str) -> Control | None:
         """The first declared control of a force model of this kind with this key (None if there is none)."""
         return next((c for c in self.controls if c.kind == kind and c.key == key), None)
+
+    def first_force(self, kind: str) -> ForceModel:
+        """The model's first force model of a kind (`model.first_force("rudder").output("Y")`)."""
+        return self.scenario.first_force(kind)
+
+    def environment_parameter(self, key: str) -> int:
+        """The index in p of an environment parameter: `environment_parameter("water_density")`."""
+        return self.parameters.index(parameter_name(ENVIRONMENT, key))
 
     def vessel_parameter(self, key: str, index: int | tuple[int, ...] | None = None) -> int:
         """The index in p of a vessel parameter: `vessel_parameter("mass")`, `vessel_parameter("cog", 2)`."""

@@ -6,6 +6,7 @@ from __future__ import annotations
 from .forcing import FORCE_COMPONENTS
 
 VESSEL = "vessel"  #: the prefix of the vessel's parameters (mass, cog, inertia, added mass)
+ENVIRONMENT = "environment"  #: the prefix of the environment's parameters (water density)
 EXTRA_FORCE = "extra_force"  #: the prefix of the forcing's extra force tau_hat = T_tau_mu mu, as outputs
 FORCING = "forcing"  #: the prefix of the forcing's parameters (prescribed motions, T_tau_mu)
 
@@ -50,6 +51,11 @@ def state_variable_name(owner: str, key: str) -> str:
 def prescribed_name(dof: str) -> str:
     """'psi_prescribed': the prescribed motion of a forced DOF, as an output."""
     return f"{dof}_prescribed"
+
+
+def extra_force_name(component: str) -> str:
+    """'extra_force_N': a component X … N of the forcing's extra force tau_hat at G, as an output."""
+    return output_name(EXTRA_FORCE, component)
 
 
 def forcing_force_name(dof: str) -> str:

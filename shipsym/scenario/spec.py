@@ -189,6 +189,13 @@ class Scenario(_Replaceable):
             "forces", f"no force model named {name!r} (models: {', '.join(f.name for f in self.forces)})"
         )
 
+    def first_force(self, kind: str) -> "ForceModel":
+        """The first force model of a kind (a scenario may name its rudder `main_rudder`)."""
+        for f in self.forces:
+            if f.kind == kind:
+                return f
+        raise ScenarioError("forces", f"no {kind} force model (models: {', '.join(f.name for f in self.forces)})")
+
     def with_force(self, model: "ForceModel") -> "Scenario":
         """A copy with the force model of the same name replaced by `model`."""
         self.force(model.name)

@@ -303,8 +303,8 @@ def _peer_turning(ds, tol: float):
         **{f"{name}_dash": value for name, value in c.items() if name[0] in "XYN"},
     )
     t = ds["time"].values
-    delta = ds["rudder_delta"].values
-    nps = np.full_like(t, ds["propeller_rps"].values[0])
+    delta = ds[model.state_names[model.states[rud.state("delta")].index]].values
+    nps = np.full_like(t, ds[prop.output("rps")].values[0])
     wall = np.inf
     for _ in range(3):
         start = time.perf_counter()
@@ -314,9 +314,9 @@ def _peer_turning(ds, tol: float):
     import xarray as xr
 
     u, vv, r, x, y, psi = sol.y[:6]
+    command = rud.output("delta_command")
     peer = xr.Dataset({"x": ("time", x), "y": ("time", y), "psi": ("time", psi), "u": ("time", u),
-                       "v": ("time", vv), "rudder_delta_command": ("time", ds["rudder_delta_command"].values)},
-                      coords={"time": t})
+                       "v": ("time", vv), command: ("time", ds[command].values)}, coords={"time": t})
     return peer, wall
 
 
@@ -380,7 +380,8 @@ def run_sweep_benchmark(n_cases: int = 1000, dt: float = 0.5) -> dict[str, float
     rpm = np.array([self_propulsion_speed(model, U) for U in speeds])
     P = np.tile(p0[:, None], (1, n_cases))
     S0 = np.tile(np.append(model.initial_state(p0), 0.0)[:, None], (1, n_cases))
-    i_angle, i_speed = model.parameters.index("rudder.command_angle"), model.parameters.index("propeller.speed")
+    i_angle = model.parameters.index(model.first_force("rudder").parameter("command_angle"))
+    i_speed = model.parameters.index(model.first_force("propeller").parameter("speed"))
     for k in range(n_cases):
         P[i_angle, k] = angles[k % len(angles)]
         P[i_speed, k] = rpm[k // len(angles)]
@@ -431,7 +432,7 @@ def run_batch_benchmark(n_cases: int = 1000) -> dict[str, float]:
     model = ShipModel(load_scenario(_scenario_path("kvlcc2_turning_35_stbd.yaml")))
     rng = np.random.default_rng(0)
     rows = np.column_stack([rng.uniform(60.0, 140.0, n_cases), rng.uniform(-0.35, -0.28, n_cases)])
-    names = ["rudder.area", "mmg_hull.Y_v"]
+    names = [model.first_force("rudder").parameter("area"), model.first_force("mmg_hull").parameter("Y_v")]
     print(f"\nbatch: {n_cases} KVLCC2 35 deg turning circles, 6 DOF, 1000 s each (rudder area 60–140 m², Y'_v), "
           "DOPRI5 per case, events in compiled code; against one adaptive turn alone (DOPRI5, best of 5)")
     print(f"  {'rtol = atol':<12}{'batch [s]':>10}{'per turn [ms]':>15}{'steps':>7}{'alone [ms]':>12}"

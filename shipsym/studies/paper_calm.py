@@ -24,7 +24,7 @@ from .common import (
 from .figures import forces_figure, motions_figure, trajectory_figure, zigzag_figure
 from ..scenario.units import KNOT
 from ..core.forcing import FORCE_COMPONENTS
-from ..core.names import EXTRA_FORCE, output_name
+from ..core.names import EXTRA_FORCE, extra_force_name, forcing_force_name, output_name
 
 MANOEUVRES = ("kvlcc2_turning_35_stbd", "kvlcc2_turning_35_port", "kvlcc2_zigzag_10_stbd", "kvlcc2_zigzag_20_stbd")
 
@@ -113,8 +113,8 @@ def calm_water_section(out: Path) -> list[str]:
         f"| bare hull: steady X, Y, N | — | {bare_end['X']:.2f} N, {bare_end['Y']:.2f} N, {bare_end['N']:.3f} N m | — | = −MMG hull force at β = 15° (to {100 * _bare_hull_check(bare):.2g} %) |",
         f"| speed at 1200 s, heading held (yaw moment) | — | {float(yaw.u[-1]) / KNOT:.1f} kn | "
         f"{float(paper['yaw_moment'].u[-1]) / KNOT:.1f} kn | {_rpm(sc_free):.0f} rpm and the sails |",
-        f"| forced heading, mean yaw moment 600–1200 s | Fig. 7 | {mean_over(yaw, 'extra_force_N', 600, 1200) / 1e6:.2f} MN m | {mean_over(paper['yaw_moment'], 'extra_force_N', 600, 1200) / 1e6:.2f} MN m | pure yaw moment |",
-        f"| forced heading, mean rudder side force μ 600–1200 s | Fig. 7 | {mean_over(rud, 'mu_psi', 600, 1200) / 1e3:.1f} kN | {mean_over(paper['perfect_rudder'], 'mu_psi', 600, 1200) / 1e3:.1f} kN | at χ_rd = −170 m |",
+        f"| forced heading, mean yaw moment 600–1200 s | Fig. 7 | {mean_over(yaw, extra_force_name('N'), 600, 1200) / 1e6:.2f} MN m | {mean_over(paper['yaw_moment'], extra_force_name('N'), 600, 1200) / 1e6:.2f} MN m | pure yaw moment |",
+        f"| forced heading, mean rudder side force μ 600–1200 s | Fig. 7 | {mean_over(rud, forcing_force_name('psi'), 600, 1200) / 1e3:.1f} kN | {mean_over(paper['perfect_rudder'], forcing_force_name('psi'), 600, 1200) / 1e3:.1f} kN | at χ_rd = −170 m |",
         f"| forced heading: max \\|y\\| difference yaw moment vs perfect rudder | hardly visible | {float(np.abs(yaw.y - rud.y).max()):.1f} m | {float(np.abs(paper['yaw_moment'].y - paper['perfect_rudder'].y).max()):.1f} m | |",
         "",
         "## Where the model departs from the paper's xdyn model",

@@ -31,7 +31,7 @@ def setup_sensitivity() -> list[tuple[str, str, tuple[float, float, float]]]:
     std = ShipModel(scenario("forced_heading_free", add=base))
     no_cor = ShipModel(scenario("forced_heading_free", add={**base, "forces.mmg_hull.added_mass_coriolis": False}))
     area = paper_rudder_area(std.scenario)
-    big = {"rudder.area": area}
+    big = {std.first_force("rudder").parameter("area"): area}
     sc = std.initial
     fast = sc.replace(velocity=dict(sc.velocity, u=19.6 * KNOT))
     return [
@@ -52,7 +52,7 @@ def setup_sensitivity() -> list[tuple[str, str, tuple[float, float, float]]]:
         (
             "sails flattened to 0.62 (sails with the table's drag)",
             "flat",
-            _psi(std, std.parameter_values({"sails.flat": 0.62})),
+            _psi(std, std.parameter_values({std.first_force("sails").parameter("flat"): 0.62})),
         ),
         ("starting at 19.6 kn (sails with the table's drag)", "fast", _psi(std, initial=fast)),
     ]

@@ -5,6 +5,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..core.names import extra_force_name, forcing_force_name
 from ..io.plotting import save_figure
 from .common import PAPER_PSI_1200, PAPER_PSI_300, degrees_text, heading_deg, mean_over, run_case, scenario, value_at
 from .figures import forces_figure, motions_figure
@@ -48,8 +49,8 @@ def waves_section(out: Path) -> list[str]:
         f"| heave, standard deviation 600–1200 s (forced heading) | Fig. 5 | {float(yaw.z.sel(**late).std()):.3f} m |",
         f"| roll, max 600–1200 s (forced heading) | Fig. 5 | {np.degrees(float(np.abs(yaw.phi.sel(**late)).max())):.2f}° |",
         f"| pitch, max 600–1200 s (forced heading) | Fig. 5 | {np.degrees(float(np.abs(yaw.theta.sel(**late)).max())):.2f}° |",
-        f"| mean yaw moment 600–1200 s (pure yaw moment) | Fig. 7 | {mean_over(yaw, 'extra_force_N', 600, 1200) / 1e6:.2f} MN m |",
-        f"| mean side force μ 600–1200 s (perfect rudder) | Fig. 7 | {mean_over(rud, 'mu_psi', 600, 1200) / 1e3:.1f} kN |",
+        f"| mean yaw moment 600–1200 s (pure yaw moment) | Fig. 7 | {mean_over(yaw, extra_force_name('N'), 600, 1200) / 1e6:.2f} MN m |",
+        f"| mean side force μ 600–1200 s (perfect rudder) | Fig. 7 | {mean_over(rud, forcing_force_name('psi'), 600, 1200) / 1e3:.1f} kN |",
         f"| max \\|y\\| difference, yaw moment vs perfect rudder | hardly visible | {float(np.abs(yaw.y - rud.y).max()):.1f} m |",
         "",
         "As without waves, the free heading drifts towards the wind faster than in the paper; the wave adds the "

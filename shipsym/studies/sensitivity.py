@@ -18,12 +18,12 @@ def resistance_ratio(name: str) -> float:
     p = hm.parameter_values()
     s0 = hm.initial_state(p)
     y = hm.outputs(hm.simulation.t_start, s0, p).full().ravel()
-    R_hm = y[hm.channel_index("holtrop_mennen_R_T")]
+    R_hm = y[hm.channel_index(hm.first_force("holtrop_mennen").output("R_T"))]
     mmg = ShipModel(with_mmg_resistance(name))
     pm = mmg.parameter_values()
-    hull = mmg.scenario.force("mmg_hull")
+    hull = mmg.first_force("mmg_hull")
     L, d, R0 = (pm[mmg.parameters.index(hull.parameter(k))] for k in ("lpp", "draught", "R_0"))
-    rho = pm[mmg.parameters.index("environment.water_density")]
+    rho = pm[mmg.environment_parameter("water_density")]
     U = hm.initial.velocity["u"]
     return float(0.5 * rho * L * d * U**2 * R0 / R_hm)
 
@@ -75,7 +75,7 @@ def waves_sensitivity_section() -> list[str]:
     name = "forced_heading_waves_free"
     sc = scenario(name)
     base = ShipModel(sc)
-    i_roll = base.parameters.index("linear_damping.B[3,3]")
+    i_roll = base.parameters.index(base.first_force("linear_damping").parameter("B", (3, 3)))
     b_roll = base.parameter_values()[i_roll]
     mesh = sc.force("nonlinear_hydrostatics").inputs.mesh
     given = read_yaml((scenarios_dir() / f"{name}.yaml").read_text())

@@ -37,13 +37,14 @@ def _drift_from_equilibrium(eq, lin, t_end: float):
     the nonlinear run and of the linearised model (all modes) at 1 s intervals, and the run's amplitude of
     the course mode."""
     model = eq.model
+    command = model.first_force("rudder").parameter("command_angle")
     p = eq.p.copy()
-    p[model.parameters.index("rudder.command_angle")] = 0.0
+    p[model.parameters.index(command)] = 0.0
     grid = TimeGrid.between(0.0, t_end, 1.0)
     res = prepare(model, solver=RK4(dt=model.simulation.dt), grid=grid).run(p=p, s0=eq.s)
     t = grid.times
     psi = res["psi"] - eq["psi"]
-    psi_lin = linear_response(lin, [-eq.solved["rudder.command_angle"], 0.0], t)[:, lin.states.index("psi")]
+    psi_lin = linear_response(lin, [-eq.solved[command], 0.0], t)[:, lin.states.index("psi")]
     S, Y = res.states, res.outputs
     linear = LinearModel(model)
     amplitude = modal_amplitude(lin, lin.modes[0], linear.states_of(S, Y) - linear.state_of(eq))
@@ -81,6 +82,7 @@ def steady_section(out: Path) -> list[str]:
     res = simulate(scenario_run, t_end=FIT_WINDOW, progress=False)
     fit_scenario = exponential_growth_rate(res.t, res["psi"])
     at = [100, 200, 300]
+    command = eq.model.first_force("rudder").parameter("command_angle")
     lines = [
         "",
         "## Steady states, course stability and the sailing polar",
@@ -91,7 +93,7 @@ def steady_section(out: Path) -> list[str]:
         "### The §3.3 ship about its settled straight course",
         "",
         f"`forced_heading_free.yaml` (10 m/s wind from the port beam, 99 rpm): the straight course at heading 0° is "
-        f"a steady state at {eq['u'] / KNOT:.2f} kn with the rudder at {np.degrees(eq.solved['rudder.command_angle']):.3f}° "
+        f"a steady state at {eq['u'] / KNOT:.2f} kn with the rudder at {np.degrees(eq.solved[command]):.3f}° "
         f"(drift {np.degrees(np.arctan2(-eq['v'], eq['u'])):.3f}°, heel {np.degrees(eq['phi']):.3f}°; relative residual "
         f"{eq.residual:.0e}). With the rudder held there, its linearisation (states z, φ, θ, ψ, u, v, w, p, q, r, "
         f"rudder angle) has these modes:",

@@ -66,12 +66,13 @@ def test_optimal_rudder_force_converges_to_the_perfect_rudder_forcing_force():
     (1 + a_H) = -168 m, and its drag, versus the forcing's chi_rd = -170 m (about 1 %)."""
     spec = load_ocp_spec(SCENARIOS / "ocp_heading_wind.yaml")
     c = compare_with_forcing(spec, horizon=300.0)
-    run = c.forced["forced_heading_perfect_rudder"]
+    run = c.forced_by(side_force=True)
+    assert run is c.forced["forced_heading_perfect_rudder"] and not c.forced_by(side_force=False).side_force
     w = (c.ocp.t > 150) & (c.ocp.t < 250)
-    Y_opt = (c.ocp_out["rudder_Y"] - run["rudder_Y"])[w].mean()
-    N_opt = (c.ocp_out["rudder_N"] - run["rudder_N"])[w].mean()
-    assert Y_opt == pytest.approx(run["mu_psi"][w].mean(), rel=0.03)
-    assert N_opt == pytest.approx(run["extra_force_N"][w].mean(), rel=0.03)
+    Y_opt = (c.ocp_rudder("Y") - run.rudder_Y)[w].mean()
+    N_opt = (c.ocp_rudder("N") - run.rudder_N)[w].mean()
+    assert Y_opt == pytest.approx(run.mu[w].mean(), rel=0.03)
+    assert N_opt == pytest.approx(run.extra_force_N[w].mean(), rel=0.03)
     assert abs(N_opt) > 1e6  # a real disturbance: tens of MN m
 
 
@@ -119,3 +120,26 @@ def test_a_heading_of_360_deg_is_north(solved):
     np.testing.assert_allclose(turned.psi(), res.psi(), atol=1e-6 * DEG)
     assert np.max(np.abs(heading_error(turned.psi(), spec.heading))) < 0.05 * DEG
     assert heading_error(np.radians(359.0), 0.0) == pytest.approx(np.radians(-1.0))
+
+
+def test_a_rudder_named_otherwise_is_found_by_its_kind(tmp_path):
+    """The OCP and the rudder-design study address the rudder through the model (`first_force("rudder")` and
+    its names), so a ship whose rudder is called `main_rudder` works as the committed one does: the same optimum
+    for a 60 s horizon, and the required angle by the forcing for one area."""
+    from ocp.design import required_angle_from_forcing
+
+    renaming = {"vessel.file": str(SCENARIOS / "vessels" / "kvlcc2.yaml"), "forces.rudder.name": "main_rudder"}
+    data = edit_mapping(read_yaml((SCENARIOS / "forced_heading_free.yaml").read_text()), renaming, add=True)
+    (tmp_path / "ship.yaml").write_text(yaml.safe_dump(data, sort_keys=False))
+    spec = replace(load_ocp_spec(SCENARIOS / "ocp_heading_wind.yaml"), horizon=60.0)
+    renamed = HeadingOCP(load_scenario(tmp_path / "ship.yaml"), spec).solve()
+    committed = HeadingOCP(load_scenario(spec.ship), spec).solve()
+    assert renamed.model.first_force("rudder").name == "main_rudder"
+    np.testing.assert_allclose(renamed.rate, committed.rate, atol=1e-9)
+    np.testing.assert_allclose(renamed.rudder_angle(), committed.rudder_angle(), atol=1e-9)
+    perfect = read_yaml((SCENARIOS / "forced_heading_perfect_rudder.yaml").read_text())
+    perfect = edit_mapping(perfect, renaming, add=True)
+    (tmp_path / "perfect.yaml").write_text(yaml.safe_dump(perfect, sort_keys=False))
+    a = required_angle_from_forcing(tmp_path / "perfect.yaml", 60.0, 60.0)
+    b = required_angle_from_forcing(SCENARIOS / "forced_heading_perfect_rudder.yaml", 60.0, 60.0)
+    np.testing.assert_allclose(a, b, atol=1e-12)
