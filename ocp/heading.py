@@ -335,8 +335,9 @@ def ocp_dataset(res: OCPResult, spec: OCPSpec):
         n: ("time", res.states[:, i], {"units": u})
         for i, (n, u) in enumerate(zip(model.state_names, model.state_units))
     }
+    outputs = node_outputs(res)  # once: every channel's values on the nodes
     for c in model.channels:
-        data.setdefault(c.name, ("time", node_outputs(res)[c.name], {"units": c.unit, "long_name": c.long_name}))
+        data.setdefault(c.name, ("time", outputs[c.name], {"units": c.unit, "long_name": c.long_name}))
     data["rudder_rate"] = ("time", np.append(res.rate, np.nan), {"units": "rad/s", "long_name": "optimal rudder rate"})
     attrs = result_attributes("OCP", spec.name, spec.text, ship_scenario=model.scenario.text, ipopt_status=res.status,
                               iterations=res.iterations, solve_time_s=res.solve_time, objective=res.objective,
