@@ -103,3 +103,27 @@ def test_given_coefficients_replace_the_table():
 def test_bad_windage_is_refused_with_its_key(change, message):
     with pytest.raises(ScenarioError, match=message):
         make_force("windage", SHIP | change)
+
+
+def test_still_air_has_finite_derivatives():
+    """At rest without wind the loads are zero and so are their derivatives, not NaN (atan2(0, 0)): a
+    linearisation or an equilibrium of a ship at rest stays finite."""
+    import casadi as ca
+
+    from shipsym.core.force_model import ForceContext, Scope
+    from shipsym.core.kinematics import euler_angles, euler_trig, normalised, rotation_body_to_ned
+    from shipsym.core.parameters import Parameters
+
+    wind = make_force("wind", {"speed": "0 m/s", "direction": "0 deg"})
+    model = make_force("windage", SHIP)
+    V = ca.SX.sym("V", 6)
+    X = ca.DM([0, 0, 0, 1, 0, 0, 0])
+    q = normalised(X[3:7])
+    ctx = ForceContext(t=ca.DM(0), X=X, V=V, q=q, R=rotation_body_to_ned(q), euler=euler_angles(q),
+                       trig=euler_trig(q), r_G=ca.DM.zeros(3), mass=ca.DM(1e6), rho=ca.DM(1025), g=ca.DM(9.81))
+    p = Parameters()
+    ctx.results["wind"] = wind.build(ctx, Scope(p, "wind"), ca.DM(wind.initial_states()))
+    tau = model.build(ctx, Scope(p, "windage"), ca.DM(model.initial_states())).tau
+    J = ca.Function("J", [V, p.vector], [tau, ca.jacobian(tau, V)])
+    value, jac = (np.array(v) for v in J(np.zeros(6), np.array(p.values, dtype=float)))
+    assert np.all(value == 0) and np.all(np.isfinite(jac))
