@@ -31,7 +31,7 @@ def run_ocp(args: argparse.Namespace) -> int:
     from shipsym import load_scenario
     from shipsym.extend import announce, checked_output, write_netcdf
 
-    from .heading import HeadingOCP, heading_error, load_ocp_spec, ocp_dataset
+    from .heading import HeadingOCP, heading_error, load_ocp_spec
 
     spec = load_ocp_spec(args.scenario)
     out = checked_output(args.output or Path("out") / f"{spec.name}.nc", "-o/--output", ".nc")
@@ -66,7 +66,7 @@ def run_ocp(args: argparse.Namespace) -> int:
         for name, a, b, rms in comparison.table:
             cell = lambda v: f"{v:>10.3g}" if v == v else f"{'':>10}"  # noqa: E731
             print(f"{name:<78}{cell(a)}{cell(b)}{cell(rms)}")
-    write_netcdf(ocp_dataset(res, spec), out)
+    write_netcdf(res.to_dataset(), out)
     print(f"wrote {out}")
     return 0
 

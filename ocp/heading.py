@@ -23,7 +23,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from shipsym import Scenario, ScenarioError, ShipModel, load_scenario, simulate
+from shipsym import AnalysisError, Scenario, ScenarioError, ShipModel, load_scenario, simulate
 from shipsym.extend import (DEGREE, AutopilotCommand, LoopBuild, RateCommand, Rudder, check_stop, open_study_file,
                             result_attributes, rk4_step)
 
@@ -135,6 +135,14 @@ class OCPResult:
     model: ShipModel
     p: np.ndarray
     message: str = ""
+    spec: "OCPSpec | None" = None  #: the OCP file it solved (names the result's attributes)
+
+    def to_dataset(self):
+        """The solution as an xarray Dataset on the node times (`ocp_dataset`): states, every output, the
+        optimal rudder rate, with the result attributes of every shipsym result file."""
+        if self.spec is None:
+            raise AnalysisError("this OCPResult does not know its OCP file (spec): use ocp_dataset(res, spec)")
+        return ocp_dataset(self, self.spec)
 
     def __repr__(self) -> str:
         """A summary of a few lines (the trajectories are in `states` and `rate`)."""
@@ -280,6 +288,7 @@ class HeadingOCP:
             objective=float(value(self.J)),
             model=model,
             p=p,
+            spec=self.spec,
         )
         if not res.success:
             res.message = self.diagnose(res)

@@ -143,3 +143,15 @@ def test_a_rudder_named_otherwise_is_found_by_its_kind(tmp_path):
     a = required_angle_from_forcing(tmp_path / "perfect.yaml", 60.0, 60.0)
     b = required_angle_from_forcing(SCENARIOS / "forced_heading_perfect_rudder.yaml", 60.0, 60.0)
     np.testing.assert_allclose(a, b, atol=1e-12)
+
+
+def test_an_ocp_result_converts_to_a_dataset_as_the_others_do():
+    """`OCPResult.to_dataset()` gives what `shipsym ocp` writes: states, outputs, the rudder rate, the result
+    attributes (title, version, the OCP file), and its summary is a few lines."""
+    spec = replace(load_ocp_spec(SCENARIOS / "ocp_heading_wind.yaml"), horizon=20.0)
+    res = HeadingOCP(load_scenario(spec.ship), spec).solve()
+    ds = res.to_dataset()
+    assert ds.attrs["title"] == f"shipsym OCP: {spec.name}" and ds.attrs["scenario"] == spec.text
+    assert ds.sizes["time"] == len(res.t) and "rudder_rate" in ds and "psi" in ds
+    np.testing.assert_array_equal(ds["x"].values, res.states[:, 0])
+    assert len(repr(res).splitlines()) <= 10
