@@ -208,11 +208,12 @@ def _handles_sigterm(pid: int) -> bool:
     return False
 
 
-@pytest.mark.parametrize("delay", [0.5, 4.0, 12.0])
+@pytest.mark.parametrize("delay", [0.5, 2.0, 3.5])
 def test_sigterm_at_any_phase_of_an_ocp_is_a_stop_not_a_failed_solve(tmp_path, delay):
     """SIGTERM while the 1200 s OCP builds, compiles, runs the forcing comparisons or sits in IPOPT (`delay` after
-    the command is up; IPOPT takes the last 6 s of about 17 here): exit 143 and 'shipsym: terminated' (IPOPT used
-    to report the signal as NonIpopt_Exception_Thrown, exit 1), no file."""
+    the command is up; warm, the command takes about 6 s here, IPOPT about 4 of them from the first second):
+    exit 143 and 'shipsym: terminated' (IPOPT used to report the signal as NonIpopt_Exception_Thrown, exit 1),
+    no file."""
     proc = subprocess.Popen([sys.executable, "-m", "shipsym.cli", "ocp", str(SCENARIOS / "ocp_heading_wind.yaml"),
                              "--horizon", "1200", "-o", str(tmp_path / "o.nc")], cwd=tmp_path,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
