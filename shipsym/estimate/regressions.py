@@ -225,7 +225,7 @@ def surge_derivatives_yoshimura(p: Particulars, m_y: float, x_G: float) -> dict[
 # --- hull-propeller-rudder interaction -----------------------------------------------------------------------
 
 def interaction_kijima(p: Particulars) -> dict[str, Estimate]:
-    """Kijima et al. (1990): t_R, a_H, x'_H, gamma_R, l'_R from C_b (and C_b B/L)."""
+    """Kijima et al. (1990): t_R, a_H, x'_H, gamma_R, l'_R, epsilon from C_b (and C_b B/L)."""
     cb, b_l, _, _ = _ratios(p)
     cbl = cb * b_l
     K = KIJIMA_1990
@@ -237,6 +237,7 @@ def interaction_kijima(p: Particulars) -> dict[str, Estimate]:
         "gamma_R_negative": Estimate(gamma, "2.06 C_b B/L + 0.14 (one value for both signs of beta_R)", K),
         "gamma_R_positive": Estimate(gamma, "2.06 C_b B/L + 0.14 (one value for both signs of beta_R)", K),
         "l_R": Estimate(-0.9, "-0.9", K),
+        "epsilon": Estimate(-156.2 * cbl**2 + 41.6 * cbl - 1.76, "-156.2 (C_b B/L)^2 + 41.6 C_b B/L - 1.76", K),
     }
 
 

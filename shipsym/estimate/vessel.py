@@ -5,6 +5,7 @@ import math
 import warnings
 from dataclasses import dataclass, field
 
+from ..errors import ScenarioError
 from ..forces.holtrop_mennen import HoltropMennenHull, holtrop_mennen_components
 from ..forces.mmg_hull import ABS_TERMS, N_TERMS, X_TERMS, Y_TERMS
 from ..scenario.units import DEGREE
@@ -124,13 +125,19 @@ def estimate_vessel(p: Particulars, method: str = "kijima") -> EstimatedVessel:
         The vessel file's content, each value with its formula, source and database range; ``value(path)``
         gives one (``"models.mmg_hull.Y_v"``), non-dimensional as in the MMG standard method or SI.
 
+    Raises
+    ------
+    ScenarioError
+        An unknown method.
+
     Warns
     -----
     EstimateWarning
-        Once per regression whose database the particulars are outside of, naming the ratios.
+        Once per regression whose database the particulars are outside of, naming the ratios and the
+        coefficients it gave.
     """
     if method not in METHODS:
-        raise ValueError(f"method: expected one of {', '.join(METHODS)}; got {method!r}")
+        raise ScenarioError("method", f"expected one of {', '.join(METHODS)}; got {method!r}")
     L, B, d = p.lpp, p.beam, p.draught
     mass = p.rho * p.volume
     c_wp = R.waterplane_coefficient(p)
@@ -156,10 +163,7 @@ def estimate_vessel(p: Particulars, method: str = "kijima") -> EstimatedVessel:
     else:
         linear = R.linear_derivatives_kijima(p, m_x.value) if method == "kijima" else R.linear_derivatives_clarke(p)
         nonlinear = R.nonlinear_derivatives_kijima(p)
-        cbl = p.block_coefficient * B / L
         interaction = R.interaction_kijima(p) | {
-            "epsilon": R.Estimate(-156.2 * cbl**2 + 41.6 * cbl - 1.76, "-156.2 (C_b B/L)^2 + 41.6 C_b B/L - 1.76",
-                                  R.KIJIMA_1990),
             "kappa": R.Estimate(KAPPA, "slipstream half developed at the rudder (momentum theory)", "assumed")}
     f_alpha = R.rudder_lift_gradient_fujii(p)
     out_of_range = outside_databases(p, (linear, nonlinear, surge, interaction))

@@ -189,6 +189,13 @@ def test_yoshimura_masumoto_say_their_formulas_ignore_trim():
         estimate_vessel(trimmed, "yoshimura")
 
 
+def test_an_unknown_method_is_a_shipsym_error():
+    from shipsym.errors import ScenarioError
+
+    with pytest.raises(ScenarioError, match="method: expected one of kijima, yoshimura, clarke; got 'yoshimra'"):
+        estimate_vessel(S175, "yoshimra")
+
+
 def test_the_command_offers_every_method():
     from shipsym.cli import build_parser
     from shipsym.estimate.vessel import METHODS
