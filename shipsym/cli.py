@@ -735,19 +735,26 @@ def build_parser(plugins: bool = True) -> argparse.ArgumentParser:
     bench.add_argument("--quick", action="store_true", help="fewer repetitions")
     bench.set_defaults(func=_bench)
     if plugins:
-        from .plugins import plugin_entry_points
-
-        for register in plugin_entry_points("shipsym.commands"):
-            register(sub)
+        add_plugin_commands(sub)
     return parser
 
 
+def add_plugin_commands(sub) -> None:
+    """The commands installed packages add through their `shipsym.commands` entry points."""
+    from .plugins import plugin_entry_points
+
+    for register in plugin_entry_points("shipsym.commands"):
+        register(sub)
+
+
 def parser_for(argv: list[str]) -> argparse.ArgumentParser:
-    """The parser a command line needs: without the plug-in commands when it names a built-in one."""
+    """The parser a command line needs: the plug-in commands added only when it names no built-in one."""
     command = next((a for a in argv if not a.startswith("-")), None)
-    built_in = build_parser(plugins=False)
-    choices = next(a for a in built_in._subparsers._group_actions if a.dest == "command").choices
-    return built_in if command in choices else build_parser()
+    parser = build_parser(plugins=False)
+    sub = next(a for a in parser._subparsers._group_actions if a.dest == "command")
+    if command not in sub.choices:
+        add_plugin_commands(sub)
+    return parser
 
 
 def _on_sigterm(signum, frame) -> None:

@@ -175,7 +175,7 @@ class SteadyProblem:
             eqs.append(ca.sqrt(V[0] ** 2 + V[1] ** 2) - targets[0])
         self.power_given = power
         if power:  # the delivered power 2 pi n Q = omega Q of the propeller (its torque: B-series K_Q)
-            prop = next(f for f in model.forces if f.kind == "propeller")
+            prop = model.first_force("propeller")
             if prop.output("torque") not in [ch.name for ch in model.channels]:
                 raise ScenarioError(prop.name, "a power target needs the propeller's torque: kt_model: wageningen")
             torque = model.outputs(self.t, s, P)[model.channel_index(prop.output("torque"))]

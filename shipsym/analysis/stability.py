@@ -439,7 +439,7 @@ def dieudonne_spiral(model: ShipModel, angles: np.ndarray, *, hold: float, dt: f
     from ..solvers.simulate import prepare
 
     p = model.parameter_values() if p is None else np.array(p, float)
-    rudder = next(f for f in model.forces if f.kind == "rudder")
+    rudder = model.first_force("rudder")
     k_angle = model.parameters.index(rudder.parameter("command_angle"))
     L = _length(model)
     run = prepare(model, solver=RK4(dt=dt), grid=TimeGrid.between(0.0, hold, hold))

@@ -69,8 +69,7 @@ class LoopCache:
                  announce: Callable[[str], None] | None) -> LoopBuild:
         """The loop `function()` makes, as a LoopBuild kept per model and key; a warm start whose model has a
         structure digest loads its library without building or generating the loop (`loop_build`)."""
-        digest = getattr(model, "digest", None)
-        ref = None if digest is None else (digest, *key)
+        ref = None if model.digest is None else (model.digest, *key)
         return self.get(model, (*key, compiled), lambda: loop_build(function, compiled, announce, ref))
 
 

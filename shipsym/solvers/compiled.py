@@ -248,7 +248,7 @@ class LoopBuild:
         function, such as an OCP's interval map over a handful of IPOPT iterations). `ref`: what determines
         the functions' source (see `recorded`): the optimised library is recorded under it."""
         self._functions = functions
-        self._ref = ref
+        self._ref, self._flags = ref, flags
         self._pending: Path | None = None
         self._level = next((f for f in _flags(flags) if f.startswith("-O")), "-O2")
         self._current = {f.name(): f for f in functions}
@@ -266,14 +266,14 @@ class LoopBuild:
         cached = _cached(functions, lib)
         if cached is not None:
             self._current, self.code = cached, f"C {level} (cached)"
-            _record(ref, lib, functions, level)
+            _record(ref, lib, functions, level, flags)
             return
         size = len(source.encode()) / 1e6
         if len(source) <= QUICK_FIRST_BYTES:
             built = _compiled(functions, source, lib, fl, cc)
             if built is not None:
                 self._current, self.code = built, f"C {level}"
-                _record(ref, lib, functions, level)
+                _record(ref, lib, functions, level, flags)
             return
         started = _start_background(source, lib, fl, cc)
         self._pending = lib
@@ -299,7 +299,7 @@ class LoopBuild:
         """The best available version of a function (the optimised one once its build has landed)."""
         if self._pending is not None and self._pending.exists() and _intact(self._pending):
             self._current = _load(self._functions, self._pending)
-            _record(self._ref, self._pending, self._functions, self._level)
+            _record(self._ref, self._pending, self._functions, self._level, self._flags)
             self.code, self._pending = f"C {self._level}", None
         return self._current[name]
 
@@ -324,7 +324,7 @@ class LoopBuild:
         except RuntimeError:
             return None
         self = cls.__new__(cls)
-        self._functions, self._ref, self._pending, self._level = None, ref, None, level
+        self._functions, self._ref, self._flags, self._pending, self._level = None, ref, flags, None, level
         self._current, self.code = current, f"C {level} (cached)"
         return self
 
