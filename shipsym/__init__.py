@@ -10,15 +10,16 @@ The public API is what this module exports::
     ds = res.to_dataset()                                                   # xarray.Dataset
     psi = res["psi"]                                                        # numpy array, by name
 
-Every name but the errors is imported when first used, so that `import shipsym` stays quick. The studies
-on the same model are exported too: `manoeuvre_indices(res)` (turning circle and zig-zag, IMO criteria),
-`solve_equilibrium(model, …)`, `linearise(eq)`, `analyse_stability(scenario, …)`, `load_polar_spec(path)`
-and `compute_polar(spec)`, `load_sweep_spec(path)` and `sweep(spec)`, `sensitivities(scenario, of, wrt)`,
-`propagate(…)`, `load_captive_spec(path)` and `run_captive(spec)`, `read_measured(path)` and `identify(ds)`;
-a vessel from main particulars: `read_particulars(path)`, `estimate_vessel(particulars)`,
-`vessel_file_text(estimate)` and `check_vessel(path, speed)`; co-simulation: `export_fmu(scenario, path,
-FmuOptions(...))` (an FMI 2.0 or 3.0 FMU); the figures of results (matplotlib `Figure` objects, no pyplot):
-`run_figure(ds)`, `polar_figure(ds)`, `captive_figure(ds)`, `spiral_figure(…)`.
+Every name but the errors is imported when first used, so that `import shipsym` stays quick. The studies on
+the same model are exported too: `manoeuvre_indices(res)` (turning circle and zig-zag, IMO criteria),
+`solve_equilibrium(model, …)`, `self_propulsion_point(model, speed)`, `linearise(eq)`,
+`analyse_stability(scenario, …)`, `load_polar_spec(path)` and `compute_polar(spec)`, `load_sweep_spec(path)`
+and `sweep(spec)`, `sensitivities(scenario, of, wrt)`, `propagate(…)`, `load_captive_spec(path)` and
+`run_captive(spec)`, `read_measured(path)` and `identify(ds)`; a vessel from main particulars:
+`read_particulars(path)`, `estimate_vessel(particulars)`, `vessel_file_text(estimate)` and `check_vessel(path,
+speed)`; co-simulation: `export_fmu(scenario, path, FmuOptions(...))` (an FMI 2.0 or 3.0 FMU); the figures of
+results (matplotlib `Figure` objects, no pyplot): `run_figure(ds)`, `polar_figure(ds)`, `captive_figure(ds)`,
+`spiral_figure(…)`.
 
 Everything else (subpackages `scenario`, `core`, `io`, `hydro`, `forces`, `estimate`, `solvers`, `loading`, `fmi`,
 `analysis`, `captive`, `studies`, `verification`) is reachable for those who need it, but only these names are the
@@ -48,6 +49,7 @@ _CORE = {
 _STUDIES = {
     "manoeuvre_indices": ("shipsym.analysis.manoeuvres", "indices"),
     "solve_equilibrium": ("shipsym.analysis.equilibrium", "solve_equilibrium"),
+    "self_propulsion_point": ("shipsym.analysis.equilibrium", "self_propulsion_point"),
     "linearise": ("shipsym.analysis.stability", "linearisations"),
     "analyse_stability": ("shipsym.analysis.stability", "analyse_stability"),
     "load_polar_spec": ("shipsym.analysis.polar", "load_polar_spec"),

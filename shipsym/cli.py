@@ -164,7 +164,7 @@ def _trim(args: argparse.Namespace) -> int:
 
     from .core.model import ShipModel
     from .loading.scenario_file import load_scenario
-    from .analysis.trim import self_propulsion_speed, self_propulsion_warnings
+    from .analysis.equilibrium import self_propulsion_point
 
     model = ShipModel(load_scenario(args.scenario))
     if args.speed:
@@ -173,10 +173,11 @@ def _trim(args: argparse.Namespace) -> int:
         speed = model.initial.approach_speed
         if not speed:
             raise ScenarioError("initial.u", "give the approach speed (initial.u) or --speed")
-    omega = self_propulsion_speed(model, speed, args.propeller)
+    point = self_propulsion_point(model, speed, args.propeller)
+    (omega,) = point.solved.values()
     print(f"{model.name}: self-propulsion at {speed:.4f} m/s ({speed * 3600 / 1852:.2f} kn): "
           f"{omega * 30 / np.pi:.3f} rpm ({omega / (2 * np.pi):.4f} rps)")
-    for line in self_propulsion_warnings(model, speed, omega, args.propeller):
+    for line in point.warnings:
         announce(f"warning: {line}")
     return 0
 
@@ -614,7 +615,7 @@ def build_parser(plugins: bool = True) -> argparse.ArgumentParser:
     trim = sub.add_parser("trim", help="self-propulsion propeller speed for a straight run")
     trim.add_argument("scenario", help="a scenario file (YAML) with a propeller")
     trim.add_argument("--speed", help="ship speed with unit (default: initial.u of the scenario)")
-    trim.add_argument("--propeller", default="propeller", help="name of the propeller force model")
+    trim.add_argument("--propeller", help="name of the propeller force model (default: the first propeller)")
     trim.set_defaults(func=_trim)
     eqp = sub.add_parser("equilibrium", help="the steady state by Newton on the exact Jacobian (straight or turning)")
     eqp.add_argument("scenario", help="a scenario file (YAML); a forced heading makes a straight course")

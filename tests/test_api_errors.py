@@ -12,7 +12,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import shipsym
-from shipsym.analysis.equilibrium import solve_equilibrium
+from shipsym.analysis.equilibrium import self_propulsion_point, solve_equilibrium
 from shipsym.analysis.manoeuvres import indices
 from shipsym.analysis.polar import compute_polar, load_polar_spec
 from shipsym.analysis.stability import analyse_stability, linearisations
@@ -114,6 +114,11 @@ def cases(box, turn, short_run):
          "m/s"),
         ("solve_equilibrium(solve='flaps')", lambda: solve_equilibrium(turn, solve="flaps"), ValueError, "flaps"),
         ("solve_equilibrium(None)", lambda: solve_equilibrium(None), ValueError, "ShipModel"),
+        ("self_propulsion_point(None)", lambda: self_propulsion_point(None, 7.0), ValueError, "ShipModel"),
+        ("self_propulsion_point(speed=nan)", lambda: self_propulsion_point(turn, math.nan), ValueError,
+         "finite target speed"),
+        ("self_propulsion_point(speed='8 kn')", lambda: self_propulsion_point(turn, "8 kn"), ValueError, "m/s"),
+        ("self_propulsion_point(speed=-1)", lambda: self_propulsion_point(turn, -1.0), ValueError, "positive"),
         ("linearisations(None)", lambda: linearisations(None), ValueError, "Equilibrium"),
         ("analyse_stability(None)", lambda: analyse_stability(None), ValueError, "Scenario"),
         ("compute_polar(None)", lambda: compute_polar(None), ValueError, "PolarSpec"),
@@ -188,7 +193,8 @@ def test_the_studies_are_on_the_public_api_and_import_on_first_use():
             "sorted(m for m in sys.modules if m.startswith(('scipy', 'xarray')));"
             "shipsym.solve_equilibrium; assert 'scipy.optimize' in sys.modules")
     subprocess.run([sys.executable, "-c", code], check=True)
-    for name in ("manoeuvre_indices", "solve_equilibrium", "linearise", "analyse_stability", "load_polar_spec",
+    for name in ("manoeuvre_indices", "solve_equilibrium", "self_propulsion_point", "linearise", "analyse_stability",
+                 "load_polar_spec",
                  "compute_polar", "load_captive_spec", "run_captive", "read_measured", "identify"):
         assert name in shipsym.__all__ and callable(getattr(shipsym, name)), name
     with pytest.raises(AttributeError):

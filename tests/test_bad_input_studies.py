@@ -81,7 +81,7 @@ CASES = {
     "trim --speed inf": (lambda t: ["trim", str(SCENARIOS / TURN), "--speed", "inf kn"], "--speed: expected a finite"),
     "trim without a propeller": (
         lambda t: ["trim", str(SCENARIOS / "towed_box.yaml"), "--speed", "2 kn"],
-        "trim needs a propeller",
+        "solving for the rpm needs a propeller model",
     ),
     "stability --solve rudder,rudder": (
         lambda t: ["stability", str(SCENARIOS / TURN), "--solve", "rudder,rudder"],

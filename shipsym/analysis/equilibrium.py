@@ -6,7 +6,10 @@ z_dot = 0, phi_dot = theta_dot = 0, internal-state rates = 0. Which further unkn
 - `solve=("rudder",)`: a straight course (psi_dot = 0) with the rudder angle that balances the yaw moment;
 - `solve=("rpm",)` with `speed`: the propeller speed that gives that speed through the water, sqrt(u^2 + v^2)
   (with "rudder" too: straight);
-- a scenario whose heading is forced: a straight course, the forcing force mu balancing the yaw moment.
+- a scenario whose heading is forced: a straight course, the forcing force mu balancing the yaw moment;
+- `straight_run=True`: the towing tank's self-propulsion point (`self_propulsion_point`): the surge force balance
+  alone, solved for the propeller speed at a target speed (or the speed at the scenario's propeller speed), the
+  ship held at its initial heave, heel, trim and internal states, without drift or yaw.
 The heading psi is that of the scenario's initial state (or its prescription). Solved by Levenberg-Marquardt
 least squares with the exact Jacobian (a forced heading makes the system over-determined but consistent).
 """
@@ -120,8 +123,13 @@ class SteadyProblem:
     (spiral, polar). Its unknowns w = [heave z, phi, theta, V (6), the models' states, the solved controls]."""
 
     def __init__(self, model: ShipModel, solve: tuple[str, ...] = (), *, speed: bool = False, power: bool = False,
-                 t: float | None = None) -> None:
+                 t: float | None = None, straight_run: bool = False, propeller: str | None = None) -> None:
         self.model, self.solve_for, self.t = model, tuple(solve), model.simulation.t_end if t is None else t
+        #: the self-propulsion case: the surge balance alone, every other unknown held at the initial state
+        self.straight_run = straight_run
+        if straight_run and (len(solve) != 1 or solve[0] not in ("rpm", "speed")):
+            raise AnalysisError("a straight run solves for one of the propeller speed (rpm, at a target speed or "
+                                f"power) or the ship speed; got {', '.join(solve) or 'nothing'}")
         if model.scenario.environment.waves is not None:
             raise AnalysisError("waves make the forces oscillate in time: there is no steady state (remove "
                                 "environment.waves, or run the scenario)")
@@ -137,7 +145,14 @@ class SteadyProblem:
             if what not in _CONTROLS:
                 raise AnalysisError(f"cannot solve for {what!r}; expected one of {', '.join(_CONTROLS)}, speed")
             key, kind = _CONTROLS[what]
-            control = model.control(kind, key)
+            if what == "rpm" and propeller is not None:
+                control = next((c for c in model.controls if c.model == propeller and c.key == key), None)
+                if control is None:
+                    raise ScenarioError(f"forces.{propeller}",
+                                        f"solving for the rpm needs a {kind} model named {propeller!r} with a constant "
+                                        f"{key}")
+            else:
+                control = model.control(kind, key)
             if control is None:
                 raise ScenarioError("forces", f"solving for the {what} needs a {kind} model with a constant {key}")
             controls.append(control.index)
@@ -150,10 +165,13 @@ class SteadyProblem:
             if name.endswith(".command_angle") and limit in model.parameters:
                 self.rudder_limits[model.parameters.index(limit)] = k
         #: the course rate psi_dot is prescribed (a straight course or a given turn) unless the turn is free
-        self.course_given = forced or "rudder" in solve
+        self.course_given = (forced or "rudder" in solve) and not straight_run
         self.speed_given = speed
         self.n_internal = model.states.internal.size
         n_unknowns = 9 + self.n_internal + len(controls)
+        #: the unknowns the solve moves (the others stay at the guess): all, or u and the solved control
+        self.free = np.arange(n_unknowns) if not straight_run else np.array([3, *range(n_unknowns - len(controls),
+                                                                                         n_unknowns)])
         w, p, psi = ca.SX.sym("w", n_unknowns), ca.SX.sym("p", model.parameters.size), ca.SX.sym("psi")
         targets = ca.SX.sym("targets", 3)  # speed, course rate, delivered power
         V = w[3:9]
@@ -165,7 +183,10 @@ class SteadyProblem:
         # state, and Newton would stop where the rudder still moves at its rate limit
         eqs = [s_dot[model.states.velocity.indices], s_dot[model.states.index_of("z")], rates[3], rates[4],
                model.steady_rates(self.t, s, P)]
-        if model.layout is not None:  # forced heave, heel, trim sit at their prescription (else mu takes any)
+        if straight_run:  # the force models' surge force (not u_dot: the held DOFs need not be in balance)
+            eqs = [model.force_sum(self.t, s, P)[0]]
+        # forced heave, heel, trim sit at their prescription (else mu takes any)
+        if model.layout is not None and not straight_run:
             Xi_hat = model.prescribed(self.t, P)[0]
             eqs += [unknown - Xi_hat[dof] for dof, unknown in zip((2, 3, 4), (w[0], w[1], w[2]))
                     if dof in model.layout.forced]
@@ -218,7 +239,7 @@ class SteadyProblem:
             psi = psi_0 if psi is None else psi
         targets = [0.0 if speed is None else speed, course_rate, 0.0 if power is None else power]
         attempt = self._attempt(p, psi, targets, w0)
-        if attempt[1] > tol and guess is None:
+        if attempt[1] > tol and guess is None and not self.straight_run:
             attempt = self._continued(p, psi, targets, w0, tol) or attempt
         ws, residual, nfev, p_search = attempt
         return self._equilibrium(ws, residual, nfev, p, p_search, psi, course_rate, tol, check_limits)
@@ -227,6 +248,8 @@ class SteadyProblem:
         """The unknowns at the scenario's initial state (a solved rudder amidships, every rudder at its
         commanded angle) and the heading there."""
         model = self.model
+        if self.straight_run:
+            return self._straight_run_guess(p, speed)
         p0 = p.copy()
         p0[list(self.rudder_limits.values())] = 0.0  # a solved rudder angle starts amidships
         s0 = model.initial_state(p0)
@@ -235,6 +258,20 @@ class SteadyProblem:
         if speed is not None:
             w0[3] = speed
         return self._rudders_at_command(w0, p0), float(y0[model.channel_index("psi")])
+
+    def _straight_run_guess(self, p: np.ndarray, speed: float | None) -> tuple[np.ndarray, float]:
+        """The unknowns of the straight run (the initial state, u at the target speed, no other velocity) and
+        its heading; a propeller speed that is not positive starts from PROPELLER_SPEED_GUESS."""
+        model = self.model
+        s0 = model.initial_state(p)
+        u0 = s0[model.states.index_of("u")] if speed is None else speed
+        s0[model.states.velocity.indices] = [u0, 0.0, 0.0, 0.0, 0.0, 0.0]
+        w0 = self.guess_from(s0, p)
+        first_control = len(w0) - len(self.controls)
+        for j, k in enumerate(self.controls):
+            if model.parameters.names[k].endswith(".speed") and not p[k] > 0:
+                w0[first_control + j] = PROPELLER_SPEED_GUESS
+        return w0, float(model.outputs(self.t, s0, p).full().ravel()[model.channel_index("psi")])
 
     def _rudders_at_command(self, w: np.ndarray, p: np.ndarray) -> np.ndarray:
         """The unknowns w with every rudder angle at its command under parameters p (the steady angle)."""
@@ -259,19 +296,27 @@ class SteadyProblem:
     def _attempt(self, p: np.ndarray, psi: float, targets: list[float], w0: np.ndarray):
         """(unknowns, relative residual, iterations, search parameters) of one Levenberg–Marquardt solve."""
         p_search = self._search_parameters(p)
-        fun = lambda x: self.function(x, p_search, psi, targets)  # noqa: E731
-        scale = np.maximum(np.abs(w0), 1e-3)
+        free = self.free
+        scale = np.maximum(np.abs(w0[free]), 1e-3)
+
+        def fun(x: np.ndarray):
+            w = w0.copy()
+            w[free] = x * scale
+            F, J, _ = self.function(w, p_search, psi, targets)
+            return F.full().ravel(), J.full()[:, free] * scale
+
         # equations scaled by their Jacobian rows at the guess: accelerations, rates and speeds weigh alike
-        rows = np.linalg.norm(fun(w0)[1].full() * scale, axis=1)
+        rows = np.linalg.norm(fun(w0[free] / scale)[1], axis=1)
         rows = np.where(np.isfinite(rows), rows, 1.0)
         weight = 1.0 / np.maximum(rows, 1e-12 * max(rows.max(), 1e-300))
         try:
-            sol = least_squares(lambda x: weight * fun(x * scale)[0].full().ravel(), w0 / scale,
-                                jac=lambda x: weight[:, None] * fun(x * scale)[1].full() * scale, method="lm",
+            sol = least_squares(lambda x: weight * fun(x)[0], w0[free] / scale,
+                                jac=lambda x: weight[:, None] * fun(x)[1], method="lm",
                                 xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=2000)
         except ValueError:  # a non-finite residual at the guess
             return w0, np.inf, 0, p_search
-        ws = sol.x * scale
+        ws = w0.copy()
+        ws[free] = sol.x * scale
         s_num, p_num = self._state(ws, p, p_search, psi)
         return ws, self._residual(s_num, p_num), sol.nfev, p_search
 
@@ -325,6 +370,8 @@ class SteadyProblem:
         model = self.model
         y = model.outputs(self.t, s_num, p_num).full().ravel()
         outputs = {ch.name: float(y[i]) for i, ch in enumerate(model.channels)}
+        if self.straight_run:
+            return _surge_imbalance(model, outputs)
         return max(_relative_residual(model, s_num, p_num, self.t, outputs),
                    _internal_residual(model, s_num, p_num, self.t))
 
@@ -335,9 +382,10 @@ class SteadyProblem:
         y = model.outputs(self.t, s_num, p_num).full().ravel()
         outputs = {ch.name: float(y[i]) for i, ch in enumerate(model.channels)}
         if not np.isfinite(residual) or residual > tol:
+            worst = "the surge balance" if self.straight_run else _worst_equation(model, s_num, p_num, self.t)
             raise AnalysisError(f"no steady state found (relative residual {residual:.2g} after {nfev} "
-                                f"iterations, largest on {_worst_equation(model, s_num, p_num, self.t)}); the "
-                                "controls may not balance it within their limits")
+                                f"iterations, largest on {worst}); the controls may not balance it within their "
+                                "limits")
         _, J, J_psi = (v.full() for v in self.function(ws, p_search, psi, [0.0, course_rate, 0.0]))
         weight = 1.0 / np.maximum(np.linalg.norm(J, axis=1), 1e-300)
         turning = abs(course_rate_of(model, s_num, p_num)) > 1e-9 * max(abs(ws[3]), 1e-3) / _length_scale(model)
@@ -353,6 +401,9 @@ class SteadyProblem:
         warnings = tuple(model.validity_warnings(self.t, s_num, p_num))
         return Equilibrium(model, p_num, s_num, solved, residual, outputs, warnings)
 
+
+#: where the straight run's propeller speed starts when the scenario's is not positive (a starting point only)
+PROPELLER_SPEED_GUESS = 2 * np.pi  # rad/s, 1 rps
 
 #: the rudder-command magnitudes a continuation may start from (the first that Newton reaches from the
 #: straight course), its first step and the smallest step before it gives up
@@ -450,6 +501,48 @@ def solve_equilibrium(model: ShipModel, *, solve: tuple[str, ...] = (), speed: f
     return problem.solve(p, speed=speed, course_rate=course_rate, tol=tol)
 
 
+def self_propulsion_point(model: ShipModel, speed: float, propeller: str | None = None,
+                          p: np.ndarray | None = None) -> Equilibrium:
+    """The self-propulsion point: the propeller speed at which the force models' surge force vanishes in a
+    straight run.
+
+    The ship is held at its initial heave, heel, trim and internal states (the rudder at its initial angle),
+    with u = speed and no other velocity, at the scenario's start time: the `SteadyProblem` case
+    `straight_run`, solved on the exact Jacobian.
+
+    Parameters
+    ----------
+    model : ShipModel
+        The built model, with a propeller whose speed is a constant.
+    speed : float
+        Ship speed, m/s.
+    propeller : str, optional
+        Name of the propeller force model (default: the first propeller).
+    p : numpy.ndarray, optional
+        Parameter vector (SI), default the model's.
+
+    Returns
+    -------
+    Equilibrium
+        The straight run: `solved` holds the propeller speed (rad/s), `residual` the surge force relative to
+        the largest force model's, `warnings` the force models' quantities outside their validity there.
+    """
+    if not isinstance(model, ShipModel):
+        raise AnalysisError(f"self_propulsion_point: expected a ShipModel; got {type(model).__name__}")
+    if isinstance(speed, bool) or not isinstance(speed, (int, float, np.floating)):
+        raise AnalysisError(f"self_propulsion_point: the speed is a number in m/s; got {speed!r}")
+    problem = SteadyProblem(model, ("rpm",), speed=True, t=model.simulation.t_start, straight_run=True,
+                            propeller=propeller)
+    return problem.solve(p, speed=speed)
+
+
+def self_propulsion_speed(model: ShipModel, speed: float, propeller: str | None = None,
+                          p: np.ndarray | None = None) -> float:
+    """The propeller speed [rad/s] of the self-propulsion point at `speed` [m/s] (`self_propulsion_point`)."""
+    (omega,) = self_propulsion_point(model, speed, propeller, p).solved.values()
+    return omega
+
+
 def _dof_imbalance(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float, outputs: dict[str, float]) -> np.ndarray:
     """The force imbalance on each DOF relative to the largest force acting on it (V_dot times the inertia)."""
     s_dot = model.rhs(t, s, p).full().ravel()
@@ -463,6 +556,12 @@ def _dof_imbalance(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float, out
     floor = 1e-6 * np.array([force] * 3 + [force * np.sqrt(inertia[3:].max() / mass)] * 3)
     scale = np.maximum(np.maximum(per_dof, floor), 1e-300)
     return np.abs(s_dot[model.states.velocity.indices]) * inertia / scale
+
+
+def _surge_imbalance(model: ShipModel, outputs: dict[str, float]) -> float:
+    """The force models' surge force relative to the largest of them (the straight run's residual)."""
+    X = np.array([outputs[f.output(FORCE_COMPONENTS[0])] for f in model.forces])
+    return float(abs(X.sum()) / max(np.max(np.abs(X), initial=0.0), 1e-300))
 
 
 def _relative_residual(model: ShipModel, s: np.ndarray, p: np.ndarray, t: float, outputs: dict[str, float]) -> float:

@@ -369,7 +369,7 @@ def run_sweep_benchmark(n_cases: int = 1000, dt: float = 0.5) -> dict[str, float
     """1000 turning circles (rudder 5–35 deg x speed) through one compiled CasADi map, 3 DOF via forcing."""
     import casadi as ca
 
-    from ..analysis.trim import self_propulsion_speed
+    from ..analysis.equilibrium import self_propulsion_speed
     from ..solvers.rk4 import rk4_step
 
     model = _turning_model(True)

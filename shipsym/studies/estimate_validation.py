@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from ..analysis.manoeuvres import LABELS, indices
-from ..analysis.trim import self_propulsion_speed
+from ..analysis.equilibrium import self_propulsion_speed
 from ..core.model import ShipModel
 from ..estimate.particulars import read_particulars
 from ..estimate.regressions import mass_coefficient

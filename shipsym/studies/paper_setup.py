@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..analysis.trim import self_propulsion_speed
+from ..analysis.equilibrium import self_propulsion_speed
 from ..core.model import ShipModel
 from ..solvers.simulate import simulate
 from .common import PAPER_PSI_1200, PAPER_PSI_300, degrees_text, heading_deg, paper_rudder_area, scenario, value_at

@@ -90,7 +90,7 @@ def validation_section(out: Path) -> list[str]:
             "left open, not explained.",
             "",
         ]
-    from ..analysis.trim import self_propulsion_speed
+    from ..analysis.equilibrium import self_propulsion_speed
 
     n_sp = self_propulsion_speed(ShipModel(model), model.initial.velocity["u"]) / (2 * np.pi)
     moved = max(abs(_run(name, None, False, round(n_sp, 3))["second_overshoot"] - value)

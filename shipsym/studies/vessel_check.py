@@ -15,7 +15,7 @@ import numpy as np
 
 from ..analysis.manoeuvres import Indices, indices
 from ..analysis.stability import analyse_stability
-from ..analysis.trim import self_propulsion_speed
+from ..analysis.equilibrium import self_propulsion_speed
 from ..core.model import ShipModel
 from ..errors import ScenarioError
 from ..loading.scenario_file import scenario_from_mapping

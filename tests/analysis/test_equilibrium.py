@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 
 import shipsym
-from shipsym.analysis.equilibrium import solve_equilibrium
-from shipsym.analysis.trim import self_propulsion_speed
+from shipsym.analysis.equilibrium import (SteadyProblem, self_propulsion_point, self_propulsion_speed,
+                                          solve_equilibrium)
 from shipsym.errors import AnalysisError
 
 from ..conftest import SCENARIOS
@@ -39,6 +39,53 @@ def test_the_self_propulsion_trim_is_a_special_case():
     assert eq["u"] == pytest.approx(U, rel=1e-12)
     # the trim holds heave and pitch at their calm-water values; the equilibrium lets them settle: 1e-6 apart
     assert eq.solved["propeller.speed"] == pytest.approx(self_propulsion_speed(model, U), rel=1e-6)
+
+
+def test_self_propulsion_point_is_the_root_of_the_surge_force():
+    """The straight run's propeller speed is the root a bracketing solver finds on the force models' surge force
+    (an independent derivation), the ship held at its initial attitude, u at the speed, no other velocity."""
+    from scipy.optimize import brentq
+
+    model = shipsym.ShipModel(shipsym.load_scenario(SCENARIOS / "kvlcc2_turning_35_stbd.yaml"))
+    U = 15.5 * KN
+    point = self_propulsion_point(model, U)
+    s0, p0 = model.initial_state(model.parameter_values()), model.parameter_values()
+    i_n = model.parameters.index(model.first_force("propeller").parameter("speed"))
+
+    def surge(n: float) -> float:
+        s, p = s0.copy(), p0.copy()
+        s[model.states.velocity.indices] = [U, 0, 0, 0, 0, 0]
+        p[i_n] = n
+        return float(model.force_sum(0.0, s, p)[0])
+
+    n_root = brentq(surge, 2 * np.pi * 0.5, 2 * np.pi * 3.0, xtol=1e-13, rtol=1e-14)
+    assert point.solved["propeller.speed"] == pytest.approx(n_root, rel=1e-12)
+    assert point.solved["propeller.speed"] * 30 / np.pi == pytest.approx(105.017, abs=5e-4)  # vessel check's
+    assert point.residual < 1e-12
+    assert [point[k] for k in ("u", "v", "w", "p", "q", "r")] == pytest.approx([U, 0, 0, 0, 0, 0], abs=0)
+    for k in ("z", "phi", "theta"):
+        assert point[k] == pytest.approx(model.outputs(0.0, s0, p0).full().ravel()[model.channel_index(k)]
+                                         if k != "z" else s0[model.states.index_of("z")], abs=1e-15), k
+    # the held DOFs need not balance: the hull's resistance, below G, trims the ship (a steady state frees trim)
+    assert abs(sum(tau[4] for tau in point.force_table().values())) > 1e6  # N m
+
+
+def test_straight_run_speed_at_a_propeller_speed_inverts_the_self_propulsion_point():
+    model = shipsym.ShipModel(shipsym.load_scenario(SCENARIOS / "kvlcc2_turning_35_stbd.yaml"))
+    U = 13.0 * KN
+    n = self_propulsion_speed(model, U)
+    p = model.parameter_values({model.first_force("propeller").parameter("speed"): n})
+    run = SteadyProblem(model, ("speed",), t=model.simulation.t_start, straight_run=True).solve(p)
+    assert run["u"] == pytest.approx(U, rel=1e-10)
+
+
+def test_straight_run_solves_one_control_and_names_the_propeller():
+    model = shipsym.ShipModel(shipsym.load_scenario(SCENARIOS / "kvlcc2_turning_35_stbd.yaml"))
+    with pytest.raises(AnalysisError, match="a straight run solves for one of"):
+        SteadyProblem(model, ("rudder",), straight_run=True)
+    with pytest.raises(shipsym.ScenarioError, match=r"forces\.rudder: .*a propeller model named 'rudder'"):
+        self_propulsion_point(model, 7.0, propeller="rudder")
+    assert self_propulsion_speed(model, 7.0, propeller="propeller") == self_propulsion_speed(model, 7.0)
 
 
 def test_the_rudder_that_holds_the_heading_holds_it():

@@ -116,7 +116,7 @@ def test_turning_circle_six_and_three_dof_agree():
 
 
 def test_turning_scenarios_run_at_the_self_propulsion_rpm():
-    from shipsym.analysis.trim import self_propulsion_speed
+    from shipsym.analysis.equilibrium import self_propulsion_speed
 
     for name in ("kvlcc2_turning_35_stbd", "kvlcc2_turning_35_port", "kvlcc2_zigzag_10_stbd", "kvlcc2_zigzag_20_stbd"):
         model = ShipModel(load_scenario(SCENARIOS / f"{name}.yaml"))
