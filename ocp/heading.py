@@ -16,6 +16,7 @@ SX virtual machine: generated C for it is ~80 MB, too large to compile).
 """
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -34,6 +35,9 @@ GUESS_SERVO_TIME_CONSTANT = 0.5  # s, full scale, assumed
 #: the largest NLP the heading OCP builds: shooting nodes, and RK4 steps per interval (unrolled symbolically)
 MAX_NODES = 20_000
 MAX_SUBSTEPS = 100
+#: threads that evaluate the interval map and its Jacobian in IPOPT's callbacks (the same numbers as one thread;
+#: on two cores the interpreted solve of a cold cache takes 3.6 s instead of 5.3 s, the compiled one 1.2 s, not 1.3)
+MAP_THREADS = max(1, min(8, os.cpu_count() or 1))
 
 
 @dataclass(frozen=True)
@@ -205,7 +209,7 @@ class HeadingOCP:
         self.rate_max = opti.parameter()
         self.angle_max = opti.parameter()
         tk = self.t0 + h * ca.DM(np.arange(N)).T
-        nxt = self.F.map(N)(self.X[:, :-1], self.U, tk, self.P, self.D)
+        nxt = self.F.map(N, "thread", MAP_THREADS)(self.X[:, :-1], self.U, tk, self.P, self.D)
         opti.subject_to((self.X[:, 0] - self.x0) / self.scale == 0)
         opti.subject_to(ca.diag(1 / self.scale) @ (self.X[:, 1:] - nxt) == 0)
         opti.subject_to(opti.bounded(-self.rate_max, self.U, self.rate_max))

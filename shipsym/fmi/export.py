@@ -30,7 +30,7 @@ from ..errors import ExportError
 from ..io.files import atomic_write
 from ..scenario.motions import Input, Motion
 from ..scenario.spec import Scenario
-from ..solvers.compiled import SECONDS_PER_MB, compiler, generate_source
+from ..solvers.compiled import build_seconds, compiler, generate_source
 from ..solvers.rk4 import rk4_step
 from .description import TIME_REFERENCE, Header, fmi2_description, fmi3_description
 from .variables import Layout, layout
@@ -267,7 +267,7 @@ def export_fmu(scenario: Scenario, path: str | Path, options: FmuOptions = FmuOp
         binaries.mkdir(parents=True)
         c_files = [str(src / n) for n in ("shipsym_casadi.c", *WRAPPER[options.fmi_version][1:])]
         say(f"compiling {size / 1e6:.1f} MB of C with {Path(cc).name} {' '.join(CFLAGS)} (about "
-            f"{max(1.0, SECONDS_PER_MB[CFLAGS[0]] * size / 1e6):.0f} s)")
+            f"{max(1.0, build_seconds(size / 1e6, CFLAGS[0])):.0f} s)")
         proc = subprocess.run([cc, *CFLAGS, "-I", str(src), "-o", str(binaries / f"{ident}.so"), *c_files, "-lm"],
                               capture_output=True, text=True)
         if proc.returncode != 0:

@@ -5,6 +5,7 @@ model), its checks and the assembly of its result; `shipsym.solvers.simulate` di
 """
 from __future__ import annotations
 
+import time
 import warnings
 import weakref
 from abc import ABC, abstractmethod
@@ -28,6 +29,16 @@ if TYPE_CHECKING:
 INLINE_LIMIT = 3000
 #: output steps per call of a compiled loop (Python checks and reports progress between calls)
 MAX_CHUNK = 500
+#: the most work of one call of a time loop, in right-hand-side instructions: about 0.3 s in CasADi's interpreter
+#: (26-37 ns an instruction on the reference machine), so that a run that starts interpreted on a cold cache
+#: takes its compiled build within a fraction of a second of its landing
+CHUNK_INSTRUCTIONS = 10_000_000
+
+
+def chunk_outputs(model: ShipModel, evaluations_per_output: int) -> int:
+    """The output steps of one call of a time loop: MAX_CHUNK, fewer for a large model (CHUNK_INSTRUCTIONS)."""
+    per_output = evaluations_per_output * max(model.rhs_core.n_instructions(), 1)
+    return int(min(MAX_CHUNK, max(1, CHUNK_INSTRUCTIONS // per_output)))
 
 
 #: the largest results a run may keep in memory (states and outputs, 8 bytes each); SHIPSYM_MEMORY_BUDGET in GB
@@ -66,24 +77,47 @@ class LoopCache:
         return entries[key]
 
     def compiled(self, model: ShipModel, key: tuple, function: Callable[[], ca.Function], compiled: bool,
-                 announce: Callable[[str], None] | None) -> LoopBuild:
+                 announce: Callable[[str], None] | None,
+                 interpreted: Callable[[], float] | None = None) -> LoopBuild:
         """The loop `function()` makes, as a LoopBuild kept per model and key; a warm start whose model has a
         structure digest loads its library without building or generating the loop (`loop_build`)."""
         ref = None if model.digest is None else (model.digest, *key)
-        return self.get(model, (*key, compiled), lambda: loop_build(function, compiled, announce, ref))
+        return self.get(model, (*key, compiled), lambda: loop_build(function, compiled, announce, ref, interpreted))
 
 
 def loop_build(function: Callable[[], ca.Function], compiled: bool, announce: Callable[[str], None] | None,
-               ref: tuple | None = None) -> LoopBuild:
+               ref: tuple | None = None, interpreted: Callable[[], float] | None = None) -> LoopBuild:
     """The function as generated C (from the cache, or built: see `LoopBuild`), or for CasADi's interpreter.
     `ref`: what determines the function's source (the model's structure digest and the loop's shape): a library
-    recorded under it is loaded at once, without building the function or generating its C."""
+    recorded under it is loaded at once, without building the function or generating its C. `interpreted`:
+    the run's estimated time in the interpreter (a cold cache runs it there if a build would take longer)."""
     if compiled and ref is not None:
         known = LoopBuild.recorded(ref)
         if known is not None:
             return known
     fn = function()
-    return LoopBuild([fn], fn.name(), compiled, announce, ref=ref)
+    return LoopBuild([fn], fn.name(), compiled, announce, ref=ref, interpreted=interpreted)
+
+
+#: how long the interpreter's speed is measured for before a cold run chooses between it and a build
+INTERPRETER_SAMPLE_SECONDS = 0.01  # s
+#: right-hand sides evaluated together in that measurement (one call of a map: Python's overhead left out)
+INTERPRETER_SAMPLE_WIDTH = 8
+
+
+def interpreted_seconds(model: ShipModel, evaluations: int) -> float:
+    """About how long `evaluations` right-hand sides take in CasADi's interpreter [s], from the model's
+    right-hand side timed at its initial state for INTERPRETER_SAMPLE_SECONDS."""
+    p = model.parameter_values()
+    s = np.tile(model.initial_state(p)[:, None], (1, INTERPRETER_SAMPLE_WIDTH))
+    d = model.derived(p)
+    rhs = model.rhs_core.map(INTERPRETER_SAMPLE_WIDTH)
+    rhs(model.simulation.t_start, s, p, d)
+    start, calls = time.perf_counter(), 0
+    while time.perf_counter() - start < INTERPRETER_SAMPLE_SECONDS:
+        rhs(model.simulation.t_start, s, p, d)
+        calls += 1
+    return (time.perf_counter() - start) / (calls * INTERPRETER_SAMPLE_WIDTH) * evaluations
 
 
 #: the most output steps a time grid may have (its results would not fit any memory long before)

@@ -2,11 +2,15 @@
 
 `compile_functions` builds synchronously. `LoopBuild` is what the solvers use so that a first run is as
 fast as the run itself: a library already in the cache is loaded at once; a small source is compiled
-optimised (`-O2`) on the spot; a large one (the wave case's 2 MB loop: ~20 s at -O2 against ~3 s at -O0)
+optimised (`-O2`) on the spot; a large one (the wave case's 1.1 MB loop: ~16 s at -O2 against ~4 s at -O0)
 gets a quick unoptimised build to start with, while the optimised build runs in the background, detached,
 niced, and lands in the cache atomically — the run switches to it between chunks when it is ready, and
-the next run loads it. Without a working C compiler the functions stay in CasADi's interpreter (same
-results, slower), with one warning.
+the next run loads it. With a second core the quick build compiles beside the run too, which starts in
+CasADi's interpreter (the same numbers, bit for bit) and switches to it between chunks. A caller that knows
+how long its work takes in the interpreter (`interpreted=`) gets the interpreter, the optimised build in the
+background, whenever the build it would wait for takes longer: a cold cache never makes a command wait longer
+than the interpreted path would. Without a working C compiler the functions stay in CasADi's interpreter
+(same results, slower), with one warning.
 """
 from __future__ import annotations
 
@@ -30,8 +34,9 @@ DEFAULT_FLAGS = ("-O2", "-fPIC", "-shared")
 QUICK_FLAGS = ("-O0",)
 #: generated sources larger than this get a quick build first and the optimised one in the background
 QUICK_FIRST_BYTES = 100_000
-#: measured on the 2-core reference machine with gcc 14, per MB of generated C (for the announcement)
-SECONDS_PER_MB = {"-O0": 1.7, "-O1": 10.0, "-O2": 10.0}
+#: s per MB of generated C, measured on the 2-core reference machine with gcc 14 (loops of 0.09-0.14 MB and the
+#: OCP's 3.4 MB interval map): what the announcement says and what a build is weighed at against the interpreter
+SECONDS_PER_MB = {"-O0": 3.5, "-O1": 10.0, "-O2": 15.0}
 _BACKGROUND: list[subprocess.Popen] = []
 #: pid -> (lock file, work folder) of each background build
 _BACKGROUND_FILES: dict[int, tuple[Path, Path]] = {}
@@ -173,8 +178,9 @@ def compile_functions(
     return {f.name(): f for f in functions} if built is None else built
 
 
-def _start_background(source: str, lib: Path, flags: list[str], cc: str) -> bool:
-    """Compile `lib` in a detached, niced process that renames its result into place; False if one is running."""
+def _start_background(source: str, lib: Path, flags: list[str], cc: str, niceness: int = 10) -> bool:
+    """Compile `lib` in a detached process (niced by `niceness`) that renames its result into place; False if
+    one is running."""
     lock = lib.with_suffix(".building")
     try:
         fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
@@ -189,11 +195,14 @@ def _start_background(source: str, lib: Path, flags: list[str], cc: str) -> bool
     q = {k: shlex.quote(str(v)) for k, v in {"out": work / "lib.so", "src": work / "source.c", "rec": work / "record",
                                              "side": _sidecar(lib), "lib": lib, "work": work, "lock": lock}.items()}
     # the record (hash and size) lands before the library, so a reader never takes a half-copied one as whole
-    script = (f"nice -n 10 {shlex.quote(cc)} {' '.join(map(shlex.quote, flags))} -o {q['out']} {q['src']} -lm && "
+    command = f"nice -n {int(niceness)} {shlex.quote(cc)} {' '.join(map(shlex.quote, flags))}"
+    script = (f"{command} -o {q['out']} {q['src']} -lm && "
               f"echo \"$(sha256sum {q['out']} | cut -d' ' -f1) $(wc -c < {q['out']})\" > {q['rec']} && "
               f"mv -f {q['rec']} {q['side']} && mv -f {q['out']} {q['lib']}; rm -rf {q['work']} {q['lock']}")
+    # its own process group (a stop of the command stops it: stop_background_builds), in the command's session:
+    # with the kernel's autogroups a new session would be scheduled as a peer of the command, niced or not
     proc = subprocess.Popen(["sh", "-c", script], stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL, start_new_session=True)
+                            stderr=subprocess.DEVNULL, process_group=0)
     _BACKGROUND.append(proc)
     _BACKGROUND_FILES[proc.pid] = (lock, work)
     return True
@@ -233,6 +242,11 @@ def wait_for_background_builds(timeout: float = 600.0) -> None:
     _BACKGROUND.clear()
 
 
+def build_seconds(megabytes: float, level: str) -> float:
+    """About how long gcc takes to build this much generated C at this optimisation level [s]."""
+    return SECONDS_PER_MB.get(level, SECONDS_PER_MB["-O2"]) * megabytes
+
+
 class LoopBuild:
     """Compiled versions of a solver's loop functions, upgraded to the optimised build when it is ready.
 
@@ -242,14 +256,20 @@ class LoopBuild:
 
     def __init__(self, functions: list[ca.Function], name: str, compiled: bool = True,
                  announce: Callable[[str], None] | None = None, flags: tuple[str, ...] | None = None,
-                 quick: str = "-O0", ref: tuple | None = None) -> None:
+                 quick: str = "-O0", ref: tuple | None = None,
+                 interpreted: Callable[[], float] | None = None) -> None:
         """`quick`: what runs while a large source's optimised build is under way: "-O0" (a quick build, the
         better choice for long time loops) or "interpreted" (no wait at all: for a few evaluations of a large
         function, such as an OCP's interval map over a handful of IPOPT iterations). `ref`: what determines
-        the functions' source (see `recorded`): the optimised library is recorded under it."""
+        the functions' source (see `recorded`): the optimised library is recorded under it. `interpreted`:
+        the caller's estimate of how long its work takes in CasADi's interpreter [s], asked only when the
+        library must be built: when the build the command would wait for (the optimised one of a small source,
+        the quick one of a large source) takes longer, the work runs interpreted and the optimised build runs
+        in the background, so that a cold cache never makes the command wait longer than the interpreter."""
         self._functions = functions
         self._ref, self._flags = ref, flags
         self._pending: Path | None = None
+        self._pending_quick: Path | None = None  #: the quick build's library while it compiles beside the run
         self._level = next((f for f in _flags(flags) if f.startswith("-O")), "-O2")
         self._current = {f.name(): f for f in functions}
         self.code = "interpreted"
@@ -269,7 +289,12 @@ class LoopBuild:
             _record(ref, lib, functions, level, flags)
             return
         size = len(source.encode()) / 1e6
-        if len(source) <= QUICK_FIRST_BYTES:
+        small = len(source) <= QUICK_FIRST_BYTES
+        if quick != "interpreted" and interpreted is not None:
+            wait = build_seconds(size, level if small else QUICK_FLAGS[0])
+            if interpreted() < wait:
+                quick, small = "interpreted", False
+        if small:
             built = _compiled(functions, source, lib, fl, cc)
             if built is not None:
                 self._current, self.code = built, f"C {level}"
@@ -277,19 +302,31 @@ class LoopBuild:
             return
         started = _start_background(source, lib, fl, cc)
         self._pending = lib
+        quick_flags = _flags(QUICK_FLAGS)
+        quick_lib = _library(name, source, quick_flags, cc)
+        quick_fns = None if quick == "interpreted" else _cached(functions, quick_lib)
+        # with a second core, the quick build compiles beside the run, which starts in the interpreter
+        beside = quick != "interpreted" and quick_fns is None and (os.cpu_count() or 1) >= 2
+        if beside:
+            _start_background(source, quick_lib, quick_flags, cc, niceness=0)
+            self._pending_quick = quick_lib
+        quick_wait = build_seconds(size, QUICK_FLAGS[0])
         now = ("CasADi's interpreter meanwhile" if quick == "interpreted" else
-               f"a quick -O0 build now (about {SECONDS_PER_MB['-O0'] * size:.0f} s)")
+               f"CasADi's interpreter until a quick -O0 build is ready (about {quick_wait:.0f} s)" if beside else
+               "the quick -O0 build from the cache" if quick_fns is not None else
+               f"a quick -O0 build now (about {quick_wait:.0f} s)")
         if announce is not None:
             announce(
                 f"compiling {name} ({size:.1f} MB of C): {now}, the optimised {level} build in the background "
-                f"(about {SECONDS_PER_MB.get(level, 10.0) * size:.0f} s{'' if started else ', already under way'}; "
+                f"(about {build_seconds(size, level):.0f} s{'' if started else ', already under way'}; "
                 f"cached in {cache_dir()}, used as soon as it is ready)"
             )
-        if quick == "interpreted":
-            self.code = "interpreted (optimised build in the background)"
+        if quick == "interpreted" or beside:
+            self.code = ("interpreted (optimised build in the background)" if not beside else
+                         "interpreted (quick and optimised builds in the background)")
             return
-        quick_flags = _flags(QUICK_FLAGS)
-        quick_fns = _compiled(functions, source, _library(name, source, quick_flags, cc), quick_flags, cc, warn=False)
+        if quick_fns is None:
+            quick_fns = _compiled(functions, source, quick_lib, quick_flags, cc, warn=False)
         if quick_fns is None:
             self.code = "interpreted (optimised build in the background)"
             return
@@ -300,7 +337,10 @@ class LoopBuild:
         if self._pending is not None and self._pending.exists() and _intact(self._pending):
             self._current = _load(self._functions, self._pending)
             _record(self._ref, self._pending, self._functions, self._level, self._flags)
-            self.code, self._pending = f"C {self._level}", None
+            self.code, self._pending, self._pending_quick = f"C {self._level}", None, None
+        elif self._pending_quick is not None and self._pending_quick.exists() and _intact(self._pending_quick):
+            self._current = _load(self._functions, self._pending_quick)
+            self.code, self._pending_quick = "C -O0 (optimised build in the background)", None
         return self._current[name]
 
     @classmethod
@@ -325,6 +365,7 @@ class LoopBuild:
             return None
         self = cls.__new__(cls)
         self._functions, self._ref, self._flags, self._pending, self._level = None, ref, flags, None, level
+        self._pending_quick = None
         self._current, self.code = current, f"C {level} (cached)"
         return self
 

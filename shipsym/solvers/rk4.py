@@ -14,8 +14,8 @@ import numpy as np
 
 from ..core.model import ShipModel
 from ..errors import SolverError
-from .base import (MAX_CHUNK, LoopCache, Run, Solver, TimeGrid, check_chunk, solver_option,
-                   step_symbols)
+from .base import (LoopCache, Run, Solver, TimeGrid, check_chunk, chunk_outputs, interpreted_seconds,
+                   solver_option, step_symbols)
 
 
 def rk4_step(model: ShipModel) -> ca.Function:
@@ -130,10 +130,13 @@ class RK4(Solver):
     def prepare(self, model: ShipModel, grid: TimeGrid, compiled: bool, announce=None):
         every = int(round(grid.output_step / self.dt))
         check_steps_per_output(every, grid.output_step, self.dt)
-        n_chunks = -(-grid.n // MAX_CHUNK)
+        # 4 right-hand sides a step, the outputs (about one more) at each output step
+        evaluations = 4 * every + 1
+        n_chunks = -(-grid.n // chunk_outputs(model, evaluations))
         K = -(-grid.n // n_chunks)  # equal chunks: the last one computes no waste
+        # a cold cache weighs the build against the run in the interpreter
         build = _LOOPS.compiled(model, ("rk4", every, K), lambda: rk4_chunk_function(model, every, K), compiled,
-                                announce)
+                                announce, lambda: interpreted_seconds(model, grid.n * evaluations))
         dt = self.dt
 
         def run(s0: np.ndarray, p: np.ndarray, progress) -> Run:

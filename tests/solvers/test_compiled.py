@@ -58,11 +58,13 @@ def test_parameter_sweep_reuses_one_compiled_function(towed_box):
     assert a.states[-1, 0] != b.states[-1, 0]
 
 
-def test_a_cold_cache_starts_with_a_quick_build_and_switches_to_the_optimised_one(towed_box, monkeypatch, tmp_path):
-    """Large sources: a -O0 build runs at once while the -O2 build compiles in the background; the loop uses
-    the optimised library as soon as it is in the cache, and the next build loads it from there."""
+def test_a_cold_cache_on_one_core_starts_with_a_quick_build_and_switches_to_the_optimised_one(towed_box, monkeypatch,
+                                                                                              tmp_path):
+    """Large sources, one core: a -O0 build runs at once while the -O2 build compiles in the background; the loop
+    uses the optimised library as soon as it is in the cache, and the next build loads it from there."""
     monkeypatch.setenv("SHIPSYM_CACHE", str(tmp_path))
     monkeypatch.setattr(compiled, "QUICK_FIRST_BYTES", 1000)  # the towed box's rhs counts as large here
+    monkeypatch.setattr(compiled.os, "cpu_count", lambda: 1)
     messages = []
     build = LoopBuild([towed_box.rhs], "rhs_cold", announce=messages.append)
     assert build.code == "C -O0 (optimised build in the background)"
@@ -81,6 +83,59 @@ def test_a_cold_cache_starts_with_a_quick_build_and_switches_to_the_optimised_on
     assert inter.code == "interpreted (optimised build in the background)"
     assert inter.get("rhs").class_name() == "SXFunction"
     wait_for_background_builds()
+
+
+def test_a_cold_cache_on_two_cores_starts_interpreted_beside_both_builds(towed_box, monkeypatch, tmp_path):
+    """Large sources, two cores: the run starts in the interpreter while the quick and the optimised builds compile
+    in the background, takes the quick library when it lands, then the optimised one; the same numbers, bit for
+    bit, from all three. The builds are process groups of their own in the command's session (the kernel's
+    autogroups would schedule a new session as the command's peer, niced or not)."""
+    import os
+
+    monkeypatch.setenv("SHIPSYM_CACHE", str(tmp_path))
+    monkeypatch.setattr(compiled, "QUICK_FIRST_BYTES", 1000)
+    monkeypatch.setattr(compiled.os, "cpu_count", lambda: 2)
+    messages = []
+    build = LoopBuild([towed_box.rhs], "rhs_beside", announce=messages.append)
+    assert build.code == "interpreted (quick and optimised builds in the background)"
+    assert len(messages) == 1 and "until a quick -O0 build is ready" in messages[0]
+    procs = compiled.background_builds()
+    assert len(procs) == 2 and all(os.getpgid(pr.pid) == pr.pid and os.getsid(pr.pid) == os.getsid(0) for pr in procs)
+    p = towed_box.parameter_values()
+    s = towed_box.initial_state(p)
+    assert build.get("rhs").class_name() == "SXFunction"
+    interpreted = build.get("rhs")(0.0, s, p).full()
+    procs[1].wait(timeout=120)  # the quick build (started second) has landed
+    assert build.get("rhs").class_name() == "External" and build.code.startswith("C -O")
+    np.testing.assert_array_equal(build.get("rhs")(0.0, s, p).full(), interpreted)
+    wait_for_background_builds()
+    assert build.get("rhs").class_name() == "External" and build.code == "C -O2"
+    np.testing.assert_array_equal(build.get("rhs")(0.0, s, p).full(), interpreted)
+
+
+def test_a_cold_cache_never_waits_longer_than_the_interpreter(towed_box, monkeypatch, tmp_path):
+    """A small source is built at once when its work in the interpreter would take longer than the build, and
+    runs interpreted (the optimised build in the background) when it would not."""
+    monkeypatch.setenv("SHIPSYM_CACHE", str(tmp_path))
+    long_work = LoopBuild([towed_box.rhs], "rhs_long", interpreted=lambda: 3600.0)
+    assert long_work.code == "C -O2" and long_work.get("rhs").class_name() == "External"
+    messages = []
+    short_work = LoopBuild([towed_box.rhs], "rhs_short", interpreted=lambda: 1e-3, announce=messages.append)
+    assert short_work.code == "interpreted (optimised build in the background)"
+    assert len(messages) == 1 and "CasADi's interpreter meanwhile" in messages[0]
+    wait_for_background_builds()
+    assert short_work.get("rhs").class_name() == "External"
+
+
+def test_runs_split_into_smaller_chunks_give_the_same_numbers(towed_box, monkeypatch):
+    from shipsym.solvers import base
+
+    whole = simulate(towed_box, compiled=False, t_end=20.0, progress=False)
+    monkeypatch.setattr(base, "CHUNK_INSTRUCTIONS", 1)  # one output step per call
+    assert base.chunk_outputs(towed_box, 21) == 1
+    split = simulate(towed_box, compiled=False, t_end=20.0, progress=False)
+    np.testing.assert_array_equal(split.states, whole.states)
+    np.testing.assert_array_equal(split.outputs, whole.outputs)
 
 
 def test_a_warm_start_loads_the_recorded_loop_without_generating_it(monkeypatch, tmp_path):
