@@ -30,6 +30,17 @@ from ..errors import ScenarioError
 from ..core.force_model import ForceContext, ForceModel, ForceResult, Scope
 from ..scenario.keys import Key, table
 
+#: m/s: moves the apparent wind's origin off atan2's singular point, so that still air relative to the ship
+#: has a finite derivative (the loads' q is zero there); the angle moves by 1e-14 rad at 1 m/s of apparent wind
+STILL_AIR = 1e-14
+
+
+def apparent_wind_angle(a_x, a_y):
+    """The angle from the bow to where the apparent wind (air velocity a relative to the ship) comes from,
+    positive from starboard; 0 in still air, with finite derivatives there (a ship at rest without wind
+    linearises without NaN)."""
+    return ca.atan2(-a_y, -a_x + STILL_AIR)
+
 
 def orc_soft_sail_table() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """AWA [rad], C_l, C_d of the ORC soft-sail table shipped with shipsym."""
@@ -182,7 +193,7 @@ class Sails(ForceModel):
             a = wind_body - ctx.velocity_at(P)
             a_x, a_y = a[0], a[1]
             speed2 = a_x**2 + a_y**2 + 1e-12
-            awa = ca.atan2(-a_y, -a_x)
+            awa = apparent_wind_angle(a_x, a_y)
             side = ca.if_else(awa >= 0, 1, -1)
             q = 0.5 * rho_air * speed2
             inv = 1 / ca.sqrt(speed2)

@@ -26,6 +26,7 @@ from importlib import resources
 import casadi as ca
 
 from ..core.force_model import ForceContext, ForceModel, ForceResult, Scope
+from .wind import apparent_wind_angle
 from ..scenario.keys import Key, table
 
 PARAMETERS = ("cd_t", "cd_l_af_bow", "cd_l_af_stern", "delta", "kappa")
@@ -124,18 +125,6 @@ class Windage(ForceModel):
         outputs = {"awa": (gamma, "rad"), "aws": (ca.sqrt(speed2), "m/s"), "X": (X, "N"), "Y": (Y, "N"),
                    "K": (K, "N*m"), "N": (N, "N*m")}
         return ForceResult(tau, outputs)
-
-
-#: m/s: moves the apparent wind's origin off atan2's singular point, so that still air relative to the ship
-#: has a finite derivative (the loads' q is zero there); the angle moves by 1e-14 rad at 1 m/s of apparent wind
-STILL_AIR = 1e-14
-
-
-def apparent_wind_angle(a_x, a_y):
-    """The angle from the bow to where the apparent wind (air velocity a relative to the ship) comes from,
-    positive from starboard; 0 in still air, with finite derivatives there (a ship at rest without wind
-    linearises without NaN)."""
-    return ca.atan2(-a_y, -a_x + STILL_AIR)
 
 
 def blendermann_loads(gamma, q, A_F, A_L, L_oa, s_L, s_H, CD_t, CD_bow, CD_stern, delta, kappa):

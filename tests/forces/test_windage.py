@@ -105,9 +105,13 @@ def test_bad_windage_is_refused_with_its_key(change, message):
         make_force("windage", SHIP | change)
 
 
-def test_still_air_has_finite_derivatives():
-    """At rest without wind the loads are zero and so are their derivatives, not NaN (atan2(0, 0)): a
-    linearisation or an equilibrium of a ship at rest stays finite."""
+@pytest.mark.parametrize("kind, node", [
+    ("windage", SHIP),
+    ("sails", {"sails": [{"area": "100 m^2", "x": "0 m", "y": "0 m", "z": "-20 m"}], "effective_height": "30 m"}),
+])
+def test_still_air_has_finite_derivatives(kind, node):
+    """At rest without wind the loads are zero (to 1e-9 N) and their derivatives finite, not NaN (atan2(0, 0)):
+    a linearisation or an equilibrium of a ship at rest stays finite, with windage and with sails."""
     import casadi as ca
 
     from shipsym.core.force_model import ForceContext, Scope
@@ -115,7 +119,7 @@ def test_still_air_has_finite_derivatives():
     from shipsym.core.parameters import Parameters
 
     wind = make_force("wind", {"speed": "0 m/s", "direction": "0 deg"})
-    model = make_force("windage", SHIP)
+    model = make_force(kind, node)
     V = ca.SX.sym("V", 6)
     X = ca.DM([0, 0, 0, 1, 0, 0, 0])
     q = normalised(X[3:7])
@@ -123,7 +127,7 @@ def test_still_air_has_finite_derivatives():
                        trig=euler_trig(q), r_G=ca.DM.zeros(3), mass=ca.DM(1e6), rho=ca.DM(1025), g=ca.DM(9.81))
     p = Parameters()
     ctx.results["wind"] = wind.build(ctx, Scope(p, "wind"), ca.DM(wind.initial_states()))
-    tau = model.build(ctx, Scope(p, "windage"), ca.DM(model.initial_states())).tau
+    tau = model.build(ctx, Scope(p, kind), ca.DM(model.initial_states())).tau
     J = ca.Function("J", [V, p.vector], [tau, ca.jacobian(tau, V)])
     value, jac = (np.array(v) for v in J(np.zeros(6), np.array(p.values, dtype=float)))
-    assert np.all(value == 0) and np.all(np.isfinite(jac))
+    assert np.all(np.abs(value) < 1e-9) and np.all(np.isfinite(jac))
