@@ -29,6 +29,7 @@ from pathlib import Path
 import casadi as ca
 
 from ..cachedir import cache_dir, write_entry
+from ..errors import SolverError
 
 DEFAULT_FLAGS = ("-O2", "-fPIC", "-shared")
 QUICK_FLAGS = ("-O0",)
@@ -37,6 +38,10 @@ QUICK_FIRST_BYTES = 100_000
 #: s per MB of generated C, measured on the 2-core reference machine with gcc 14 (loops of 0.09-0.14 MB and the
 #: OCP's 3.4 MB interval map): what the announcement says and what a build is weighed at against the interpreter
 SECONDS_PER_MB = {"-O0": 3.5, "-O1": 10.0, "-O2": 15.0}
+#: the compile cache's libraries beyond this size are removed, least recently used first, down to
+#: PRUNE_TO of it (SHIPSYM_CACHE_MAX_GB): about a thousand loops of the wave case's size
+DEFAULT_CACHE_MAX_BYTES = 2e9  # bytes
+PRUNE_TO = 0.8
 _BACKGROUND: list[subprocess.Popen] = []
 #: pid -> (lock file, work folder) of each background build
 _BACKGROUND_FILES: dict[int, tuple[Path, Path]] = {}
@@ -83,6 +88,62 @@ def _warn_no_compiler(reason: str) -> None:
         _WARNED_NO_COMPILER = True
 
 
+def cache_budget() -> float:
+    """The most bytes of compiled libraries the compile cache keeps (SHIPSYM_CACHE_MAX_GB, GB)."""
+    text = os.environ.get("SHIPSYM_CACHE_MAX_GB")
+    if text is None:
+        return DEFAULT_CACHE_MAX_BYTES
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not value > 0 or value == float("inf"):
+        raise SolverError(f"SHIPSYM_CACHE_MAX_GB: expected a positive number of GB; got {text!r}")
+    return value * 1e9
+
+
+def prune_libraries(keep: Path | None = None) -> list[Path]:
+    """Remove the compile cache's least recently used libraries (a load or a build marks a library used),
+    with their records, when they take more than `cache_budget()`, down to PRUNE_TO of it; `keep` stays.
+    A library another process has loaded stays usable by it (its pages outlive the file's name)."""
+    budget = cache_budget()
+    libs = []
+    for lib in cache_dir().glob("*.so"):
+        try:
+            libs.append((lib, lib.stat()))
+        except OSError:
+            continue
+    total = sum(st.st_size for _, st in libs)
+    if total <= budget:
+        return []
+    removed = []
+    for lib, st in sorted(libs, key=lambda item: item[1].st_mtime):
+        if total <= PRUNE_TO * budget:
+            break
+        if lib == keep:
+            continue
+        lib.unlink(missing_ok=True)
+        _sidecar(lib).unlink(missing_ok=True)
+        total -= st.st_size
+        removed.append(lib)
+    gone = {lib.name for lib in removed}
+    for record in cache_dir().glob("loop_*.json"):
+        try:
+            if json.loads(record.read_text()).get("library") in gone:
+                record.unlink(missing_ok=True)
+        except (OSError, ValueError, AttributeError):
+            continue
+    return removed
+
+
+def _used(lib: Path) -> None:
+    """Mark a library as used now (its modification time: what the pruning orders by)."""
+    try:
+        os.utime(lib)
+    except OSError:
+        pass
+
+
 def _sidecar(lib: Path) -> Path:
     """The record beside a cached library: its SHA-256 and size, written before the library lands."""
     return lib.with_suffix(".sha256")
@@ -110,6 +171,7 @@ def _discard(lib: Path, why: str) -> None:
 
 def _build(source: str, lib: Path, flags: list[str], cc: str) -> str | None:
     """Compile into `lib` (atomically, its record first); the compiler's error text on failure."""
+    prune_libraries()
     with tempfile.TemporaryDirectory(dir=cache_dir()) as tmp:
         src = Path(tmp) / "source.c"
         src.write_text(source)
@@ -139,10 +201,12 @@ def _cached(functions: list[ca.Function], lib: Path) -> dict[str, ca.Function] |
         _discard(lib, "its size or hash does not match its record")
         return None
     try:
-        return _load(functions, lib)
+        loaded = _load(functions, lib)
     except RuntimeError as exc:
         _discard(lib, f"it does not load: {str(exc).splitlines()[0][:120]}")
         return None
+    _used(lib)
+    return loaded
 
 
 def _compiled(functions: list[ca.Function], source: str, lib: Path, flags: list[str], cc: str,
@@ -190,6 +254,7 @@ def _start_background(source: str, lib: Path, flags: list[str], cc: str, nicenes
         lock.unlink(missing_ok=True)  # a stale lock (a killed build)
         fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
     os.close(fd)
+    prune_libraries()
     work = Path(tempfile.mkdtemp(prefix=f".{lib.stem}.", dir=cache_dir()))
     (work / "source.c").write_text(source)
     q = {k: shlex.quote(str(v)) for k, v in {"out": work / "lib.so", "src": work / "source.c", "rec": work / "record",
@@ -363,6 +428,7 @@ class LoopBuild:
             current = {n: ca.external(n, str(lib)) for n in names}
         except RuntimeError:
             return None
+        _used(lib)
         self = cls.__new__(cls)
         self._functions, self._ref, self._flags, self._pending, self._level = None, ref, flags, None, level
         self._pending_quick = None

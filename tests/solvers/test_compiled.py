@@ -184,3 +184,46 @@ def test_another_structure_does_not_take_a_recorded_loop(monkeypatch, tmp_path):
     monkeypatch.setattr(compiled, "generate_source", lambda *x, **k: calls.append(1) or original(*x, **k))
     simulate(b, t_end=20.0, progress=False)
     assert calls  # b's loops were generated (and compiled), not taken from a's record
+
+
+def test_the_compile_cache_drops_its_least_recently_used_libraries_beyond_its_budget(monkeypatch, tmp_path):
+    """Five 400-byte libraries against a 1000-byte budget: the three oldest go (down to 80 % of it), with their
+    hash records and the loop records that name them; the others and their records stay."""
+    import json
+    import os
+
+    monkeypatch.setenv("SHIPSYM_CACHE", str(tmp_path))
+    monkeypatch.setenv("SHIPSYM_CACHE_MAX_GB", "1e-6")  # 1000 bytes
+    libs = []
+    for k in range(5):
+        lib = tmp_path / f"chunk_{k}.so"
+        lib.write_bytes(b"x" * 400)
+        lib.with_suffix(".sha256").write_text("digest 400\n")
+        os.utime(lib, (1e9 + k, 1e9 + k))  # chunk_0 the least recently used
+        (tmp_path / f"loop_{k}.json").write_text(json.dumps({"library": lib.name, "functions": ["chunk"]}))
+        libs.append(lib)
+    assert compiled.prune_libraries() == libs[:3]
+    assert [lib.exists() for lib in libs] == [False, False, False, True, True]
+    assert [lib.with_suffix(".sha256").exists() for lib in libs] == [False, False, False, True, True]
+    assert sorted(p.name for p in tmp_path.glob("loop_*.json")) == ["loop_3.json", "loop_4.json"]
+    assert compiled.prune_libraries() == []  # within the budget now
+
+
+def test_loading_a_library_marks_it_used(towed_box, monkeypatch, tmp_path):
+    import os
+
+    monkeypatch.setenv("SHIPSYM_CACHE", str(tmp_path))
+    compile_functions([towed_box.rhs], "rhs_used")
+    (lib,) = tmp_path.glob("rhs_used_*.so")
+    os.utime(lib, (1e9, 1e9))
+    compile_functions([towed_box.rhs], "rhs_used")  # from the cache
+    assert lib.stat().st_mtime > 1e9 + 1
+
+
+@pytest.mark.parametrize("text", ["lots", "0", "-1", "inf", "nan"])
+def test_a_bad_cache_budget_is_refused_by_name(monkeypatch, text):
+    from shipsym.errors import SolverError
+
+    monkeypatch.setenv("SHIPSYM_CACHE_MAX_GB", text)
+    with pytest.raises(SolverError, match="SHIPSYM_CACHE_MAX_GB: expected a positive number of GB"):
+        compiled.cache_budget()
