@@ -86,7 +86,7 @@ def run_rudder_design(args: argparse.Namespace) -> int:
     if not areas or any(not (0 < a < float("inf")) for a in areas):
         raise ScenarioError("--areas", f"areas must be positive and finite (m^2); got {args.areas!r}")
     fig = checked_output(args.output, "-o/--output", ".png")
-    rudder = next(f for f in load_scenario(load_ocp_spec(args.scenario).ship).forces if f.kind == "rudder")
+    rudder = load_scenario(load_ocp_spec(args.scenario).ship).first_force("rudder")
     results = rudder_design(args.scenario, areas, dask_address=args.dask)
     import numpy as np
 

@@ -238,7 +238,7 @@ def _stability(args: argparse.Namespace) -> int:
         figure = checked_output(args.output or f"out/{scenario.name}_spiral.png", "-o/--output", ".png")
     spiral_range = parse_quantity(args.spiral_range, "angle", "--spiral-range")
     hold = parse_quantity(args.hold, "time", "--hold") if args.hold else None
-    rudder = next((f for f in scenario.forces if f.kind == "rudder"), None)
+    rudder = scenario.find_force("rudder")
     largest = rudder.inputs.max_angle if rudder is not None else np.pi
     if not 0 < spiral_range <= largest:
         raise ScenarioError("--spiral-range", f"expected an angle in (0, {np.degrees(largest):.3g}] deg (the rudder's "

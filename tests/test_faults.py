@@ -311,19 +311,23 @@ def test_a_dask_address_that_is_not_a_scheduler_is_one_line_within_the_timeout(t
     assert not (tmp_path / "c.nc").exists()
 
 
-def test_a_stopped_command_ends_its_background_compilers(towed_box, monkeypatch, tmp_path):
-    """What a SIGTERM or Ctrl-C does to the optimised build running in the background: its process group is
-    killed and its lock and work folder removed, so no compiler writes into the cache after the command."""
+@pytest.mark.parametrize("cores", [1, 2])
+def test_a_stopped_command_ends_its_background_compilers(towed_box, monkeypatch, tmp_path, cores):
+    """What a SIGTERM or Ctrl-C does to the builds running in the background (the optimised one; on two cores the
+    quick one too): their process groups are killed and their locks and work folders removed, so no compiler
+    writes into the cache after the command."""
     monkeypatch.setenv("SHIPSYM_CACHE", str(tmp_path))
     monkeypatch.setattr(compiled, "QUICK_FIRST_BYTES", 1000)
+    monkeypatch.setattr(compiled.os, "cpu_count", lambda: cores)
     LoopBuild([towed_box.rhs], "rhs_stop")
     running = compiled.background_builds()
-    assert running and running[0].poll() is None
+    assert len(running) == cores and all(p.poll() is None for p in running)
     compiled.stop_background_builds()
     assert all(p.poll() is not None for p in running)
     time.sleep(0.5)
     assert not list(tmp_path.glob("*.building")) and not [p for p in tmp_path.iterdir() if p.is_dir()]
-    assert len(list(tmp_path.glob("rhs_stop_*.so"))) == 1  # the quick -O0 build only
+    # one core: the quick -O0 build was made before the command went on; two: it was stopped with the other
+    assert len(list(tmp_path.glob("rhs_stop_*.so"))) == (1 if cores == 1 else 0)
 
 
 def test_a_closed_pipe_is_a_quiet_exit_141(monkeypatch, capfd):

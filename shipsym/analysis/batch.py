@@ -146,7 +146,7 @@ def zigzag_command(scenario):
     """The scenario's rudder's zig-zag command, or None."""
     from ..forces.rudder import ZigzagCommand
 
-    rudder = next((f for f in scenario.forces if f.kind == "rudder"), None)
+    rudder = scenario.find_force("rudder")
     command = rudder.inputs.command if rudder is not None else None
     return command if isinstance(command, ZigzagCommand) else None
 
@@ -228,7 +228,7 @@ class TurningBatch:
                  compiled: bool = True) -> None:
         if model.has_discrete:
             raise AnalysisError("the batch integrates turning circles: this model has switching logic (a zig-zag)")
-        rudder = next((f for f in model.forces if f.kind == "rudder"), None)
+        rudder = model.find_force("rudder")
         if rudder is None or not len(model.breakpoints(model.parameter_values()).full()):
             raise AnalysisError("the batch needs a turning circle: a rudder with a step command (its time is the "
                                 "execute)")
@@ -483,7 +483,7 @@ def batch_kind(scenario, model: ShipModel) -> str:
     """"zigzag" or "turning": the manoeuvre a batch can integrate for this scenario (else an AnalysisError)."""
     if zigzag_command(scenario) is not None:
         return "zigzag"
-    rudder = next((f for f in scenario.forces if f.kind == "rudder"), None)
+    rudder = scenario.find_force("rudder")
     if model.has_discrete:
         raise AnalysisError("the batch integrates turning circles and zig-zags: this model has other switching logic")
     if rudder is None or not model.breakpoints(model.parameter_values()).numel():

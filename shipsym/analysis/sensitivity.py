@@ -358,7 +358,7 @@ def _trajectory(model: ShipModel, grid: TimeGrid, dt: float, p0: np.ndarray, ind
         rows[name] = len(rows_expr)
         rows_expr.append(S[state_rows[name], :] if name in state_rows else Y[channel_rows[name], :])
     if turning:
-        rudder = next((f for f in model.forces if f.kind == "rudder"), None)
+        rudder = model.find_force("rudder")
         if rudder is None:
             raise AnalysisError("turning indices need a rudder (its commanded angle marks the execute)")
         command = rudder.output("delta_command")

@@ -226,7 +226,7 @@ def with_fixed_rudder(scenario: Scenario, angle: float | None = None) -> Scenari
     """The scenario with its rudder held at a constant command angle (rad; default: the angle its command
     settles at, e.g. a step's, else 0): what a linearisation with the rudder as an input, and the spiral
     tests, need."""
-    rudder = next((f for f in scenario.forces if f.kind == "rudder"), None)
+    rudder = scenario.find_force("rudder")
     if rudder is None:
         raise AnalysisError("the course-stability analysis needs a rudder model")
     if angle is None:
@@ -323,7 +323,7 @@ def modes(A: np.ndarray, states: tuple[str, ...], owners: dict[str, str] | None 
 def course_stability(eq: Equilibrium, linear: LinearModel, e: np.ndarray) -> CourseStability | None:
     """The sway-yaw analysis (rudder fixed) at linear state e; None without a rudder."""
     model = eq.model
-    rudder = next((f for f in model.forces if f.kind == "rudder"), None)
+    rudder = model.find_force("rudder")
     if rudder is None:
         return None
     A, _ = linear.jacobians(e, eq.p)

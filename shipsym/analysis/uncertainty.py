@@ -203,7 +203,7 @@ def propagate(scenario: Scenario, of: Sequence[str], names: Sequence[str], mean:
         raise ScenarioError("integrator", f"expected runs or batch; got {integrator!r}")
     run = prepare(model, solver="rk4")
     lpp = scenario.vessel.particular("lpp", "vessel")
-    rudder = next((f for f in model.forces if f.kind == "rudder"), None)
+    rudder = model.find_force("rudder")
     command = rudder.output("delta_command") if rudder is not None else ""
     results = np.full((samples, len(sens.of)), np.nan)
     for k, row in enumerate(draws):

@@ -76,7 +76,7 @@ def captive_scenario(ship: Scenario, free: tuple[str, ...], rig: tuple[tuple[lis
     held at zero, the rudder at a constant (parameter) angle, the propeller at its constant (parameter) speed.
     `rig`: the carriage's force directions for x, y, psi (T_tau_mu columns and labels; default the body-axis
     forces and the yaw moment at G)."""
-    rudder = next((f for f in ship.forces if f.kind == "rudder"), None)
+    rudder = ship.find_force("rudder")
     forces = ship.forces
     if rudder is not None:
         forces = tuple(rudder.with_command(ConstantCommand(0.0)) if f is rudder else f for f in forces)

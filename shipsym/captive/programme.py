@@ -191,7 +191,7 @@ def load_captive_spec(path: str | Path) -> CaptiveSpec:
     length = float(ship.vessel.particulars["lpp"])
     c = top.node("carriage")
     speed = c.quantity("speed", "speed", positive=True)
-    propeller = next((f for f in ship.forces if f.kind == "propeller"), None)
+    propeller = ship.find_force("propeller")
     if propeller is not None and propeller.inputs.speed.table is not None:
         raise ScenarioError("ship.file", f"the propeller's speed is a table ({propeller.name}.speed): each captive "
                                          "test holds it constant; give the ship a constant speed (carriage."
@@ -228,7 +228,7 @@ def load_captive_spec(path: str | Path) -> CaptiveSpec:
         tests += _expand(t, kind, t_speed, t_rpm, length, t.path)
         t.finish()
     top.finish()
-    rudder = next((f for f in ship.forces if f.kind == "rudder"), None)
+    rudder = ship.find_force("rudder")
     for test in tests:
         if test.rudder_angle and rudder is None:
             raise ScenarioError("tests", "rudder angles need a rudder model in the ship scenario")

@@ -51,8 +51,8 @@ class CaptiveRig:
         self.rigid_inertia = ca.Function("rigid_inertia", [V, V_dot], [
             ca.mtimes(ca.DM(M), V_dot) - fictitious_force(self.mass, ca.DM(M[3:, 3:]), V)])
         self.cog = np.array([p[k] for k in m.cog_indices])
-        self.rudder = next((f for f in spec.ship.forces if f.kind == "rudder"), None)
-        self.propeller = next((f for f in spec.ship.forces if f.kind == "propeller"), None)
+        self.rudder = spec.ship.find_force("rudder")
+        self.propeller = spec.ship.find_force("propeller")
         tests = spec.tests
         L = spec.length
         durations = [t.duration(L, spec.settle, spec.transient_periods, spec.periods) for t in tests]

@@ -584,6 +584,10 @@ class ShipModel:
         """The model's first force model of a kind (`model.first_force("rudder").output("Y")`)."""
         return self.scenario.first_force(kind)
 
+    def find_force(self, kind: str) -> ForceModel | None:
+        """The model's first force model of a kind, or None if it has none."""
+        return self.scenario.find_force(kind)
+
     def environment_parameter(self, key: str) -> int:
         """The index in p of an environment parameter: `environment_parameter("water_density")`."""
         return self.parameters.index(parameter_name(ENVIRONMENT, key))

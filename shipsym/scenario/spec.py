@@ -196,6 +196,10 @@ class Scenario(_Replaceable):
                 return f
         raise ScenarioError("forces", f"no {kind} force model (models: {', '.join(f.name for f in self.forces)})")
 
+    def find_force(self, kind: str) -> "ForceModel | None":
+        """The first force model of a kind, or None if the scenario has none (`first_force` refuses)."""
+        return next((f for f in self.forces if f.kind == kind), None)
+
     def with_force(self, model: "ForceModel") -> "Scenario":
         """A copy with the force model of the same name replaced by `model`."""
         self.force(model.name)

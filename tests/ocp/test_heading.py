@@ -26,6 +26,23 @@ def solved():
     return problem, problem.solve()
 
 
+def test_the_threaded_interval_map_and_its_jacobian_are_the_serial_ones_bit_for_bit(solved):
+    """IPOPT's callbacks evaluate the interval map on MAP_THREADS threads: the same numbers as one thread."""
+    import casadi as ca
+
+    problem, res = solved
+    N, p = problem.N, res.p
+    d = problem.model.derived(p).full()
+    args = (res.states[:-1].T, res.rate[None, :], res.t[None, :-1], p, d)
+    x, u = ca.MX.sym("x", *args[0].shape), ca.MX.sym("u", 1, N)
+    for threads in (2, 3):
+        serial, threaded = problem.F.map(N), problem.F.map(N, "thread", threads)
+        jac = [ca.Function("J", [x, u], [ca.jacobian(m(x, u, *args[2:]), ca.vertcat(ca.vec(x), ca.vec(u)))])
+               for m in (serial, threaded)]
+        np.testing.assert_array_equal(threaded(*args).full(), serial(*args).full())
+        np.testing.assert_array_equal(jac[1](*args[:2]).full(), jac[0](*args[:2]).full())
+
+
 def test_solution_satisfies_dynamics_and_constraints(solved):
     problem, res = solved
     assert res.success and res.iterations < 50
