@@ -10,8 +10,9 @@ values, is integrated exactly over the wet part:
     F = -sum p_bar A n,   M_O = -(integral of p r dA) x n,   integral of p r dA = A/12 (sum p_i r_i + sum p_i sum r_i)
 
 in body axes (normals and positions are constant there), then moved to G. Without waves this is the
-nonlinear hydrostatic force. Everything is symbolic (if_else on the wet pattern), so it compiles into the
-right-hand side. Planar panels and linear hydrostatic pressure make the hydrostatics exact for a
+nonlinear hydrostatic force. Everything is symbolic (a branch on the wet pattern) and one function the
+right-hand side calls (`pressure_loads_function`): it compiles with the right-hand side, its C one vertex's and
+one triangle's formula in loops. Planar panels and linear hydrostatic pressure make the hydrostatics exact for a
 polyhedral hull (a box, at any heel).
 """
 from __future__ import annotations
@@ -92,6 +93,92 @@ def clipped_triangle_function() -> ca.Function:
     out = switch(n_wet, *args)
     # never inlined: the right-hand side calls it once per triangle, and the switch stays a branch
     return ca.Function("clipped_triangle", args, [out[0:3], out[3:6]], {"never_inline": True})
+
+
+def clipped_triangles_function(n_triangles: int) -> ca.Function:
+    """`clipped_triangle_function` mapped over n triangles, never inlined: the right-hand side calls the map
+    once, where a map called from its symbolic expressions became a call per triangle (each with its own
+    argument set-up in the C: 560 kB of the wave cases' 750 kB)."""
+    fn = clipped_triangle_function().map(n_triangles)
+    args = [ca.MX.sym(fn.name_in(k), fn.sparsity_in(k)) for k in range(fn.n_in())]
+    return ca.Function("clipped_triangles", args, fn(*args), {"never_inline": True})
+
+
+def vertex_pressure_function(waves: Waves | None, n_vertices: int) -> ca.Function:
+    """(V, x0, R, t, rho, g) -> (depth, p): each body-frame vertex's depth below the incident surface and its
+    pressure (hydrostatic, plus the waves' dynamic pressure with Wheeler stretching), for the body at x0 (NED)
+    with rotation R (body to NED), as one function mapped over the vertices.
+
+    Never inlined: the right-hand side calls it once, and its C holds one vertex's formula in a loop, where the
+    expressions of every vertex written out made the wave cases' model 20 times larger (a slow first build).
+    """
+    v, x0, R = ca.SX.sym("v", 3), ca.SX.sym("x0", 3), ca.SX.sym("R", 3, 3)
+    t, rho, g = ca.SX.sym("t"), ca.SX.sym("rho"), ca.SX.sym("g")
+    P = x0 + ca.mtimes(R, v)  # NED position of the vertex
+    z = P[2]
+    if waves is not None:
+        depth = z + waves.elevation(P[0], P[1], t)
+        # Wheeler stretching: the decay is evaluated at the depth below the incident surface
+        p = rho * g * z + waves.dynamic_pressure(P[0], P[1], ca.fmax(depth, 0), t, 1.0) * rho
+    else:
+        depth, p = z, rho * g * z
+    one = ca.Function("vertex_pressure", [v, x0, R, t, rho, g], [depth, p], {"cse": True})
+    many = one.map(n_vertices)
+    args = [ca.MX.sym("V", 3, n_vertices), ca.MX.sym("x0", 3), ca.MX.sym("R", 3, 3), ca.MX.sym("t"),
+            ca.MX.sym("rho"), ca.MX.sym("g")]
+    return ca.Function("vertex_pressures", args, many(*args), {"never_inline": True})
+
+
+def always_wet_load_function(W: np.ndarray) -> ca.Function:
+    """p -> [F; M_O] = -W max(p, 0) of the always-wet triangles' vertices (a vertex above the surface in an
+    extreme motion gets no suction); never inlined, so that its C is one matrix product, not 12 n terms."""
+    p = ca.MX.sym("p", W.shape[1])
+    return ca.Function("always_wet_load", [p], [-ca.mtimes(ca.DM(W), ca.fmax(p, 0))], {"never_inline": True})
+
+
+def pressure_loads_function(mesh: Mesh, waves: Waves | None, always_wet_below: float | None,
+                            always_dry_above: float | None) -> tuple[ca.Function, int, int]:
+    """(x0, R, t, rho, g) -> (F, M_O[, margin]): the pressure's force and moment on the hull in body axes for
+    the body at x0 (NED) with rotation R, and the envelope margin when always-wet or always-dry panels are
+    declared; with the mesh's panel count and the clipped (splash-zone) panels' count.
+
+    One never-inlined function: the right-hand side calls it once, and its C gathers each triangle's vertex
+    values by index arrays in loops, where gathering them in the right-hand side's own expressions wrote one
+    line of C per value (the wave cases' model was 0.75 MB of C, mostly these copies).
+    """
+    tri, nrm = triangles(mesh)
+    V = mesh.vertices
+    deep = np.zeros(len(tri), dtype=bool)
+    if always_wet_below is not None:
+        deep = np.all(V[tri, 2] > always_wet_below, axis=1)
+    dry = np.zeros(len(tri), dtype=bool)
+    if always_dry_above is not None:
+        dry = np.all(V[tri, 2] < always_dry_above, axis=1)
+    x0, R, t, rho, g = ca.MX.sym("x0", 3), ca.MX.sym("R", 3, 3), ca.MX.sym("t"), ca.MX.sym("rho"), ca.MX.sym("g")
+    depth, p = vertex_pressure_function(waves, V.shape[0])(ca.DM(V.T), x0, R, t, rho, g)
+    F_b, M_b = ca.MX.zeros(3), ca.MX.zeros(3)
+    splash = ~deep & ~dry
+    if np.any(splash):
+        ts = tri[splash]
+        args = [ca.DM(V[ts[:, k]].T) for k in range(3)] + [ca.DM(nrm[splash].T)]
+        dmat = ca.vertcat(*[depth[0, ts[:, k].tolist()] for k in range(3)])
+        pmat = ca.vertcat(*[p[0, ts[:, k].tolist()] for k in range(3)])
+        F, M = clipped_triangles_function(len(ts))(*args, dmat, pmat, ca.DM(triangle_weights(V, ts, nrm[splash]).T))
+        F_b, M_b = ca.sum2(F), ca.sum2(M)
+    margins = []  # depth of always-dry vertices, height of always-wet ones above the surface (<= 0 while valid)
+    if np.any(deep):
+        # always-wet triangles: force and moment are linear in the vertex pressures, one constant matrix
+        W = always_wet_weights(V, tri[deep], nrm[deep])
+        used = np.unique(tri[deep])
+        FM = always_wet_load_function(W[:, used])(p[0, used.tolist()].T)
+        F_b, M_b = F_b + FM[0:3], M_b + FM[3:6]
+        margins.append(ca.mmax(-depth[0, used.tolist()]))
+    if np.any(dry):
+        used = np.unique(tri[dry])
+        margins.append(ca.mmax(depth[0, used.tolist()]))
+    outs = [F_b, M_b] + ([ca.mmax(ca.vertcat(*margins))] if margins else [])
+    fn = ca.Function("pressure_loads", [x0, R, t, rho, g], outs, {"never_inline": True})
+    return fn, len(tri), int(np.sum(splash))
 
 
 def triangle_weights(V: np.ndarray, tri: np.ndarray, nrm: np.ndarray) -> np.ndarray:
@@ -201,53 +288,13 @@ class NonlinearHydrostatics(ForceModel):
         return NonlinearHydrostaticsInputs(mesh, wet, dry, vessel.waves if use_waves else None)
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
-        tri, nrm = triangles(self.inputs.mesh)
-        V = self.inputs.mesh.vertices
-        deep = np.zeros(len(tri), dtype=bool)
-        if self.inputs.always_wet_below is not None:
-            deep = np.all(V[tri, 2] > self.inputs.always_wet_below, axis=1)
-        dry = np.zeros(len(tri), dtype=bool)
-        if self.inputs.always_dry_above is not None:
-            dry = np.all(V[tri, 2] < self.inputs.always_dry_above, axis=1)
-        P = ca.repmat(ctx.X[0:3], 1, V.shape[0]) + ca.mtimes(ctx.R, ca.DM(V.T))  # NED positions of the vertices
-        z = P[2, :]
-        if self.inputs.waves is not None:
-            eta = self.inputs.waves.elevation(P[0, :], P[1, :], ctx.t)
-            depth = z + eta
-            # Wheeler stretching: the decay is evaluated at the depth below the incident surface
-            p = (
-                ctx.rho * ctx.g * z
-                + self.inputs.waves.dynamic_pressure(P[0, :], P[1, :], ca.fmax(depth, 0), ctx.t, 1.0) * ctx.rho
-            )
-        else:
-            depth = z
-            p = ctx.rho * ctx.g * z
-        F_b, M_b = ca.SX.zeros(3), ca.SX.zeros(3)
-        splash = ~deep & ~dry
-        if np.any(splash):
-            t = tri[splash]
-            fn = clipped_triangle_function().map(len(t))
-            args = [ca.DM(V[t[:, k]].T) for k in range(3)] + [ca.DM(nrm[splash].T)]
-            dmat = ca.vertcat(*[depth[0, t[:, k].tolist()] for k in range(3)])
-            pmat = ca.vertcat(*[p[0, t[:, k].tolist()] for k in range(3)])
-            F, M = fn(*args, dmat, pmat, ca.DM(triangle_weights(V, t, nrm[splash]).T))
-            F_b, M_b = ca.sum2(F), ca.sum2(M)
-        margins = []  # depth of always-dry vertices, height of always-wet ones above the surface (<= 0 while valid)
-        if np.any(deep):
-            # always-wet triangles: force and moment are linear in the vertex pressures, one constant matrix
-            W = always_wet_weights(V, tri[deep], nrm[deep])
-            used = np.unique(tri[deep])
-            # a deep vertex above the surface in an extreme motion gets no suction
-            FM = -ca.mtimes(ca.DM(W[:, used]), ca.fmax(p[0, used.tolist()], 0).T)
-            F_b, M_b = F_b + FM[0:3], M_b + FM[3:6]
-            margins.append(ca.mmax(-depth[0, used.tolist()]))
-        if np.any(dry):
-            used = np.unique(tri[dry])
-            margins.append(ca.mmax(depth[0, used.tolist()]))
+        loads, n_panels, n_clipped = pressure_loads_function(self.inputs.mesh, self.inputs.waves,
+                                                             self.inputs.always_wet_below, self.inputs.always_dry_above)
+        F_b, M_b, *margin = loads(ctx.X[0:3], ctx.R, ctx.t, ctx.rho, ctx.g)
         tau = ctx.at_G(F_b, ca.DM.zeros(3), M_b)
-        outputs = {"panels": (ca.DM(len(tri)), "1"), "clipped_panels": (ca.DM(int(np.sum(splash))), "1")}
-        if margins:
+        outputs = {"panels": (ca.DM(n_panels), "1"), "clipped_panels": (ca.DM(n_clipped), "1")}
+        if margin:
             # > 0: an always-wet vertex is out of the water or an always-dry one under it, by so much;
             # < 0: the smallest margin
-            outputs["envelope_violation"] = (ca.mmax(ca.vertcat(*margins)), "m")
+            outputs["envelope_violation"] = (margin[0], "m")
         return ForceResult(tau, outputs)

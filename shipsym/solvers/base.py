@@ -29,18 +29,9 @@ if TYPE_CHECKING:
 INLINE_LIMIT = 3000
 #: output steps per call of a compiled loop (Python checks and reports progress between calls)
 MAX_CHUNK = 500
-#: the most work of one call of a time loop, in right-hand-side instructions: about 0.3 s in CasADi's interpreter
-#: (26-37 ns an instruction on the reference machine), so that a run that starts interpreted on a cold cache
-#: takes its compiled build within a fraction of a second of its landing
-CHUNK_INSTRUCTIONS = 10_000_000
-
-
-def chunk_outputs(model: ShipModel, evaluations_per_output: int) -> int:
-    """The output steps of one call of a time loop: MAX_CHUNK, fewer for a large model (CHUNK_INSTRUCTIONS)."""
-    per_output = evaluations_per_output * max(model.rhs_core.n_instructions(), 1)
-    return int(min(MAX_CHUNK, max(1, CHUNK_INSTRUCTIONS // per_output)))
-
-
+#: a loop also comes in parts of 1/CHUNK_PARTS of its chunk: the interpreter runs parts (a build that lands is
+#: taken within a part: an eighth of a wave case's chunk is 0.7 s interpreted), and so does a run's tail
+CHUNK_PARTS = 8
 #: the largest results a run may keep in memory (states and outputs, 8 bytes each); SHIPSYM_MEMORY_BUDGET in GB
 DEFAULT_MEMORY_BUDGET = 4e9  # bytes
 
@@ -76,7 +67,8 @@ class LoopCache:
             entries[key] = build()
         return entries[key]
 
-    def compiled(self, model: ShipModel, key: tuple, function: Callable[[], ca.Function], compiled: bool,
+    def compiled(self, model: ShipModel, key: tuple, function: Callable[[], ca.Function | list[ca.Function]],
+                 compiled: bool,
                  announce: Callable[[str], None] | None,
                  interpreted: Callable[[], float] | None = None) -> LoopBuild:
         """The loop `function()` makes, as a LoopBuild kept per model and key; a warm start whose model has a
@@ -85,7 +77,8 @@ class LoopCache:
         return self.get(model, (*key, compiled), lambda: loop_build(function, compiled, announce, ref, interpreted))
 
 
-def loop_build(function: Callable[[], ca.Function], compiled: bool, announce: Callable[[str], None] | None,
+def loop_build(function: Callable[[], ca.Function | list[ca.Function]], compiled: bool,
+               announce: Callable[[str], None] | None,
                ref: tuple | None = None, interpreted: Callable[[], float] | None = None) -> LoopBuild:
     """The function as generated C (from the cache, or built: see `LoopBuild`), or for CasADi's interpreter.
     `ref`: what determines the function's source (the model's structure digest and the loop's shape): a library
@@ -95,8 +88,9 @@ def loop_build(function: Callable[[], ca.Function], compiled: bool, announce: Ca
         known = LoopBuild.recorded(ref)
         if known is not None:
             return known
-    fn = function()
-    return LoopBuild([fn], fn.name(), compiled, announce, ref=ref, interpreted=interpreted)
+    made = function()
+    functions = list(made) if isinstance(made, (list, tuple)) else [made]
+    return LoopBuild(functions, functions[0].name(), compiled, announce, ref=ref, interpreted=interpreted)
 
 
 #: how long the interpreter's speed is measured for before a cold run chooses between it and a build

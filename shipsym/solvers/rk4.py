@@ -14,7 +14,7 @@ import numpy as np
 
 from ..core.model import ShipModel
 from ..errors import SolverError
-from .base import (LoopCache, Run, Solver, TimeGrid, check_chunk, chunk_outputs, interpreted_seconds,
+from .base import (CHUNK_PARTS, MAX_CHUNK, LoopCache, Run, Solver, TimeGrid, check_chunk, interpreted_seconds,
                    solver_option, step_symbols)
 
 
@@ -66,9 +66,11 @@ def repeated_step(step: ca.Function, n: int, ns: int, nd: int) -> ca.Function:
     return ca.Function(f"steps_{n}", [s_in, t0, dt, p, d], [out])
 
 
-def rk4_chunk_function(model: ShipModel, output_every: int, chunk_size: int) -> ca.Function:
-    """(s_aug, t0, dt, p) -> (S_aug, Y[, W]): chunk_size output steps of output_every RK4 steps each."""
-    step = rk4_step(model)
+def rk4_chunk_function(model: ShipModel, output_every: int, chunk_size: int, step: ca.Function | None = None,
+                       name: str = "chunk") -> ca.Function:
+    """(s_aug, t0, dt, p) -> (S_aug, Y[, W]): chunk_size output steps of output_every RK4 steps each (`step`:
+    the model's `rk4_step`, if it is built already)."""
+    step = rk4_step(model) if step is None else step
     ns = model.n_states
     sa = ca.MX.sym("s_aug", ns + 1)
     t0, dt, p = ca.MX.sym("t0"), ca.MX.sym("dt"), ca.MX.sym("p", model.parameters.size)
@@ -85,7 +87,7 @@ def rk4_chunk_function(model: ShipModel, output_every: int, chunk_size: int) -> 
     if model.W is not None:
         outs.append(model.W_core.map(chunk_size)(T, S[:ns, :], p, d))  # 6 x 6K
         names.append("W")
-    return ca.Function("chunk", [sa, t0, dt, p], outs, ["s", "t0", "dt", "p"], names)
+    return ca.Function(name, [sa, t0, dt, p], outs, ["s", "t0", "dt", "p"], names)
 
 
 _LOOPS = LoopCache()
@@ -130,30 +132,40 @@ class RK4(Solver):
     def prepare(self, model: ShipModel, grid: TimeGrid, compiled: bool, announce=None):
         every = int(round(grid.output_step / self.dt))
         check_steps_per_output(every, grid.output_step, self.dt)
-        # 4 right-hand sides a step, the outputs (about one more) at each output step
-        evaluations = 4 * every + 1
-        n_chunks = -(-grid.n // chunk_outputs(model, evaluations))
+        n_chunks = -(-grid.n // MAX_CHUNK)
         K = -(-grid.n // n_chunks)  # equal chunks: the last one computes no waste
-        # a cold cache weighs the build against the run in the interpreter
-        build = _LOOPS.compiled(model, ("rk4", every, K), lambda: rk4_chunk_function(model, every, K), compiled,
-                                announce, lambda: interpreted_seconds(model, grid.n * evaluations))
+        part = -(-K // CHUNK_PARTS)
+
+        def loop() -> list[ca.Function]:
+            step = rk4_step(model)
+            return [rk4_chunk_function(model, every, K, step), rk4_chunk_function(model, every, part, step, "part")]
+
+        # a cold cache weighs the build against the run in the interpreter: 4 right-hand sides a step, the
+        # outputs (about one more) at each output step
+        build = _LOOPS.compiled(model, ("rk4", every, K), loop, compiled, announce,
+                                lambda: interpreted_seconds(model, grid.n * (4 * every + 1)))
         dt = self.dt
 
         def run(s0: np.ndarray, p: np.ndarray, progress) -> Run:
             states, outputs = [], []
             sa = np.append(s0, 0.0)
             codes = []
-            for c in range(n_chunks):
-                fn = build.get("chunk")  # the optimised build once it has landed
+            done = 0
+            while done < grid.n:
+                chunk, parts = build.get("chunk"), build.get("part")  # the optimised build once it has landed
                 if not codes or codes[-1] != build.code:
                     codes.append(build.code)
+                # the interpreter goes part by part (a build that lands is taken soon), and so does the tail
+                fn, size = ((parts, part) if build.code.startswith("interpreted") or grid.n - done < K else
+                            (chunk, K))
                 res = fn(sa, grid.t0, dt, p)
                 S = res[0].full()
                 check_chunk(model, grid.t0 + dt * S[-1, :], S[:-1], res[2].full() if len(res) > 2 else None)
                 states.append(S[:-1].T)
                 outputs.append(res[1].full().T)
                 sa = S[:, -1]
-                progress(min(K, grid.n - c * K))
+                progress(min(size, grid.n - done))
+                done += size
             return Run(np.vstack(states)[:grid.n], np.vstack(outputs)[:grid.n], grid.n * every, " → ".join(codes))
 
         return run

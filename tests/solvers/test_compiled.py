@@ -127,13 +127,21 @@ def test_a_cold_cache_never_waits_longer_than_the_interpreter(towed_box, monkeyp
     assert short_work.get("rhs").class_name() == "External"
 
 
-def test_runs_split_into_smaller_chunks_give_the_same_numbers(towed_box, monkeypatch):
-    from shipsym.solvers import base
+@pytest.mark.parametrize("compiled_loop", [False, True])
+def test_runs_in_chunks_and_parts_give_the_same_numbers(towed_box, monkeypatch, compiled_loop):
+    """Chunks of 7 output steps in parts of 2 (the tail, and all of an interpreted run, go part by part; the last
+    part runs past the end and is cut): the same numbers, bit for bit, as one chunk of the whole run."""
+    from shipsym.solvers import rk4
 
-    whole = simulate(towed_box, compiled=False, t_end=20.0, progress=False)
-    monkeypatch.setattr(base, "CHUNK_INSTRUCTIONS", 1)  # one output step per call
-    assert base.chunk_outputs(towed_box, 21) == 1
-    split = simulate(towed_box, compiled=False, t_end=20.0, progress=False)
+    whole = simulate(towed_box, compiled=compiled_loop, t_end=20.0, progress=False)
+    monkeypatch.setattr(rk4, "MAX_CHUNK", 7)
+    monkeypatch.setattr(rk4, "CHUNK_PARTS", 4)
+    split = simulate(towed_box, compiled=compiled_loop, t_end=20.0, progress=False)
+    if compiled_loop:  # a cold cache ran it interpreted: once built, the chunks and parts are compiled
+        wait_for_background_builds()
+        split = simulate(towed_box, compiled=True, t_end=20.0, progress=False)
+        assert split.code.startswith("C -O2")
+    assert split.states.shape == whole.states.shape
     np.testing.assert_array_equal(split.states, whole.states)
     np.testing.assert_array_equal(split.outputs, whole.outputs)
 
