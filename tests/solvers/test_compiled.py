@@ -235,3 +235,21 @@ def test_a_bad_cache_budget_is_refused_by_name(monkeypatch, text):
     monkeypatch.setenv("SHIPSYM_CACHE_MAX_GB", text)
     with pytest.raises(SolverError, match="SHIPSYM_CACHE_MAX_GB: expected a positive number of GB"):
         compiled.cache_budget()
+
+
+@pytest.mark.parametrize("name", ["oblique_towing", "forced_heading_perfect_rudder", "kvlcc2_zigzag_10_stbd",
+                                  "forced_heading_waves_free"])
+def test_the_interpreter_and_the_compiled_loop_give_the_same_numbers_bit_for_bit(name):
+    """What a cold run relies on when it switches from the interpreter to a build that lands: forcing, sails,
+    radiation states, the zig-zag's switching, the waves' Froude-Krylov pressure — the same numbers either way."""
+    import shipsym
+
+    model = shipsym.ShipModel(shipsym.load_scenario(ROOT / f"scenarios/{name}.yaml"))
+    t_end = model.simulation.t_start + 20.0
+    interpreted = simulate(model, compiled=False, t_end=t_end, progress=False)
+    simulate(model, t_end=t_end, progress=False)
+    wait_for_background_builds()
+    built = simulate(model, t_end=t_end, progress=False)
+    assert built.code.startswith("C -O2")
+    np.testing.assert_array_equal(built.states, interpreted.states)
+    np.testing.assert_array_equal(built.outputs, interpreted.outputs)
