@@ -18,11 +18,11 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from shipsym import ShipModel, load_scenario, simulate
+from shipsym import Scenario, ShipModel, load_scenario, simulate
 from shipsym.extend import DEGREE, forcing_force_name, parallel_map, save_figure
 
 from .compare import is_side_force_forcing
-from .heading import heading_error, load_ocp_spec, solve_heading_ocp
+from .heading import HeadingOCP, heading_error, load_ocp_spec
 
 HEADING_TOLERANCE = 1.0 * DEGREE
 
@@ -40,9 +40,11 @@ class AreaResult:
         return self.ocp_success and self.ocp_max_heading_error <= HEADING_TOLERANCE
 
 
-def required_angle_from_forcing(forcing_scenario: Path, area: float, horizon: float) -> np.ndarray:
-    """(a): delta(t) with Y_R(delta) = Y_R(0) + mu(t) along the perfect-rudder forcing run, for this area."""
-    model = ShipModel(load_scenario(forcing_scenario))
+def required_angle_from_forcing(forcing_scenario: Path | Scenario, area: float, horizon: float) -> np.ndarray:
+    """(a): delta(t) with Y_R(delta) = Y_R(0) + mu(t) along the perfect-rudder forcing run, for this area (the
+    forcing scenario, or its file)."""
+    scenario = forcing_scenario if isinstance(forcing_scenario, Scenario) else load_scenario(forcing_scenario)
+    model = ShipModel(scenario)
     rudder = model.first_force("rudder")
     p = model.parameter_values({rudder.parameter("area"): area})
     res = simulate(model, p=p, t_end=model.simulation.t_start + horizon, progress=False)
@@ -72,9 +74,11 @@ def study_area(args: tuple[str, float]) -> AreaResult:
     """Both methods for one rudder area (a picklable unit of work for the executors)."""
     spec_path, area = args
     spec = load_ocp_spec(spec_path)
-    perfect = next(p for p in spec.compare if is_side_force_forcing(load_scenario(p)))
+    perfect = next(sc for sc in map(load_scenario, spec.compare) if is_side_force_forcing(sc))  # each file read once
     d_forcing = required_angle_from_forcing(perfect, area, spec.horizon)
-    res = solve_heading_ocp(spec, {load_scenario(spec.ship).first_force("rudder").parameter("area"): area})
+    ship = load_scenario(spec.ship)
+    ocp = HeadingOCP(ship, spec)
+    res = ocp.solve(ocp.model.parameter_values({ship.first_force("rudder").parameter("area"): area}))
     return AreaResult(area, float(np.max(np.abs(d_forcing))), float(np.max(np.abs(res.rudder_angle()))),
                       float(np.max(np.abs(heading_error(res.psi(), spec.heading)))), res.success)
 
