@@ -312,6 +312,10 @@ def build_seconds(megabytes: float, level: str) -> float:
     return SECONDS_PER_MB.get(level, SECONDS_PER_MB["-O2"]) * megabytes
 
 
+def _about(seconds: float) -> str:
+    return "under a second" if seconds < 1 else f"about {seconds:.0f} s"
+
+
 class LoopBuild:
     """Compiled versions of a solver's loop functions, upgraded to the optimised build when it is ready.
 
@@ -377,13 +381,13 @@ class LoopBuild:
             self._pending_quick = quick_lib
         quick_wait = build_seconds(size, QUICK_FLAGS[0])
         now = ("CasADi's interpreter meanwhile" if quick == "interpreted" else
-               f"CasADi's interpreter until a quick -O0 build is ready (about {quick_wait:.0f} s)" if beside else
+               f"CasADi's interpreter until a quick -O0 build is ready ({_about(quick_wait)})" if beside else
                "the quick -O0 build from the cache" if quick_fns is not None else
-               f"a quick -O0 build now (about {quick_wait:.0f} s)")
+               f"a quick -O0 build now ({_about(quick_wait)})")
         if announce is not None:
             announce(
                 f"compiling {name} ({size:.1f} MB of C): {now}, the optimised {level} build in the background "
-                f"(about {build_seconds(size, level):.0f} s{'' if started else ', already under way'}; "
+                f"({_about(build_seconds(size, level))}{'' if started else ', already under way'}; "
                 f"cached in {cache_dir()}, used as soon as it is ready)"
             )
         if quick == "interpreted" or beside:

@@ -15,6 +15,7 @@ them avoids the rejected steps a kink costs and restarts the FSAL stage there.
 """
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import dataclass
 
@@ -24,7 +25,7 @@ import numpy as np
 from ..core.model import ShipModel
 from ..errors import DivergenceError, SolverError
 from .base import (MAX_CHUNK, AdaptiveSolver, BufferedCall, LoopCache, Run, TimeGrid, checked_outputs,
-                   first_non_finite, outputs_function, step_symbols)
+                   first_non_finite, interpreted_seconds, outputs_function, step_symbols)
 
 # Butcher tableau of DOPRI5
 C = (0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0)
@@ -136,9 +137,14 @@ _LOOPS = LoopCache()
 
 
 def compiled_loop(model: ShipModel, attempts: int, compiled: bool = True, announce=None):
-    """The attempts loop of this model, built and compiled once (cached per model): a LoopBuild."""
+    """The attempts loop of this model, built and compiled once (cached per model): a LoopBuild.
+
+    An adaptive run's length is not known before it ends: with a second core for the build, a cold cache starts
+    it in the interpreter and `integrate` takes the library when it lands, so that it never waits longer than
+    the interpreter would take; on one core it waits for the build."""
+    interpreted = (lambda: 0.0) if (os.cpu_count() or 1) >= 2 else None
     return _LOOPS.compiled(model, ("dopri5", attempts), lambda: dopri5_loop_function(model, attempts), compiled,
-                           announce)
+                           announce, interpreted)
 
 
 def dense_output(records: np.ndarray, ns: int, t_out: np.ndarray) -> np.ndarray:
@@ -161,7 +167,9 @@ def integrate(model: ShipModel, x0: np.ndarray, p: np.ndarray, t0: float, t_out:
 
     `breakpoints`: times where the right-hand side has a kink; the integration stops and restarts there.
     """
-    fn = BufferedCall(compiled_loop(model, attempts, compiled).get("dopri5_chunk"))
+    build = compiled_loop(model, attempts, compiled)
+    current = build.get("dopri5_chunk")
+    fn = BufferedCall(current)
     ns = model.n_states
     max_steps = MAX_STEPS if max_steps is None else max_steps
     t_end = float(t_out[-1])
@@ -172,6 +180,9 @@ def integrate(model: ShipModel, x0: np.ndarray, p: np.ndarray, t0: float, t_out:
     chunks = []
     for t_start, t_stop in zip([t0] + stops[:-1], stops):
         while float(_remaining(t, t_stop)) > 0:
+            latest = build.get("dopri5_chunk")  # the library once its build has landed
+            if latest is not current:
+                current, fn = latest, BufferedCall(latest)
             c, rec = fn(t, h, x, t_start, t_stop, p, rtol, atol)
             stats.calls += 1
             rec = rec.reshape(attempts, -1)
@@ -214,11 +225,10 @@ class Dopri5(AdaptiveSolver):
         n_chunks = -(-grid.n // MAX_CHUNK)
         K = -(-grid.n // n_chunks)
         outputs_build = _LOOPS.compiled(model, ("outputs", K), lambda: outputs_function(model, K), compiled,
-                                        announce)
+                                        announce, lambda: interpreted_seconds(model, grid.n))
         T = grid.times[1:]
 
         def run(s0: np.ndarray, p: np.ndarray, progress) -> Run:
-            out_fn = BufferedCall(outputs_build.get("outputs_map"))
             code = loop.code
             breaks = model.breakpoints(p).full().ravel()
             done = [0]
@@ -232,6 +242,9 @@ class Dopri5(AdaptiveSolver):
             S_all, stats = integrate(model, s0, p, grid.t0, T, self.rtol, self.atol, list(breaks),
                                      compiled=compiled, progress=report)
             integration = time.perf_counter() - tic
+            if loop.code != code:
+                code = f"{code} → {loop.code}"
+            out_fn = BufferedCall(outputs_build.get("outputs_map"))
             outputs = [checked_outputs(model, out_fn, K, T[c * K:(c + 1) * K], S_all[c * K:(c + 1) * K].T, p)
                        for c in range(n_chunks)]
             return Run(S_all, np.vstack(outputs), stats.steps, code, integration)

@@ -253,3 +253,22 @@ def test_the_interpreter_and_the_compiled_loop_give_the_same_numbers_bit_for_bit
     assert built.code.startswith("C -O2")
     np.testing.assert_array_equal(built.states, interpreted.states)
     np.testing.assert_array_equal(built.outputs, interpreted.outputs)
+
+
+@pytest.mark.parametrize("cores", [1, 2])
+def test_an_adaptive_run_on_a_cold_cache_starts_interpreted_given_a_second_core(monkeypatch, tmp_path, cores):
+    """DOPRI5's length is not known beforehand: with two cores a cold cache runs it in the interpreter while the
+    build compiles (the run takes it when it lands); with one it waits for the build. The same numbers."""
+    import shipsym
+
+    monkeypatch.setenv("SHIPSYM_CACHE", str(tmp_path))
+    monkeypatch.setattr(compiled.os, "cpu_count", lambda: cores)
+    monkeypatch.setattr("shipsym.solvers.dopri5.os.cpu_count", lambda: cores)
+    scenario = shipsym.load_scenario(ROOT / "scenarios/kvlcc2_turning_35_stbd.yaml")
+    first = simulate(shipsym.ShipModel(scenario), t_end=100.0, progress=False)
+    assert first.code.startswith("interpreted" if cores == 2 else "C -O")
+    wait_for_background_builds()
+    again = simulate(shipsym.ShipModel(scenario), t_end=100.0, progress=False)
+    assert again.code == "C -O2 (cached)"
+    np.testing.assert_array_equal(again.states, first.states)
+    np.testing.assert_array_equal(again.outputs, first.outputs)
