@@ -35,6 +35,8 @@ GUESS_SERVO_TIME_CONSTANT = 0.5  # s, full scale, assumed
 #: the largest NLP the heading OCP builds: shooting nodes, and RK4 steps per interval (unrolled symbolically)
 MAX_NODES = 20_000
 MAX_SUBSTEPS = 100
+#: the interval map's C is large (3.4 MB for the KVLCC2 with sails): -O1 builds it in a third of -O2's time
+INTERVAL_FLAGS = ("-O1",)
 #: threads that evaluate the interval map and its Jacobian in IPOPT's callbacks (the same numbers as one thread;
 #: on two cores the interpreted solve of a cold cache takes 3.6 s instead of 5.3 s, the compiled one 1.2 s, not 1.3)
 MAP_THREADS = max(1, min(8, os.cpu_count() or 1))
@@ -192,8 +194,14 @@ class HeadingOCP:
         if spec.hessian == "gauss-newton":
             # generated C for the interval map and its Jacobian, cached by source hash: IPOPT's constraints and
             # their Jacobian are maps of these compiled functions
-            # IPOPT needs a handful of iterations: interpreted while the optimised build is not yet cached
-            build = LoopBuild([F, F.jacobian()], "ocp_interval", announce=announce, flags=("-O1",), quick="interpreted")
+            # IPOPT needs a handful of iterations: interpreted while the optimised build is not yet cached. The
+            # library is recorded under the model's structure, the substeps and the interval (h is in the C): a
+            # warm start loads it without differentiating F or generating its 3 MB of C
+            ref = None if model.digest is None else (model.digest, "ocp_interval", spec.substeps, h)
+            build = None if ref is None else LoopBuild.recorded(ref, INTERVAL_FLAGS)
+            if build is None:
+                build = LoopBuild([F, F.jacobian()], "ocp_interval", announce=announce, flags=INTERVAL_FLAGS,
+                                  quick="interpreted", ref=ref)
             F, self.code = build.get("interval"), build.code
         self.F = F
         self.scale = _state_scale(model)

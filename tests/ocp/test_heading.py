@@ -43,6 +43,27 @@ def test_the_threaded_interval_map_and_its_jacobian_are_the_serial_ones_bit_for_
         np.testing.assert_array_equal(jac[1](*args[:2]).full(), jac[0](*args[:2]).full())
 
 
+def test_a_warm_ocp_loads_its_interval_library_without_generating_it(monkeypatch):
+    """Once its library is built, the OCP finds it by the model's structure, the substeps and the interval: no
+    Jacobian of the interval map and no C are generated (generation would raise here); the same map."""
+    from shipsym.solvers import compiled
+
+    spec = replace(load_ocp_spec(SCENARIOS / "ocp_heading_wind.yaml"), horizon=60.0)
+    first = HeadingOCP(load_scenario(spec.ship), spec)
+    wait_for_background_builds()
+    HeadingOCP(load_scenario(spec.ship), spec)  # takes the library from the cache and records it
+
+    def no_generation(*args, **kwargs):
+        raise AssertionError("the interval map's C was generated again")
+
+    monkeypatch.setattr(compiled, "generate_source", no_generation)
+    warm = HeadingOCP(load_scenario(spec.ship), spec)
+    assert warm.code == "C -O1 (cached)"
+    p = warm.model.parameter_values()
+    args = (warm.model.initial_state(p), 0.01, 0.0, p, warm.model.derived(p))
+    np.testing.assert_allclose(warm.F(*args).full(), first.F(*args).full(), rtol=1e-14, atol=1e-14)
+
+
 def test_solution_satisfies_dynamics_and_constraints(solved):
     problem, res = solved
     assert res.success and res.iterations < 50
