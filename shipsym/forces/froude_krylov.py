@@ -95,23 +95,10 @@ def clipped_triangle_function() -> ca.Function:
     return ca.Function("clipped_triangle", args, [out[0:3], out[3:6]], {"never_inline": True})
 
 
-def clipped_triangles_function(n_triangles: int) -> ca.Function:
-    """`clipped_triangle_function` mapped over n triangles, never inlined: the right-hand side calls the map
-    once, where a map called from its symbolic expressions became a call per triangle (each with its own
-    argument set-up in the C: 560 kB of the wave cases' 750 kB)."""
-    fn = clipped_triangle_function().map(n_triangles)
-    args = [ca.MX.sym(fn.name_in(k), fn.sparsity_in(k)) for k in range(fn.n_in())]
-    return ca.Function("clipped_triangles", args, fn(*args), {"never_inline": True})
-
-
-def vertex_pressure_function(waves: Waves | None, n_vertices: int) -> ca.Function:
-    """(V, x0, R, t, rho, g) -> (depth, p): each body-frame vertex's depth below the incident surface and its
+def vertex_pressure_function(waves: Waves | None) -> ca.Function:
+    """(v, x0, R, t, rho, g) -> (depth, p): a body-frame vertex's depth below the incident surface and its
     pressure (hydrostatic, plus the waves' dynamic pressure with Wheeler stretching), for the body at x0 (NED)
-    with rotation R (body to NED), as one function mapped over the vertices.
-
-    Never inlined: the right-hand side calls it once, and its C holds one vertex's formula in a loop, where the
-    expressions of every vertex written out made the wave cases' model 20 times larger (a slow first build).
-    """
+    with rotation R (body to NED); `pressure_loads_function` maps it over the mesh's vertices."""
     v, x0, R = ca.SX.sym("v", 3), ca.SX.sym("x0", 3), ca.SX.sym("R", 3, 3)
     t, rho, g = ca.SX.sym("t"), ca.SX.sym("rho"), ca.SX.sym("g")
     P = x0 + ca.mtimes(R, v)  # NED position of the vertex
@@ -122,18 +109,7 @@ def vertex_pressure_function(waves: Waves | None, n_vertices: int) -> ca.Functio
         p = rho * g * z + waves.dynamic_pressure(P[0], P[1], ca.fmax(depth, 0), t, 1.0) * rho
     else:
         depth, p = z, rho * g * z
-    one = ca.Function("vertex_pressure", [v, x0, R, t, rho, g], [depth, p], {"cse": True})
-    many = one.map(n_vertices)
-    args = [ca.MX.sym("V", 3, n_vertices), ca.MX.sym("x0", 3), ca.MX.sym("R", 3, 3), ca.MX.sym("t"),
-            ca.MX.sym("rho"), ca.MX.sym("g")]
-    return ca.Function("vertex_pressures", args, many(*args), {"never_inline": True})
-
-
-def always_wet_load_function(W: np.ndarray) -> ca.Function:
-    """p -> [F; M_O] = -W max(p, 0) of the always-wet triangles' vertices (a vertex above the surface in an
-    extreme motion gets no suction); never inlined, so that its C is one matrix product, not 12 n terms."""
-    p = ca.MX.sym("p", W.shape[1])
-    return ca.Function("always_wet_load", [p], [-ca.mtimes(ca.DM(W), ca.fmax(p, 0))], {"never_inline": True})
+    return ca.Function("vertex_pressure", [v, x0, R, t, rho, g], [depth, p], {"cse": True})
 
 
 def pressure_loads_function(mesh: Mesh, waves: Waves | None, always_wet_below: float | None,
@@ -142,9 +118,10 @@ def pressure_loads_function(mesh: Mesh, waves: Waves | None, always_wet_below: f
     the body at x0 (NED) with rotation R, and the envelope margin when always-wet or always-dry panels are
     declared; with the mesh's panel count and the clipped (splash-zone) panels' count.
 
-    One never-inlined function: the right-hand side calls it once, and its C gathers each triangle's vertex
-    values by index arrays in loops, where gathering them in the right-hand side's own expressions wrote one
-    line of C per value (the wave cases' model was 0.75 MB of C, mostly these copies).
+    One never-inlined MX function: the right-hand side calls it once, and its C holds one vertex's and one
+    triangle's formula in loops (maps) and gathers the triangles' vertex values by index arrays, where the
+    right-hand side's own expressions wrote every vertex, and every copy, out (the wave cases' model was 1.1 MB
+    of C, now 0.6 MB, mostly the mesh's constants).
     """
     tri, nrm = triangles(mesh)
     V = mesh.vertices
@@ -155,7 +132,7 @@ def pressure_loads_function(mesh: Mesh, waves: Waves | None, always_wet_below: f
     if always_dry_above is not None:
         dry = np.all(V[tri, 2] < always_dry_above, axis=1)
     x0, R, t, rho, g = ca.MX.sym("x0", 3), ca.MX.sym("R", 3, 3), ca.MX.sym("t"), ca.MX.sym("rho"), ca.MX.sym("g")
-    depth, p = vertex_pressure_function(waves, V.shape[0])(ca.DM(V.T), x0, R, t, rho, g)
+    depth, p = vertex_pressure_function(waves).map(V.shape[0])(ca.DM(V.T), x0, R, t, rho, g)
     F_b, M_b = ca.MX.zeros(3), ca.MX.zeros(3)
     splash = ~deep & ~dry
     if np.any(splash):
@@ -163,14 +140,16 @@ def pressure_loads_function(mesh: Mesh, waves: Waves | None, always_wet_below: f
         args = [ca.DM(V[ts[:, k]].T) for k in range(3)] + [ca.DM(nrm[splash].T)]
         dmat = ca.vertcat(*[depth[0, ts[:, k].tolist()] for k in range(3)])
         pmat = ca.vertcat(*[p[0, ts[:, k].tolist()] for k in range(3)])
-        F, M = clipped_triangles_function(len(ts))(*args, dmat, pmat, ca.DM(triangle_weights(V, ts, nrm[splash]).T))
+        F, M = clipped_triangle_function().map(len(ts))(*args, dmat, pmat,
+                                                        ca.DM(triangle_weights(V, ts, nrm[splash]).T))
         F_b, M_b = ca.sum2(F), ca.sum2(M)
     margins = []  # depth of always-dry vertices, height of always-wet ones above the surface (<= 0 while valid)
     if np.any(deep):
         # always-wet triangles: force and moment are linear in the vertex pressures, one constant matrix
         W = always_wet_weights(V, tri[deep], nrm[deep])
         used = np.unique(tri[deep])
-        FM = always_wet_load_function(W[:, used])(p[0, used.tolist()].T)
+        # a deep vertex above the surface in an extreme motion gets no suction
+        FM = -ca.mtimes(ca.DM(W[:, used]), ca.fmax(p[0, used.tolist()].T, 0))
         F_b, M_b = F_b + FM[0:3], M_b + FM[3:6]
         margins.append(ca.mmax(-depth[0, used.tolist()]))
     if np.any(dry):
