@@ -267,10 +267,8 @@ class SteadyProblem:
         u0 = s0[model.states.index_of("u")] if speed is None else speed
         s0[model.states.velocity.indices] = [u0, 0.0, 0.0, 0.0, 0.0, 0.0]
         w0 = self.guess_from(s0, p)
-        first_control = len(w0) - len(self.controls)
-        for j, k in enumerate(self.controls):
-            if model.parameters.names[k].endswith(".speed") and not p[k] > 0:
-                w0[first_control + j] = PROPELLER_SPEED_GUESS
+        if self.controls and not p[self.controls[0]] > 0:  # a straight run's one control: the propeller speed
+            w0[-1] = PROPELLER_SPEED_GUESS
         return w0, float(model.outputs(self.t, s0, p).full().ravel()[model.channel_index("psi")])
 
     def _rudders_at_command(self, w: np.ndarray, p: np.ndarray) -> np.ndarray:

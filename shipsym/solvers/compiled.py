@@ -102,10 +102,10 @@ def cache_budget() -> float:
     return value * 1e9
 
 
-def prune_libraries(keep: Path | None = None) -> list[Path]:
+def prune_libraries() -> list[Path]:
     """Remove the compile cache's least recently used libraries (a load or a build marks a library used),
-    with their records, when they take more than `cache_budget()`, down to PRUNE_TO of it; `keep` stays.
-    A library another process has loaded stays usable by it (its pages outlive the file's name)."""
+    with their records, when they take more than `cache_budget()`, down to PRUNE_TO of it. A library another
+    process has loaded stays usable by it (its pages outlive the file's name)."""
     budget = cache_budget()
     libs = []
     for lib in cache_dir().glob("*.so"):
@@ -120,8 +120,6 @@ def prune_libraries(keep: Path | None = None) -> list[Path]:
     for lib, st in sorted(libs, key=lambda item: item[1].st_mtime):
         if total <= PRUNE_TO * budget:
             break
-        if lib == keep:
-            continue
         lib.unlink(missing_ok=True)
         _sidecar(lib).unlink(missing_ok=True)
         total -= st.st_size
@@ -307,6 +305,11 @@ def wait_for_background_builds(timeout: float = 600.0) -> None:
     _BACKGROUND.clear()
 
 
+def spare_core() -> bool:
+    """Whether a build can run on a core of its own beside the command (then the command need not wait)."""
+    return (os.cpu_count() or 1) >= 2
+
+
 def build_seconds(megabytes: float, level: str) -> float:
     """About how long gcc takes to build this much generated C at this optimisation level [s]."""
     return SECONDS_PER_MB.get(level, SECONDS_PER_MB["-O2"]) * megabytes
@@ -375,7 +378,7 @@ class LoopBuild:
         quick_lib = _library(name, source, quick_flags, cc)
         quick_fns = None if quick == "interpreted" else _cached(functions, quick_lib)
         # with a second core, the quick build compiles beside the run, which starts in the interpreter
-        beside = quick != "interpreted" and quick_fns is None and (os.cpu_count() or 1) >= 2
+        beside = quick != "interpreted" and quick_fns is None and spare_core()
         if beside:
             _start_background(source, quick_lib, quick_flags, cc, niceness=0)
             self._pending_quick = quick_lib

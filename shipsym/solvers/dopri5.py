@@ -15,7 +15,6 @@ them avoids the rejected steps a kink costs and restarts the FSAL stage there.
 """
 from __future__ import annotations
 
-import os
 import time
 from dataclasses import dataclass
 
@@ -24,6 +23,7 @@ import numpy as np
 
 from ..core.model import ShipModel
 from ..errors import DivergenceError, SolverError
+from .compiled import spare_core
 from .base import (MAX_CHUNK, AdaptiveSolver, BufferedCall, LoopCache, Run, TimeGrid, checked_outputs,
                    first_non_finite, interpreted_seconds, outputs_function, step_symbols)
 
@@ -142,7 +142,7 @@ def compiled_loop(model: ShipModel, attempts: int, compiled: bool = True, announ
     An adaptive run's length is not known before it ends: with a second core for the build, a cold cache starts
     it in the interpreter and `integrate` takes the library when it lands, so that it never waits longer than
     the interpreter would take; on one core it waits for the build."""
-    interpreted = (lambda: 0.0) if (os.cpu_count() or 1) >= 2 else None
+    interpreted = (lambda: 0.0) if spare_core() else None
     return _LOOPS.compiled(model, ("dopri5", attempts), lambda: dopri5_loop_function(model, attempts), compiled,
                            announce, interpreted)
 

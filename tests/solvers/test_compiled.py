@@ -263,7 +263,6 @@ def test_an_adaptive_run_on_a_cold_cache_starts_interpreted_given_a_second_core(
 
     monkeypatch.setenv("SHIPSYM_CACHE", str(tmp_path))
     monkeypatch.setattr(compiled.os, "cpu_count", lambda: cores)
-    monkeypatch.setattr("shipsym.solvers.dopri5.os.cpu_count", lambda: cores)
     scenario = shipsym.load_scenario(ROOT / "scenarios/kvlcc2_turning_35_stbd.yaml")
     first = simulate(shipsym.ShipModel(scenario), t_end=100.0, progress=False)
     assert first.code.startswith("interpreted" if cores == 2 else "C -O")
