@@ -119,6 +119,8 @@ def cases(box, turn, short_run):
          "finite target speed"),
         ("self_propulsion_point(speed='8 kn')", lambda: self_propulsion_point(turn, "8 kn"), ValueError, "m/s"),
         ("self_propulsion_point(speed=-1)", lambda: self_propulsion_point(turn, -1.0), ValueError, "positive"),
+        ("self_propulsion_point(speed=1000)", lambda: self_propulsion_point(turn, 1000.0), ValueError,
+         "no self-propulsion point at 1000 m/s"),
         ("linearisations(None)", lambda: linearisations(None), ValueError, "Equilibrium"),
         ("analyse_stability(None)", lambda: analyse_stability(None), ValueError, "Scenario"),
         ("compute_polar(None)", lambda: compute_polar(None), ValueError, "PolarSpec"),

@@ -522,8 +522,9 @@ def self_propulsion_point(model: ShipModel, speed: float, propeller: str | None 
     Returns
     -------
     Equilibrium
-        The straight run: `solved` holds the propeller speed (rad/s), `residual` the surge force relative to
-        the largest force model's, `warnings` the force models' quantities outside their validity there.
+        The straight run: `solved` holds the propeller speed (rad/s, positive: a balance met only astern is
+        refused), `residual` the surge force relative to the largest force model's, `warnings` the force
+        models' quantities outside their validity there.
     """
     if not isinstance(model, ShipModel):
         raise AnalysisError(f"self_propulsion_point: expected a ShipModel; got {type(model).__name__}")
@@ -531,7 +532,13 @@ def self_propulsion_point(model: ShipModel, speed: float, propeller: str | None 
         raise AnalysisError(f"self_propulsion_point: the speed is a number in m/s; got {speed!r}")
     problem = SteadyProblem(model, ("rpm",), speed=True, t=model.simulation.t_start, straight_run=True,
                             propeller=propeller)
-    return problem.solve(p, speed=speed)
+    point = problem.solve(p, speed=speed)
+    ((name, omega),) = point.solved.items()
+    if not omega > 0:  # a root of the thrust curve astern is no self-propulsion point of a ship going ahead
+        raise AnalysisError(f"no self-propulsion point at {speed:g} m/s: the surge balance is met only with "
+                            f"{name} = {omega * 30 / np.pi:.4g} rpm (astern); the speed is beyond what the "
+                            "propeller model drives")
+    return point
 
 
 def self_propulsion_speed(model: ShipModel, speed: float, propeller: str | None = None,
