@@ -74,7 +74,7 @@ def test_a_damaged_cache_entry_is_discarded_and_rebuilt(tmp_path, damage):
 def test_an_unwritable_cache_falls_back_to_a_temporary_one(towed_box, monkeypatch, tmp_path):
     (tmp_path / "afile").write_text("not a folder")
     monkeypatch.setenv("SHIPSYM_CACHE", str(tmp_path / "afile"))
-    with pytest.warns(RuntimeWarning, match="cannot be written; using"):
+    with pytest.warns(RuntimeWarning, match="afile is not a folder; not used: a private temporary cache"):
         fn = compile_functions([towed_box.rhs], "rhs_fallback")["rhs"]
     assert fn.class_name() == "External"
 
@@ -350,3 +350,51 @@ def test_a_stop_belongs_to_its_command(capsys):
     stopping.request("terminated")
     assert main(["trim", str(SCENARIOS / "kvlcc2_turning_35_stbd.yaml"), "--speed", "0 kn"]) == 2
     assert "shipsym: error: --speed" in capsys.readouterr().err and stopping.requested() is None
+
+
+def _processes_with(marker: str) -> list[int]:
+    """Processes whose command line names `marker` (a test's own folder: its compilers' sources and outputs)."""
+    return [int(p.parent.name) for p in Path("/proc").glob("[0-9]*/cmdline")
+            if marker.encode() in _cmdline(int(p.parent.name)) and _alive(int(p.parent.name))]
+
+
+def _compiler_running(marker: str) -> bool:
+    return any(b"cc1" in _cmdline(pid) or b"/as\x00" in _cmdline(pid) for pid in _processes_with(marker))
+
+
+COMPILING_COMMANDS = {
+    "fmu": lambda out: ["fmu", str(SCENARIOS / "kvlcc2_turning_35_stbd.yaml"), "-o", str(out / "turn.fmu")],
+    "cold run": lambda out: ["run", str(SCENARIOS / "forced_heading_waves_free.yaml"), "--no-plot", "-o",
+                             str(out / "r.nc")],
+    "cold small run": lambda out: ["run", str(SCENARIOS / "kvlcc2_turning_35_stbd.yaml"), "--no-plot", "-o",
+                                   str(out / "r.nc")],
+}
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
+@pytest.mark.parametrize("command", sorted(COMPILING_COMMANDS))
+def test_a_command_stopped_while_it_compiles_leaves_no_compiler_and_no_file(tmp_path, command, sig):
+    """SIGTERM or Ctrl-C while gcc runs (the FMU's build; a cold run's builds, in the foreground or background):
+    the command ended the gcc driver only, cc1 ran on and its `cc*.s` stayed in the temporary folder. Now the
+    compiler's whole process group is ended and its temporary files were in a private folder, removed."""
+    system_tmp, cache, out = tmp_path / "tmp", tmp_path / "cache", tmp_path / "out"
+    for folder in (system_tmp, out):
+        folder.mkdir()
+    env = dict(os.environ, SHIPSYM_CACHE=str(cache), TMPDIR=str(system_tmp), SHIPSYM_MODEL_CACHE="0")
+    proc = subprocess.Popen([sys.executable, "-m", "shipsym.cli", *COMPILING_COMMANDS[command](out)], env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while not _compiler_running(str(tmp_path)) and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.02)
+    assert proc.poll() is None, "the command ended before its compiler was seen"
+    assert _compiler_running(str(tmp_path))
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == (143 if sig == signal.SIGTERM else 130), err
+    assert "Traceback" not in err
+    time.sleep(0.3)
+    assert _processes_with(str(tmp_path)) == []
+    assert list(system_tmp.iterdir()) == []
+    assert list(out.iterdir()) == []
+    left = [p for p in cache.rglob("*") if p.is_dir() or p.suffix in (".building", ".tmp", ".c", ".s")]
+    assert left == []

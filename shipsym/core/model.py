@@ -248,6 +248,12 @@ class _ForceTerms:
     outputs: list[ca.SX] = field(default_factory=list)
 
 
+#: the record classes a model entry of the model cache may hold (its only non-built-in values: see
+#: `model_cache.encode`); a model holding any other kind of value is built each time, never pickled
+CACHED_RECORDS: dict[str, type] = {cls.__qualname__: cls
+                                   for cls in (Channel, Control, StateBlock, ValidityRange, ForcingLayout)}
+
+
 class ShipModel:
     """The symbolic ship model of a scenario, built once (or loaded from the model cache); immutable afterwards.
 
@@ -290,15 +296,15 @@ class ShipModel:
         self.forcing_spec = scenario.forcing
         start = time.perf_counter()
         digest = model_cache.scenario_digest(scenario) if model_cache.enabled() else None
-        state = model_cache.load(digest) if digest else None
+        entry = model_cache.load(digest, CACHED_RECORDS) if digest else None
         #: whether the model was loaded from the model cache (`core/model_cache.py`) instead of built
-        self.from_cache = state is not None
-        if state is not None:
-            self._restore(state)
-        else:
+        self.from_cache = entry is not None and self._restore(*entry)
+        if entry is not None and not self.from_cache:
+            model_cache.discard(digest, "its content is not that of a model")
+        if not self.from_cache:
             self._build(scenario)
             if digest and time.perf_counter() - start > model_cache.MIN_BUILD_SECONDS:
-                model_cache.store(digest, self._built_state())
+                model_cache.store(digest, *self._built_state(), CACHED_RECORDS)
         #: the digest of what the model is built from (`model_cache.scenario_digest`; None with the cache off):
         #: the compiled loops' libraries are recorded under it
         self.digest = digest
@@ -309,7 +315,9 @@ class ShipModel:
     #: what a model keeps beside its scenario (`model_cache`); the symbols t, s and p are made afresh
     _SCENARIO_ATTRIBUTES = ("scenario", "name", "simulation", "initial", "forces", "forcing_spec")
 
-    def _built_state(self) -> dict[str, Any]:
+    def _built_state(self) -> tuple[dict[str, Any], str]:
+        """The model's attributes as plain data (`CACHED_RECORDS` and built-in values) and its functions in
+        CasADi's serialization."""
         kept = {k: v for k, v in vars(self).items()
                 if k not in self._SCENARIO_ATTRIBUTES and k not in ("t", "s", "parameters", "from_cache")}
         functions = {k: v for k, v in kept.items() if isinstance(v, ca.Function)}
@@ -318,23 +326,35 @@ class ShipModel:
         packer = ca.StringSerializer()
         packer.pack(list(functions.values()))
         state = {k: v for k, v in kept.items() if k not in functions}
-        state["functions"] = (tuple(functions), packer.encode())
+        state["states"] = tuple(self.states.values())
+        state["function_names"] = tuple(functions)
         table = self.parameters
         state["parameter_table"] = (table.names, table.units, table.defaults, table.ranges)
         state["n_states"] = self.s.numel()
-        return state
+        return state, packer.encode()
 
-    def _restore(self, state: dict[str, Any]) -> None:
-        names, units, defaults, ranges = state["parameter_table"]
+    def _restore(self, state: dict[str, Any], packed: str) -> bool:
+        """Take the attributes of a model entry; False (nothing taken) if they are not those of a model."""
+        try:
+            names, units, defaults, ranges = state.pop("parameter_table")
+            n_states, function_names = int(state.pop("n_states")), state.pop("function_names")
+            functions = ca.StringDeserializer(packed).unpack()
+            blocks = StateBlocks(state.pop("states"))
+            if len(functions) != len(function_names) or set(state) & set(self._SCENARIO_ATTRIBUTES):
+                raise ValueError("not the attributes of a model")
+            table = ParameterTable(names, units, defaults, ca.SX.sym("p", len(names)), ranges)
+        except (ValueError, TypeError, KeyError, AttributeError, RuntimeError):
+            return False  # a sealed entry of this code is readable: this happens only with a planted one
         self.t = ca.SX.sym("t")
-        self.s = ca.SX.sym("s", state["n_states"])
-        self.parameters = ParameterTable(names, units, defaults, ca.SX.sym("p", len(names)), ranges)
-        function_names, packed = state["functions"]
-        for key, function in zip(function_names, ca.StringDeserializer(packed).unpack()):
+        self.s = ca.SX.sym("s", n_states)
+        self.parameters = table
+        for key, function in zip(function_names, functions):
             setattr(self, key, function)
+        self.states = blocks
         for key, value in state.items():
-            if key not in ("parameter_table", "n_states", "digest", "functions"):
+            if key != "digest":
                 setattr(self, key, value)
+        return True
 
     def _build(self, scenario: Scenario) -> None:
         """The assembly in its stages: vessel, force models, forcing, CasADi functions."""

@@ -13,7 +13,6 @@ from __future__ import annotations
 import hashlib
 import json
 import shutil
-import subprocess
 import tempfile
 import uuid
 import zipfile
@@ -30,7 +29,7 @@ from ..errors import ExportError
 from ..io.files import atomic_write
 from ..scenario.motions import Input, Motion
 from ..scenario.spec import Scenario
-from ..solvers.compiled import build_seconds, compiler, generate_source
+from ..solvers.compiled import build_seconds, compiler, generate_source, run_compiler
 from ..solvers.rk4 import rk4_step
 from .description import TIME_REFERENCE, Header, fmi2_description, fmi3_description
 from .variables import Layout, layout
@@ -251,7 +250,7 @@ def export_fmu(scenario: Scenario, path: str | Path, options: FmuOptions = FmuOp
     describe = fmi2_description if options.fmi_version == 2 else fmi3_description
     description = describe(lay, header)
     wrapper = Path(__file__).parent / "c"
-    with tempfile.TemporaryDirectory() as tmp:
+    with tempfile.TemporaryDirectory() as tmp, tempfile.TemporaryDirectory() as compiler_tmp:
         root = Path(tmp)
         src = root / "sources"
         src.mkdir()
@@ -268,8 +267,9 @@ def export_fmu(scenario: Scenario, path: str | Path, options: FmuOptions = FmuOp
         c_files = [str(src / n) for n in ("shipsym_casadi.c", *WRAPPER[options.fmi_version][1:])]
         say(f"compiling {size / 1e6:.1f} MB of C with {Path(cc).name} {' '.join(CFLAGS)} (about "
             f"{max(1.0, build_seconds(size / 1e6, CFLAGS[0])):.0f} s)")
-        proc = subprocess.run([cc, *CFLAGS, "-I", str(src), "-o", str(binaries / f"{ident}.so"), *c_files, "-lm"],
-                              capture_output=True, text=True)
+        # its own process group, its temporary files in this folder: a stopped export leaves neither behind
+        proc = run_compiler([cc, *CFLAGS, "-I", str(src), "-o", str(binaries / f"{ident}.so"), *c_files, "-lm"],
+                            Path(compiler_tmp))
         if proc.returncode != 0:
             raise ExportError(f"the FMU's C code did not compile: {proc.stderr.strip()[:600]}")
         (root / "modelDescription.xml").write_text(description)

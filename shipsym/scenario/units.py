@@ -10,8 +10,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..cachedir import cache_dir, write_entry
-from ..errors import ScenarioError
+from ..cachedir import cache_dir, discard_entry, installed_version, read_sealed, write_sealed
+from ..errors import ScenarioError, ShipsymError
+from ..version import __version__
 
 if TYPE_CHECKING:
     import pint
@@ -80,8 +81,9 @@ def _a(dimension: str) -> str:
 class QuantityMemo:
     """The SI values pint gave for (text, dimension) pairs already read, kept in the cache folder so that a warm
     start reads a scenario without importing pint (a third of a short run's start-up). Only pint's successful
-    conversions are kept; the file is named by the shipsym and pint versions, written atomically at exit, and
-    ignored if it cannot be read."""
+    conversions are kept; the file is named by the shipsym and pint versions, sealed with the digest of its
+    content and those versions (`cachedir.seal`: an edited or damaged table is discarded with one warning and
+    every value read again by pint), written atomically at exit."""
 
     def __init__(self) -> None:
         self.values: dict[str, float] | None = None
@@ -89,20 +91,35 @@ class QuantityMemo:
 
     @staticmethod
     def path() -> Path:
-        from ..cachedir import installed_version
-        from ..version import __version__
-
         return cache_dir() / f"quantities-{__version__}-pint{installed_version('pint')}.json"
+
+    @staticmethod
+    def depends() -> dict[str, str]:
+        return {"kind": "quantities", "shipsym": __version__, "pint": installed_version("pint")}
+
+    @classmethod
+    def read(cls) -> dict[str, float]:
+        """The table on disk (empty if there is none; a damaged one is discarded with a warning)."""
+        path = cls.path()
+        content = read_sealed(path, cls.depends())
+        if content is None:
+            return {}
+        try:
+            loaded = json.loads(content)
+            if not isinstance(loaded, dict) or not all(
+                    isinstance(k, str) and type(v) in (int, float) for k, v in loaded.items()):
+                raise ValueError("not a table of numbers")
+        except ValueError as exc:
+            discard_entry(path, f"its content cannot be read ({exc})")
+            return {}
+        return {k: float(v) for k, v in loaded.items()}
 
     def _load(self) -> dict[str, float]:
         if self.values is None:
             self.values = {}
             try:
-                loaded = json.loads(self.path().read_text())
-                if isinstance(loaded, dict):
-                    self.values = {k: float(v) for k, v in loaded.items()
-                                   if isinstance(k, str) and isinstance(v, (int, float))}
-            except (OSError, ValueError):
+                self.values = self.read()
+            except OSError:
                 pass
         return self.values
 
@@ -122,16 +139,11 @@ class QuantityMemo:
         if not self.added or self.values is None:
             return
         try:
-            path = self.path()
-            try:
-                on_disk = json.loads(path.read_text())
-            except (OSError, ValueError):
-                on_disk = {}
-            merged = {**(on_disk if isinstance(on_disk, dict) else {}), **self.values}
-            write_entry(path, json.dumps(merged).encode())
+            merged = {**self.read(), **self.values}
+            write_sealed(self.path(), json.dumps(merged).encode(), self.depends())
             self.added = False
-        except OSError:
-            pass  # a cache that cannot be written costs a slower start, nothing else
+        except (OSError, ShipsymError):
+            pass  # a cache that cannot be written (or a bad budget, refused already) costs a slower start
 
 
 #: at most this many remembered quantities (a sweep writing distinct values must not grow the file for ever)

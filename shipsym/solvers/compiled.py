@@ -28,8 +28,8 @@ from pathlib import Path
 
 import casadi as ca
 
-from ..cachedir import cache_dir, write_entry
-from ..errors import SolverError
+from ..cachedir import (DamagedEntry, cache_budget, cache_dir, discard_entry, is_private_file, read_sealed,
+                        remove_entry, unseal, write_sealed)
 
 DEFAULT_FLAGS = ("-O2", "-fPIC", "-shared")
 QUICK_FLAGS = ("-O0",)
@@ -38,9 +38,8 @@ QUICK_FIRST_BYTES = 100_000
 #: s per MB of generated C, measured on the 2-core reference machine with gcc 14 (loops of 0.09-0.14 MB and the
 #: OCP's 3.4 MB interval map): what the announcement says and what a build is weighed at against the interpreter
 SECONDS_PER_MB = {"-O0": 3.5, "-O1": 10.0, "-O2": 15.0}
-#: the compile cache's libraries beyond this size are removed, least recently used first, down to
-#: PRUNE_TO of it (SHIPSYM_CACHE_MAX_GB): about a thousand loops of the wave case's size
-DEFAULT_CACHE_MAX_BYTES = 2e9  # bytes
+#: the compile cache's libraries beyond `cachedir.cache_budget()` (SHIPSYM_CACHE_MAX_GB) are removed, least
+#: recently used first, down to this fraction of it
 PRUNE_TO = 0.8
 _BACKGROUND: list[subprocess.Popen] = []
 #: pid -> (lock file, work folder) of each background build
@@ -88,20 +87,6 @@ def _warn_no_compiler(reason: str) -> None:
         _WARNED_NO_COMPILER = True
 
 
-def cache_budget() -> float:
-    """The most bytes of compiled libraries the compile cache keeps (SHIPSYM_CACHE_MAX_GB, GB)."""
-    text = os.environ.get("SHIPSYM_CACHE_MAX_GB")
-    if text is None:
-        return DEFAULT_CACHE_MAX_BYTES
-    try:
-        value = float(text)
-    except ValueError:
-        value = float("nan")
-    if not value > 0 or value == float("inf"):
-        raise SolverError(f"SHIPSYM_CACHE_MAX_GB: expected a positive number of GB; got {text!r}")
-    return value * 1e9
-
-
 def prune_libraries() -> list[Path]:
     """Remove the compile cache's least recently used libraries (a load or a build marks a library used),
     with their records, when they take more than `cache_budget()`, down to PRUNE_TO of it. A library another
@@ -120,17 +105,17 @@ def prune_libraries() -> list[Path]:
     for lib, st in sorted(libs, key=lambda item: item[1].st_mtime):
         if total <= PRUNE_TO * budget:
             break
-        lib.unlink(missing_ok=True)
-        _sidecar(lib).unlink(missing_ok=True)
+        remove_entry(lib)
+        remove_entry(_sidecar(lib))
         total -= st.st_size
         removed.append(lib)
     gone = {lib.name for lib in removed}
     for record in cache_dir().glob("loop_*.json"):
         try:
-            if json.loads(record.read_text()).get("library") in gone:
+            if json.loads(unseal(record.read_bytes(), None)).get("library") in gone:
                 record.unlink(missing_ok=True)
-        except (OSError, ValueError, AttributeError):
-            continue
+        except (OSError, ValueError, AttributeError, DamagedEntry):
+            continue  # a damaged record is discarded when it is read
     return removed
 
 
@@ -152,7 +137,10 @@ def _digest(path: Path) -> str:
 
 
 def _intact(lib: Path) -> bool:
-    """The cached library is whole: it matches the size and hash recorded beside it."""
+    """The cached library is whole and this user's own: a private regular file (as its record) matching the size
+    and hash recorded beside it."""
+    if not (is_private_file(lib) and is_private_file(_sidecar(lib))):
+        return False
     try:
         recorded = _sidecar(lib).read_text().split()
         return len(recorded) == 2 and int(recorded[1]) == lib.stat().st_size and recorded[0] == _digest(lib)
@@ -161,20 +149,39 @@ def _intact(lib: Path) -> bool:
 
 
 def _discard(lib: Path, why: str) -> None:
-    warnings.warn(f"a damaged compile-cache entry was discarded and is rebuilt ({lib.name}: {why})", RuntimeWarning,
-                  stacklevel=3)
-    lib.unlink(missing_ok=True)
-    _sidecar(lib).unlink(missing_ok=True)
+    discard_entry(lib, why)
+    remove_entry(_sidecar(lib))
+
+
+def run_compiler(command: list[str], work: Path) -> subprocess.CompletedProcess:
+    """Run a compiler in a process group of its own with its temporary files in `work` (a private folder the
+    caller removes): when the command is stopped (SIGTERM, Ctrl-C) or fails, the whole group is ended (the
+    driver and its cc1, as, ld), so that no compiler outlives it and no temporary file stays behind."""
+    import signal
+
+    env = dict(os.environ, TMPDIR=str(work), TMP=str(work), TEMP=str(work))
+    proc = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, env=env, process_group=0)
+    try:
+        out, err = proc.communicate()
+    except BaseException:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except OSError:
+            pass
+        proc.wait()
+        raise
+    return subprocess.CompletedProcess(command, proc.returncode, out, err)
 
 
 def _build(source: str, lib: Path, flags: list[str], cc: str) -> str | None:
     """Compile into `lib` (atomically, its record first); the compiler's error text on failure."""
     prune_libraries()
-    with tempfile.TemporaryDirectory(dir=cache_dir()) as tmp:
+    with tempfile.TemporaryDirectory(dir=cache_dir()) as tmp:  # mkdtemp: a private folder, removed on any exit
         src = Path(tmp) / "source.c"
         src.write_text(source)
         out = Path(tmp) / "lib.so"
-        proc = subprocess.run([cc, *flags, "-o", str(out), str(src), "-lm"], capture_output=True, text=True)
+        proc = run_compiler([cc, *flags, "-o", str(out), str(src), "-lm"], Path(tmp))
         if proc.returncode != 0:
             return proc.stderr.strip()[:300]
         record = Path(tmp) / "record"
@@ -190,7 +197,10 @@ def _load(functions: list[ca.Function], lib: Path) -> dict[str, ca.Function]:
 
 def _cached(functions: list[ca.Function], lib: Path) -> dict[str, ca.Function] | None:
     """The functions from a cached library, if it is there and whole (a damaged one is discarded)."""
-    if not lib.exists():
+    if not lib.exists() and not lib.is_symlink():
+        return None
+    if not is_private_file(lib):
+        _discard(lib, "it is not a private regular file of this user's")
         return None
     if not _sidecar(lib).exists():  # an entry of an older shipsym, without a record: rebuilt quietly
         lib.unlink(missing_ok=True)
@@ -264,8 +274,10 @@ def _start_background(source: str, lib: Path, flags: list[str], cc: str, nicenes
               f"mv -f {q['rec']} {q['side']} && mv -f {q['out']} {q['lib']}; rm -rf {q['work']} {q['lock']}")
     # its own process group (a stop of the command stops it: stop_background_builds), in the command's session:
     # with the kernel's autogroups a new session would be scheduled as a peer of the command, niced or not
+    # the compiler's own temporary files (cc1's .s) go into the work folder, removed with it whatever happens
+    env = dict(os.environ, TMPDIR=str(work), TMP=str(work), TEMP=str(work))
     proc = subprocess.Popen(["sh", "-c", script], stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL, process_group=0)
+                            stderr=subprocess.DEVNULL, process_group=0, env=env)
     _BACKGROUND.append(proc)
     _BACKGROUND_FILES[proc.pid] = (lock, work)
     return True
@@ -423,11 +435,18 @@ class LoopBuild:
         if cc is None:
             return None
         path = _record_path(ref, _flags(flags), cc)
-        try:
-            record = json.loads(path.read_text())
-            lib, names, level = cache_dir() / record["library"], list(record["functions"]), record["level"]
-        except (OSError, ValueError, KeyError, TypeError):
+        content = read_sealed(path, _record_depends(ref, _flags(flags), cc))
+        if content is None:
             return None
+        try:
+            record = json.loads(content)
+            name, names, level = record["library"], [str(n) for n in record["functions"]], str(record["level"])
+            if not isinstance(name, str) or Path(name).name != name or not name.endswith(".so"):
+                raise ValueError(f"library {name!r}")
+        except (ValueError, KeyError, TypeError) as exc:
+            discard_entry(path, f"an unreadable record ({exc})")
+            return None
+        lib = cache_dir() / name
         if not (lib.exists() and _intact(lib)):
             path.unlink(missing_ok=True)
             return None
@@ -443,9 +462,13 @@ class LoopBuild:
         return self
 
 
+def _record_depends(ref: tuple, flags: list[str], cc: str) -> dict[str, str]:
+    """What a loop record is for (sealed into it): the whole key its file name is a prefix of the hash of."""
+    return {"kind": "loop record", "key": hashlib.sha256(repr((ref, flags, cc)).encode()).hexdigest()}
+
+
 def _record_path(ref: tuple, flags: list[str], cc: str) -> Path:
-    digest = hashlib.sha256(repr((ref, flags, cc)).encode()).hexdigest()[:24]
-    return cache_dir() / f"loop_{digest}.json"
+    return cache_dir() / f"loop_{_record_depends(ref, flags, cc)['key'][:24]}.json"
 
 
 def _record(ref: tuple | None, lib: Path, functions: list[ca.Function], level: str,
@@ -456,7 +479,8 @@ def _record(ref: tuple | None, lib: Path, functions: list[ca.Function], level: s
     if ref is None or cc is None:
         return
     text = json.dumps({"library": lib.name, "functions": [f.name() for f in functions], "level": level})
+    fl = _flags(flags)
     try:
-        write_entry(_record_path(ref, _flags(flags), cc), text.encode())
+        write_sealed(_record_path(ref, fl, cc), text.encode(), _record_depends(ref, fl, cc))
     except OSError:
         pass

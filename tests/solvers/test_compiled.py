@@ -4,6 +4,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from shipsym import cachedir
 from shipsym.solvers import compiled
 from shipsym.solvers.compiled import (LoopBuild, compile_functions, reset_compiler_warning,
                                       wait_for_background_builds)
@@ -200,6 +201,8 @@ def test_the_compile_cache_drops_its_least_recently_used_libraries_beyond_its_bu
     import json
     import os
 
+    from shipsym.cachedir import write_sealed
+
     monkeypatch.setenv("SHIPSYM_CACHE", str(tmp_path))
     monkeypatch.setenv("SHIPSYM_CACHE_MAX_GB", "1e-6")  # 1000 bytes
     libs = []
@@ -208,7 +211,8 @@ def test_the_compile_cache_drops_its_least_recently_used_libraries_beyond_its_bu
         lib.write_bytes(b"x" * 400)
         lib.with_suffix(".sha256").write_text("digest 400\n")
         os.utime(lib, (1e9 + k, 1e9 + k))  # chunk_0 the least recently used
-        (tmp_path / f"loop_{k}.json").write_text(json.dumps({"library": lib.name, "functions": ["chunk"]}))
+        write_sealed(tmp_path / f"loop_{k}.json", json.dumps({"library": lib.name, "functions": ["chunk"]}).encode(),
+                     {"kind": "loop record", "key": str(k)})
         libs.append(lib)
     assert compiled.prune_libraries() == libs[:3]
     assert [lib.exists() for lib in libs] == [False, False, False, True, True]
@@ -234,7 +238,7 @@ def test_a_bad_cache_budget_is_refused_by_name(monkeypatch, text):
 
     monkeypatch.setenv("SHIPSYM_CACHE_MAX_GB", text)
     with pytest.raises(SolverError, match="SHIPSYM_CACHE_MAX_GB: expected a positive number of GB"):
-        compiled.cache_budget()
+        cachedir.cache_budget()
 
 
 @pytest.mark.parametrize("name", ["oblique_towing", "forced_heading_perfect_rudder", "kvlcc2_zigzag_10_stbd",
