@@ -362,12 +362,21 @@ def _compiler_running(marker: str) -> bool:
     return any(b"cc1" in _cmdline(pid) or b"/as\x00" in _cmdline(pid) for pid in _processes_with(marker))
 
 
+SHIPSYM = [sys.executable, "-m", "shipsym.cli"]
+#: a build in the foreground through the API (the command line's builds of loops run in the background), in a
+#: script that makes SIGTERM an exit as the command line does (Python's default is to die without any clean-up)
+FOREGROUND_BUILD = (
+    "import signal, sys; signal.signal(signal.SIGTERM, lambda *_: sys.exit(143)); import shipsym; "
+    "from shipsym.solvers.compiled import compile_functions; "
+    f"m = shipsym.ShipModel(shipsym.load_scenario({str(SCENARIOS / 'forced_heading_waves_free.yaml')!r})); "
+    "compile_functions([m.rhs, m.outputs], 'foreground')")
 COMPILING_COMMANDS = {
-    "fmu": lambda out: ["fmu", str(SCENARIOS / "kvlcc2_turning_35_stbd.yaml"), "-o", str(out / "turn.fmu")],
-    "cold run": lambda out: ["run", str(SCENARIOS / "forced_heading_waves_free.yaml"), "--no-plot", "-o",
-                             str(out / "r.nc")],
-    "cold small run": lambda out: ["run", str(SCENARIOS / "kvlcc2_turning_35_stbd.yaml"), "--no-plot", "-o",
+    "fmu": lambda out: [*SHIPSYM, "fmu", str(SCENARIOS / "kvlcc2_turning_35_stbd.yaml"), "-o", str(out / "turn.fmu")],
+    "cold run, background builds": lambda out: [*SHIPSYM, "run", str(SCENARIOS / "forced_heading_waves_free.yaml"),
+                                                "--no-plot", "-o", str(out / "r.nc")],
+    "cold small run": lambda out: [*SHIPSYM, "run", str(SCENARIOS / "kvlcc2_turning_35_stbd.yaml"), "--no-plot", "-o",
                                    str(out / "r.nc")],
+    "foreground build in the API": lambda out: [sys.executable, "-c", FOREGROUND_BUILD],
 }
 
 
@@ -381,8 +390,8 @@ def test_a_command_stopped_while_it_compiles_leaves_no_compiler_and_no_file(tmp_
     for folder in (system_tmp, out):
         folder.mkdir()
     env = dict(os.environ, SHIPSYM_CACHE=str(cache), TMPDIR=str(system_tmp), SHIPSYM_MODEL_CACHE="0")
-    proc = subprocess.Popen([sys.executable, "-m", "shipsym.cli", *COMPILING_COMMANDS[command](out)], env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(COMPILING_COMMANDS[command](out), env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
     deadline = time.monotonic() + 120
     while not _compiler_running(str(tmp_path)) and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.02)
@@ -390,8 +399,11 @@ def test_a_command_stopped_while_it_compiles_leaves_no_compiler_and_no_file(tmp_
     assert _compiler_running(str(tmp_path))
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
-    assert proc.returncode == (143 if sig == signal.SIGTERM else 130), err
-    assert "Traceback" not in err
+    if command.endswith("API"):  # the script's own handling: Ctrl-C a KeyboardInterrupt, SIGTERM an exit
+        assert proc.returncode == (143 if sig == signal.SIGTERM else -signal.SIGINT), err
+    else:
+        assert proc.returncode == (143 if sig == signal.SIGTERM else 130), err
+        assert "Traceback" not in err
     time.sleep(0.3)
     assert _processes_with(str(tmp_path)) == []
     assert list(system_tmp.iterdir()) == []
