@@ -119,8 +119,15 @@ def _private_temporary() -> Path:
     """A new private cache for this process (mkdtemp: a unique name, mode 0700, never a folder found there),
     removed when the process ends."""
     folder = Path(tempfile.mkdtemp(prefix="shipsym-cache-"))
-    atexit.register(shutil.rmtree, folder, ignore_errors=True)
+    atexit.register(_remove_if_mine, folder, os.getpid())
     return folder
+
+
+def _remove_if_mine(folder: Path, creator: int) -> None:
+    """Remove a private temporary cache at exit, in the process that made it only (a forked worker inherits the
+    exit handler, not the folder)."""
+    if os.getpid() == creator:
+        shutil.rmtree(folder, ignore_errors=True)
 
 
 def cache_dir() -> Path:
