@@ -162,8 +162,9 @@ class OCPResult:
         return self.states[:, self.model.states[self.model.first_force("rudder").state("delta")].index]
 
     def psi(self) -> np.ndarray:
+        """The heading at the nodes [rad], continuous in time as in every shipsym result (no 2 pi jumps)."""
         q = self.states[:, self.model.states.attitude.indices]
-        return np.arctan2(2 * (q[:, 1] * q[:, 2] + q[:, 0] * q[:, 3]), 1 - 2 * (q[:, 2] ** 2 + q[:, 3] ** 2))
+        return np.unwrap(np.arctan2(2 * (q[:, 1] * q[:, 2] + q[:, 0] * q[:, 3]), 1 - 2 * (q[:, 2] ** 2 + q[:, 3] ** 2)))
 
 
 class HeadingOCP:

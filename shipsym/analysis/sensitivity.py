@@ -372,4 +372,8 @@ def _trajectory(model: ShipModel, grid: TimeGrid, dt: float, p0: np.ndarray, ind
     v, dv = f(p0[index])
     Z = np.array(v).reshape(m, T)
     dZ = np.array(dv).reshape(m, T, n)
+    continuous = {c.name for c in model.channels if c.continuous}
+    for name in names:  # the values of results (a heading after a full turn is 2 pi more); the 2 pi are constants
+        if name in continuous:
+            Z[rows[name]] = np.unwrap(Z[rows[name]])
     return grid.times, Z, dZ, rows

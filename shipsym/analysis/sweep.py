@@ -287,22 +287,18 @@ def load_sweep_spec(path: str | Path) -> SweepSpec:
     return spec
 
 
-def _var(res, name: str) -> np.ndarray:
-    return np.unwrap(res[name]) if name == "psi" else res[name]
-
-
 def _keep(spec: SweepSpec, res) -> dict[str, Any]:
     out: dict[str, Any] = {}
     if spec.keep_indices:
         out.update(indices(res).values)
     for var, t in spec.at:
         k = int(np.argmin(np.abs(res.t - t)))
-        out[f"{var}_at_{t:g}s"] = float(_var(res, var)[k])
+        out[f"{var}_at_{t:g}s"] = float(res[var][k])
     for var in spec.extremes:
-        values = _var(res, var)
+        values = res[var]
         out[f"{var}_max"], out[f"{var}_min"] = float(np.max(values)), float(np.min(values))
     for var in spec.series:
-        out[f"{var}_series"] = np.asarray(_var(res, var), dtype=float)
+        out[f"{var}_series"] = np.asarray(res[var], dtype=float)
     return out
 
 

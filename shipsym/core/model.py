@@ -172,6 +172,19 @@ class Channel:
     name: str
     unit: str
     long_name: str
+    #: an angle made continuous in time in results (no 2 pi jumps: a turning ship's heading grows past 180 deg);
+    #: the same angle in (-pi, pi] is the channel `wrapped_name(name)`
+    continuous: bool = False
+
+
+#: the angles a result gives continuous in time (unwrapped), each also as NAME_wrapped in (-pi, pi]: the heading
+#: and the heel, which pass +-180 deg in a turn and a capsize (pitch stays within +-90 deg by the ZYX convention)
+CONTINUOUS_ANGLES = ("phi", "psi")
+
+
+def wrapped_name(name: str) -> str:
+    """The output channel of a continuous angle in (-pi, pi] (``psi_wrapped``)."""
+    return f"{name}_wrapped"
 
 
 def _symmetric_inertia(params: Parameters, I: np.ndarray) -> ca.SX:
@@ -378,6 +391,10 @@ class ShipModel:
         # the T_qw term keeps |q|; the gain term pulls |q| back to 1 (R and Xi use q/|q| anyway)
         q_dot = 0.5 * ca.mtimes(T_qw(q_raw), V[3:6]) + vessel_terms["k_q"] * (1 - ca.sumsqr(q_raw)) * q_raw
         s_dot = ca.vertcat(position_rate(ctx.q, V, ctx.r_G), q_dot, V_dot, *forces.state_rates)
+        for k, angle in enumerate(("phi", "theta", "psi")):
+            if angle in CONTINUOUS_ANGLES:
+                forces.channels.append(Channel(wrapped_name(angle), "rad", f"{angle} in (-pi, pi] (wrapped)"))
+                forces.outputs.append(ctx.euler[k])
         y = ca.vertcat(*forces.outputs)
         self.channels = tuple(forces.channels)
         self.state_names = tuple(STATE_NAMES) + tuple(
@@ -455,8 +472,10 @@ class ShipModel:
             results[k] = ctx.results[model.name] = model.build(ctx, Scope(p, model.name, model.admissible), states)
         euler = ctx.euler
         terms = _ForceTerms(ca.SX.zeros(6), A)
-        terms.channels += [Channel("phi", "rad", "roll angle"), Channel("theta", "rad", "pitch angle"),
-                           Channel("psi", "rad", "yaw angle")]
+        terms.channels += [Channel("phi", "rad", "roll angle (continuous in time)", continuous=True),
+                           Channel("theta", "rad", "pitch angle"),
+                           Channel("psi", "rad", "yaw angle, the heading (continuous in time: 2 pi more after a "
+                                   "full turn)", continuous=True)]
         terms.outputs += [euler[0], euler[1], euler[2]]
         for k, model in enumerate(models):
             res = results[k]

@@ -191,6 +191,10 @@ class SimulationResult:
     #: the states alone, s (DOPRI5, CVODES: outputs are evaluated after; RK4 evaluates them in its loop)
     integration_time: float | None = None
 
+    def __post_init__(self) -> None:
+        # the continuous angles (heading, heel) without their 2 pi jumps: one place for every solver
+        object.__setattr__(self, "outputs", continuous_angles(self.model, self.outputs))
+
     @property
     def names(self) -> tuple[str, ...]:
         return tuple(self.model.state_names) + tuple(ch.name for ch in self.model.channels)
@@ -227,6 +231,21 @@ class SimulationResult:
         from ..io.results import simulation_dataset
 
         return simulation_dataset(self)
+
+
+def continuous_angles(model: ShipModel, outputs: np.ndarray, axis: int = 0) -> np.ndarray:
+    """The outputs (time along `axis`) with each continuous angle channel (`Channel.continuous`: the heading, the
+    heel) unwrapped in time from its first value: a turning ship's heading goes on past 180 deg instead of
+    jumping by 2 pi. Its wrapped value stays in the channel NAME_wrapped. Exact as long as the angle changes by
+    less than pi between two outputs (a ship would have to turn 18 deg/s at a 10 s output step)."""
+    rows = [k for k, ch in enumerate(model.channels) if ch.continuous]
+    if not rows or outputs.size == 0:
+        return outputs
+    out = np.array(outputs, dtype=float, copy=True)
+    index = [slice(None)] * out.ndim
+    index[1 - axis if out.ndim == 2 else 0] = rows
+    out[tuple(index)] = np.unwrap(out[tuple(index)], axis=axis)
+    return out
 
 
 def first_non_finite(model: ShipModel, t: float, s: np.ndarray, p: np.ndarray) -> str | None:

@@ -124,3 +124,22 @@ def test_zigzag_overshoot_derivatives_equal_central_differences():
         assert np.all(np.abs(fd - s.derivatives[:, j]) <= 1e-5 * np.abs(s.derivatives[:, j])), (names[j], fd)
     # a larger rudder checks the yaw sooner: smaller overshoots; more yaw damping (N_r more negative) too
     assert np.all(s.derivatives[:, 0] < 0) and np.all(s.derivatives[:, 1] > 0)
+
+
+def test_the_heading_after_a_full_turn_is_continuous_and_so_are_its_sensitivities(turn):
+    """The README's example `--of psi@600 --wrt rudder.area` printed the wrapped heading -1.1054 rad and
+    d ln psi / d ln A_R = -1.041; the heading after 600 s of turning is 5.1777 rad, and central differences of
+    the continuous heading give +0.222."""
+    s = sensitivities(turn, ["psi@600"], ["rudder.area"])
+    model = shipsym.ShipModel(turn.replace(simulation=turn.simulation.replace(solver="rk4")))
+    res = shipsym.simulate(model, t_end=600.0, progress=False)
+    assert res.at("psi", 600.0) == pytest.approx(5.1777, abs=1e-4)
+    assert s.values[0] == pytest.approx(res.at("psi", 600.0), rel=1e-12)
+    area = s.parameters[0]
+    h = 1e-4 * area
+    up, down = (shipsym.simulate(model, t_end=600.0, progress=False, parameters={"rudder.area": area + d})
+                .at("psi", 600.0) for d in (h, -h))
+    fd = (up - down) / (2 * h)
+    assert s.derivatives[0, 0] == pytest.approx(fd, rel=1e-5)
+    assert s.normalised[0, 0] == pytest.approx(0.2223, abs=1e-4)
+    assert s.normalised[0, 0] == pytest.approx(fd * area / res.at("psi", 600.0), rel=1e-5)

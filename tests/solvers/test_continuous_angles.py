@@ -1,0 +1,52 @@
+"""Angles in results: the heading (and the heel) continuous in time, the wrapped values by an explicit name."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import shipsym
+from shipsym.solvers.base import continuous_angles
+
+from ..conftest import SCENARIOS
+
+
+@pytest.fixture(scope="module")
+def turn():
+    model = shipsym.ShipModel(shipsym.load_scenario(SCENARIOS / "kvlcc2_turning_35_stbd.yaml"))
+    return shipsym.simulate(model, t_end=1000.0, progress=False)
+
+
+def test_a_turning_ships_heading_is_continuous_and_its_wrapped_value_named(turn):
+    psi, wrapped = turn["psi"], turn["psi_wrapped"]
+    assert psi[-1] > 2 * np.pi  # more than one full turn in 1000 s: 360 deg more, not a jump back
+    assert np.max(np.abs(np.diff(psi))) < 0.05  # no 2 pi jumps (0.5 s outputs)
+    assert np.all((wrapped > -np.pi) & (wrapped <= np.pi))
+    np.testing.assert_allclose(np.angle(np.exp(1j * psi)), wrapped, rtol=0, atol=1e-12)
+    assert turn.at("psi", 600.0) == pytest.approx(5.1777, abs=1e-4)
+    assert turn.at("psi_wrapped", 600.0) == pytest.approx(5.1777 - 2 * np.pi, abs=1e-4)
+
+
+def test_the_dataset_and_the_file_carry_both(turn, tmp_path):
+    ds = turn.to_dataset()
+    np.testing.assert_array_equal(ds["psi"].values, turn["psi"])
+    np.testing.assert_array_equal(ds["psi_wrapped"].values, turn["psi_wrapped"])
+    assert "continuous" in ds["psi"].attrs["long_name"] and "wrapped" in ds["psi_wrapped"].attrs["long_name"]
+    path = tmp_path / "turn.nc"
+    ds.to_netcdf(path)
+    import xarray as xr
+
+    with xr.open_dataset(path) as back:
+        np.testing.assert_array_equal(back["psi"].values, turn["psi"])
+
+
+def test_unwrapping_is_exact_and_idempotent(turn):
+    model = turn.model
+    raw = np.array(turn.outputs, copy=True)
+    k = model.channel_index("psi")
+    raw[:, k] = raw[:, model.channel_index("psi_wrapped")]
+    again = continuous_angles(model, raw)
+    np.testing.assert_array_equal(again, turn.outputs)
+    np.testing.assert_array_equal(continuous_angles(model, again), again)
+    # what is not a continuous angle is untouched: the rudder angle, the drift angle
+    others = [j for j, ch in enumerate(model.channels) if not ch.continuous]
+    np.testing.assert_array_equal(again[:, others], raw[:, others])
