@@ -167,7 +167,21 @@ def config_header(model: ShipModel, lay: Layout, guid: str, options: FmuOptions,
         f"static const int SS_P_REFERENCE[SS_NP] = {{{_c_array(lay.p_reference)}}};",
         f"static const char *const SS_P_NAME[SS_NP] = {{{names(model.parameters.names)}}};",
         f"static const char *const SS_S_NAME[SS_NS] = {{{names(model.state_names)}}};",
+        *_continuous_angles(model),
         "#endif", ""])
+
+
+def _continuous_angles(model: ShipModel) -> list[str]:
+    """The output channels the FMU unwraps in time (`Channel.continuous`: roll 0 and heading 1 from the
+    quaternion), as shipsym's results do."""
+    kinds = {"phi": 0, "psi": 1}
+    rows = [(k, kinds[ch.name]) for k, ch in enumerate(model.channels) if ch.continuous]
+    if any(ch.continuous and ch.name not in kinds for ch in model.channels):
+        raise ExportError("a continuous angle other than the heel and the heading: the FMU cannot unwrap it")
+    n = max(len(rows), 1)
+    return [f"#define SS_NCONT {len(rows)}",
+            f"static const int SS_CONT_Y[{n}] = {{{_c_array([k for k, _ in rows]) or '0'}}};",
+            f"static const int SS_CONT_KIND[{n}] = {{{_c_array([kind for _, kind in rows]) or '0'}}};"]
 
 
 def identifier(name: str) -> str:

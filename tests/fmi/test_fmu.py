@@ -381,3 +381,25 @@ def test_cross_check_artefacts_pass_the_fmi_cross_check_rules(fmus, tmp_path):
         bad = res.copy()
         bad["x"] += 0.3 * np.ptp(ref["x"])
         assert "outside epsilon band" in validate_result(bad, ref, opts["StartTime"], opts["StopTime"])
+
+
+@pytest.mark.parametrize("fmu", ["turn", "turn3"])
+@pytest.mark.parametrize("interface", ["CoSimulation", "ModelExchange"])
+def test_the_heading_output_is_continuous_as_in_shipsym_run(fmus, fmu, interface):
+    """The FMU's `psi` wrapped to +-pi while `shipsym run` gives the heading of a turn continuous: now both give
+    2 pi more after a full turn, and `psi_wrapped` the angle in (-pi, pi]; in Co-Simulation even across one
+    doStep of 1000 s (the turns are followed at every internal step)."""
+    model, res = _run(co_simulation_scenario(_turn()))
+    options = {"relative_tolerance": 1e-10, "solver": "CVode"} if interface == "ModelExchange" else {}
+    out = fmpy.simulate_fmu(str(fmus[fmu]), fmi_type=interface, stop_time=1000.0, output_interval=0.5,
+                            output=["psi", "psi_wrapped", "phi"], **options)
+    rows = _states(out, ["psi", "psi_wrapped", "phi"], res.t)
+    assert res["psi"][-1] > 2 * np.pi
+    tolerance = 1e-9 if interface == "CoSimulation" else 1e-5
+    np.testing.assert_allclose(rows[:, 0], res["psi"], rtol=0, atol=tolerance)
+    np.testing.assert_allclose(rows[:, 1], res["psi_wrapped"], rtol=0, atol=tolerance)
+    assert np.all((rows[:, 1] > -np.pi) & (rows[:, 1] <= np.pi))
+    if interface == "CoSimulation":
+        one_step = fmpy.simulate_fmu(str(fmus[fmu]), fmi_type=interface, stop_time=1000.0, output_interval=1000.0,
+                                     output=["psi"])
+        assert one_step["psi"][-1] == pytest.approx(res["psi"][-1], abs=1e-9)

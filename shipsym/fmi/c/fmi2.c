@@ -156,6 +156,7 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component comp) {
     instance *c = comp;
     if (!allowed(c, INITIALISATION, "fmi2ExitInitializationMode")) return fmi2Error;
     c->mode = c->type == fmi2CoSimulation ? STEP_COMPLETE : EVENT_MODE;
+    ss_restart_angles(&c->model); /* the run's angles start at the state initialisation left */
     return fmi2OK;
 }
 
@@ -467,6 +468,7 @@ fmi2Status fmi2SetContinuousStates(fmi2Component comp, const fmi2Real x[], size_
     }
     for (i = 0; i < nx; ++i)
         if (ss_set(&c->model, SS_VR_S + (unsigned)i, x[i], 1)) return failed(c, "fmi2SetContinuousStates");
+    ss_track_angles(&c->model); /* the whole state is set: a step of the importer's integrator */
     return fmi2OK;
 }
 

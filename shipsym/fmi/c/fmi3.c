@@ -198,6 +198,7 @@ fmi3Status fmi3ExitInitializationMode(fmi3Instance inst) {
     instance *c = inst;
     if (!allowed(c, INITIALISATION, "fmi3ExitInitializationMode")) return fmi3Error;
     c->mode = c->co_simulation ? STEP_MODE : EVENT_MODE;
+    ss_restart_angles(&c->model); /* the run's angles start at the state initialisation left */
     return fmi3OK;
 }
 
@@ -556,6 +557,7 @@ fmi3Status fmi3SetContinuousStates(fmi3Instance inst, const fmi3Float64 x[], siz
     if (nx != SS_NS) return unsupported(c, "fmi3SetContinuousStates", "not the number of continuous states");
     for (i = 0; i < nx; ++i)
         if (ss_set(&c->model, SS_VR_S + (unsigned)i, x[i], 1)) return failed(c, "fmi3SetContinuousStates");
+    ss_track_angles(&c->model); /* the whole state is set: a step of the importer's integrator */
     return fmi3OK;
 }
 

@@ -67,8 +67,37 @@ void ss_start_values(ss_model *m) {
     m->x.t_start = SS_T_START;
     m->x.time = SS_T_START;
     m->x.dt = SS_DT_START;
+    ss_restart_angles(m);
     invalidate(m, 1);
 }
+
+void ss_restart_angles(ss_model *m) { m->x.angle_known = 0.0; }
+
+/* roll (kind 0) or heading (kind 1) in (-pi, pi] from the attitude quaternion (qr qi qj qk: states 3-6), in a
+   form that does not need |q| = 1: only the turns are taken from it, the value from the compiled outputs */
+static double attitude_angle(const double *s, int kind) {
+    const double a = s[3], b = s[4], c = s[5], d = s[6];
+    if (kind == 0) return atan2(2 * (a * b + c * d), a * a - b * b - c * c + d * d);
+    return atan2(2 * (a * d + b * c), a * a + b * b - c * c - d * d);
+}
+
+static const double TWO_PI = 6.283185307179586;
+
+/* the continuous value nearest to `reference` of an angle whose wrapped value is `wrapped` */
+static double nearest_turn(double wrapped, double reference) {
+    return wrapped + TWO_PI * floor((reference - wrapped) / TWO_PI + 0.5);
+}
+
+static void track_state(ss_model *m, const double *s) {
+    int c;
+    for (c = 0; c < SS_NCONT; ++c) {
+        const double w = attitude_angle(s, SS_CONT_KIND[c]);
+        m->x.angle[c] = m->x.angle_known != 0.0 ? nearest_turn(w, m->x.angle[c]) : w;
+    }
+    m->x.angle_known = 1.0;
+}
+
+void ss_track_angles(ss_model *m) { track_state(m, m->x.s); }
 
 static int call(ss_model *m, int (*fn)(const casadi_real **, casadi_real **, casadi_int *, casadi_real *, int),
                 const char *what) {
@@ -172,7 +201,16 @@ static int evaluate(ss_model *m, ss_casadi_fn f, double *out, int *have, const c
 
 static int rates(ss_model *m) { return evaluate(m, ss_rhs, m->sdot, &m->have_sdot, "right-hand side"); }
 
-static int outputs(ss_model *m) { return evaluate(m, ss_outputs, m->y, &m->have_y, "outputs"); }
+/* the outputs at the current state, the continuous angles without their 2 pi jumps (shipsym's results) */
+static int outputs(ss_model *m) {
+    int c, fresh = !m->have_y;
+    if (evaluate(m, ss_outputs, m->y, &m->have_y, "outputs")) return -1;
+    if (fresh && SS_NCONT > 0) {
+        ss_track_angles(m);
+        for (c = 0; c < SS_NCONT; ++c) m->y[SS_CONT_Y[c]] = nearest_turn(m->y[SS_CONT_Y[c]], m->x.angle[c]);
+    }
+    return 0;
+}
 
 int ss_get(ss_model *m, unsigned vr, double *value) {
     if (vr < SS_VR_S) {
@@ -231,6 +269,7 @@ int ss_do_step(ss_model *m, double t, double h) {
             return -1;
         }
         memcpy(m->s_aug, m->s_next, sizeof(m->s_next));
+        if (SS_NCONT > 0) track_state(m, m->s_aug); /* every internal step: a long doStep keeps the turns */
     }
     memcpy(m->x.s, m->s_aug, sizeof(m->x.s));
     m->x.k = m->s_aug[SS_NS];

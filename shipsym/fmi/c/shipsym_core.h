@@ -30,6 +30,11 @@ typedef struct {
     double t_start; /* s */
     double time;    /* s */
     double dt;      /* the internal RK4 step, s */
+    /* the continuous angles (heading, heel: SS_CONT_Y): their value at the last consistent state, from which the
+       next is unwrapped; angle_known 0 until the first one (after the start or initialisation: as in shipsym's
+       results, each starts at its wrapped value) */
+    double angle[SS_NCONT > 0 ? SS_NCONT : 1];
+    double angle_known;
 } ss_dynamic;
 
 typedef void (*ss_log_fn)(void *env, int is_error, const char *message);
@@ -58,6 +63,8 @@ void ss_destroy(ss_model *m);
 void ss_start_values(ss_model *m);          /* parameters, inputs, states and the step at their start values */
 int ss_set(ss_model *m, unsigned vr, double value, int states_settable);
 int ss_get(ss_model *m, unsigned vr, double *value);
+void ss_track_angles(ss_model *m);          /* the state is consistent (all of it set): follow the angles */
+void ss_restart_angles(ss_model *m);        /* the angles start again at their wrapped values */
 int ss_is_state(unsigned vr);
 int ss_do_step(ss_model *m, double t, double h);
 int ss_derivatives(ss_model *m, double *sdot);
