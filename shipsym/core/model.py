@@ -187,6 +187,17 @@ def wrapped_name(name: str) -> str:
     return f"{name}_wrapped"
 
 
+def refuse_duplicate_channels(channels: list[Channel]) -> None:
+    """Every output channel has its own name (two of one name made `res[name]` one and the result file the
+    other); a force model that declares a name twice, or one the model already has, is an error at build."""
+    seen: set[str] = set()
+    for ch in channels:
+        if ch.name in seen:
+            raise ScenarioError("forces", f"two output channels are named {ch.name!r} (a force model's output "
+                                          "has the name of another channel): rename one")
+        seen.add(ch.name)
+
+
 def _symmetric_inertia(params: Parameters, I: np.ndarray) -> ca.SX:
     """Inertia tensor parameters; zero products of inertia stay structural zeros."""
     out = ca.SX.zeros(3, 3)
@@ -395,6 +406,7 @@ class ShipModel:
             if angle in CONTINUOUS_ANGLES:
                 forces.channels.append(Channel(wrapped_name(angle), "rad", f"{angle} in (-pi, pi] (wrapped)"))
                 forces.outputs.append(ctx.euler[k])
+        refuse_duplicate_channels(forces.channels)
         y = ca.vertcat(*forces.outputs)
         self.channels = tuple(forces.channels)
         self.state_names = tuple(STATE_NAMES) + tuple(

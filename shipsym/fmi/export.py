@@ -87,6 +87,7 @@ def co_simulation_scenario(scenario: Scenario) -> Scenario:
     """The scenario an FMU runs: each forced DOF prescribed by inputs (its motion's value, rate and acceleration
     at the start time as their start values), the RK4 of doStep as the solver (its quaternion gain)."""
     sim = replace(scenario.simulation, solver="rk4")
+    scenario = scenario.replace(forces=tuple(_ideal_rudder_as_step(f, sim.t_start) for f in scenario.forces))
     forcing = scenario.forcing
     if forcing is not None:
         t0 = sim.t_start
@@ -94,6 +95,19 @@ def co_simulation_scenario(scenario: Scenario) -> Scenario:
                    for dof, m in forcing.motions.items()}
         forcing = replace(forcing, motions=motions)
     return scenario.replace(simulation=sim, forcing=forcing)
+
+
+def _ideal_rudder_as_step(force, t_start: float):
+    """An ideal rudder (servo time constant 0) with a constant command as the same closed form written as a step
+    from its initial angle at the start: its command time and angle before are parameters, which the FMU sets when
+    the command input changes (`rebase_parameters`), so that the angle moves from where it is at the rate limit
+    for any input history (the constant command's closed form jumped to a new input at once)."""
+    from ..forces.rudder import ConstantCommand, Rudder, StepCommand
+
+    if isinstance(force, Rudder) and force.ideal and isinstance(force.inputs.command, ConstantCommand):
+        command = StepCommand(force.inputs.command.value, t_start, force.inputs.initial_angle)
+        return force.with_command(command)
+    return force
 
 
 def fmu_functions(model: ShipModel) -> list[ca.Function]:
@@ -165,6 +179,8 @@ def config_header(model: ShipModel, lay: Layout, guid: str, options: FmuOptions,
         f"static const double SS_S_NOMINAL[SS_NS] = {{{_c_array(np.ones(model.n_states))}}};",
         f"static const int SS_P_KIND[SS_NP] = {{{_c_array(lay.p_kind)}}};",
         f"static const int SS_P_REFERENCE[SS_NP] = {{{_c_array(lay.p_reference)}}};",
+        *(f"static const int SS_P_REBASE_{what}[SS_NP] = {{{_c_array(column)}}};"
+          for what, column in zip(("TIME", "BEFORE", "Y"), np.array(lay.p_rebase, dtype=int).T)),
         f"static const char *const SS_P_NAME[SS_NP] = {{{names(model.parameters.names)}}};",
         f"static const char *const SS_S_NAME[SS_NS] = {{{names(model.state_names)}}};",
         *_continuous_angles(model),

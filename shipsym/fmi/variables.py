@@ -54,6 +54,9 @@ class Layout:
     p_reference: tuple[int, ...]  #: for a motion input, the index in p of its reference time (else -1)
     p_start: np.ndarray
     s_start: np.ndarray
+    #: for an ideal rudder's command input, (index in p of the command time, of the angle before, the output
+    #: channel of the angle), which the FMU sets when the input changes (`rebase_parameters`); else (-1, -1, -1)
+    p_rebase: tuple[tuple[int, int, int], ...] = ()
 
     def index(self, name: str) -> int:
         """The 1-based index of a variable in ModelVariables (as ModelStructure refers to it)."""
@@ -101,6 +104,24 @@ def motion_parameters(model: ShipModel) -> dict[int, tuple[int, int]]:
     return found
 
 
+def rebase_parameters(model: ShipModel) -> dict[int, tuple[int, int, int]]:
+    """For each ideal rudder (servo time constant 0, a step command), {index in p of its command angle: (index of
+    the command time, index of the angle before, the channel of the rudder angle)}: when the importer changes
+    the command, the FMU restarts the closed form from the angle the rudder has at that time, so that it moves
+    to the new command at the rate limit, as the ideal actuator does (the command time and the angle before are
+    then the FMU's own, hidden)."""
+    from ..forces.rudder import Rudder, StepCommand
+
+    found: dict[int, tuple[int, int, int]] = {}
+    for force in model.forces:
+        if isinstance(force, Rudder) and force.ideal and isinstance(force.inputs.command, StepCommand):
+            index = model.parameters.index
+            found[index(force.parameter("command_angle"))] = (
+                index(force.parameter("command_time")), index(force.parameter("command_before")),
+                model.channel_index(force.output("delta")))
+    return found
+
+
 def layout(model: ShipModel, model_exchange: bool, co_simulation: bool) -> Layout:
     """Every variable of the FMU of `model`, in value-reference order."""
     table = model.parameters
@@ -108,10 +129,12 @@ def layout(model: ShipModel, model_exchange: bool, co_simulation: bool) -> Layou
     s0 = model.initial_state(p0)
     controls = {c.index: c for c in model.controls}
     motions = motion_parameters(model)
+    rebase = rebase_parameters(model)
+    hidden = {k for triple in rebase.values() for k in triple[:2]}
     variables: list[Variable] = []
     kinds, refs = [], []
     for k, name in enumerate(table.names):
-        kind, ref = motions.get(k, (INPUT if k in controls else PARAMETER, -1))
+        kind, ref = motions.get(k, (HIDDEN if k in hidden else INPUT if k in controls else PARAMETER, -1))
         kinds.append(kind)
         refs.append(ref)
         if kind == HIDDEN:
@@ -141,4 +164,5 @@ def layout(model: ShipModel, model_exchange: bool, co_simulation: bool) -> Layou
         variables.append(Variable(STEP_NAME, np_ + 2 * ns + len(model.channels), "parameter", "fixed", "exact",
                                   float(model.simulation.dt), "s",
                                   "the internal RK4 step of doStep (a communication step is a whole number of them)"))
-    return Layout(tuple(variables), tuple(kinds), tuple(refs), p0, s0)
+    return Layout(tuple(variables), tuple(kinds), tuple(refs), p0, s0,
+                  tuple(rebase.get(k, (-1, -1, -1)) for k in range(table.size)))

@@ -11,7 +11,9 @@ propeller model named by `propeller:` (listed before the rudder). Positive delta
 Actuator: the angle delta is a state, delta_dot = clip((delta_c - delta) / T_servo, -rate, +rate), with the
 command clipped to +-max_angle. `servo_time_constant: 0 s` selects the ideal actuator of the MMG standard
 manoeuvres: for a constant or step command the angle moves at exactly the rate limit until it reaches the
-command (closed form in time, so the right-hand side has no stiff servo mode). Commands: constant, step (at a time),
+command (closed form in time, so the right-hand side has no stiff servo mode, and the model has no rudder state:
+the angle is the output `rudder_delta`; an FMU restarts the closed form from the current angle when its command
+input changes). Commands: constant, step (at a time),
 table, zig-zag (switching at
 +-heading from the initial heading, a discrete state updated after every step) or a PID heading autopilot
 (its integral is a state). `rate` makes delta_dot itself the input (no limits applied): the actuator of
@@ -316,12 +318,20 @@ class Rudder(ForceModel):
         return self.inputs.T_servo == 0
 
     @property
+    def closed_form(self) -> bool:
+        """The ideal actuator with a constant or step command: the angle is a function of time, not a state."""
+        return self.ideal and not isinstance(self.inputs.command, RateCommand)
+
+    @property
     def state_names(self) -> tuple[str, ...]:
-        return ("delta",) + tuple(n for n, _ in self.inputs.command.extra_states)
+        # the ideal actuator's angle is a closed form in time: no state (an integrated copy of it drifted from
+        # the angle the forces use at every kink of an RK4 step, 0.04 deg at a step command, and was what
+        # res["rudder_delta"] and an FMU reported)
+        return () if self.closed_form else ("delta",) + tuple(n for n, _ in self.inputs.command.extra_states)
 
     @property
     def state_units(self) -> tuple[str, ...]:
-        return ("rad",) + tuple(u for _, u in self.inputs.command.extra_states)
+        return () if self.closed_form else ("rad",) + tuple(u for _, u in self.inputs.command.extra_states)
 
     def controls(self) -> dict[str, tuple[str, str]]:
         return {"command_angle": ("rad", "rudder command angle (positive to starboard)"),
@@ -341,7 +351,7 @@ class Rudder(ForceModel):
         return {"rudder_command": self.inputs.command.kind, **self.inputs.command.attributes()}
 
     def initial_states(self) -> list[float]:
-        return [self.inputs.initial_angle] + self.inputs.command.initial_extra()
+        return [] if self.closed_form else [self.inputs.initial_angle] + self.inputs.command.initial_extra()
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
         if isinstance(self.inputs.command, RateCommand):
@@ -350,8 +360,8 @@ class Rudder(ForceModel):
         max_angle = scope.scalar("max_angle", self.inputs.max_angle, "rad")
         rate = scope.scalar("rate_limit", self.inputs.rate, "rad/s")
         if self.ideal:
-            delta_c, delta, delta_dot, times = self._ideal_angle(ctx, scope, max_angle, rate)
-            return self._forces(ctx, scope, delta, delta_dot, delta_c, [], None, times, steady=delta_c - states[0])
+            delta_c, delta, _, times = self._ideal_angle(ctx, scope, max_angle, rate)
+            return self._forces(ctx, scope, delta, ca.SX(0, 1), delta_c, [], None, times, steady=ca.SX(0, 1))
         delta_c_raw, extra_rates, extra_update = self.inputs.command.angle(ctx, scope, states)
         T_servo = scope.scalar("servo_time_constant", self.inputs.T_servo, "s")
         delta = states[0]

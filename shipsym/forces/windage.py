@@ -122,8 +122,11 @@ class Windage(ForceModel):
         X, Y, K, N = blendermann_loads(gamma, 0.5 * rho_air * speed2, A_F, A_L, L_oa, s_L, s_H,
                                        CD_t, CD_bow, CD_stern, delta, kappa)
         tau = ctx.at_G(ca.vertcat(X, Y, 0), origin, ca.vertcat(K, 0, N))
-        outputs = {"awa": (gamma, "rad"), "aws": (ca.sqrt(speed2), "m/s"), "X": (X, "N"), "Y": (Y, "N"),
-                   "K": (K, "N*m"), "N": (N, "N*m")}
+        # X and Y are the model's windage_X, windage_Y (a force is the same at G); the moments at G are windage_K,
+        # windage_N, and Blendermann's own, about the body origin, are named as such (they were windage_K and
+        # windage_N too: two channels of one name)
+        outputs = {"awa": (gamma, "rad"), "aws": (ca.sqrt(speed2), "m/s"), "K_midship": (K, "N*m"),
+                   "N_midship": (N, "N*m")}
         return ForceResult(tau, outputs)
 
 

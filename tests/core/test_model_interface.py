@@ -51,3 +51,34 @@ def test_state_blocks_name_the_state_vector(sailing):
         s["rudder.angle"]
     with pytest.raises(ValueError, match="has 6 entries"):
         s.velocity.index
+
+
+def _shipped_scenarios():
+    import yaml
+
+    for path in sorted(SCENARIOS.glob("*.yaml")):
+        if "vessel" in yaml.safe_load(path.read_text()):  # not a study file (captive, polar, OCP, sweep)
+            yield path
+
+
+@pytest.mark.parametrize("path", list(_shipped_scenarios()), ids=lambda p: p.stem)
+def test_every_output_channel_of_a_shipped_scenario_has_its_own_name(path):
+    """The windage model declared windage_X ... windage_N twice: res["windage_N"] gave the moment about G, the
+    result file the one about the midship. Now a duplicate is an error at build, and none is left."""
+    model = shipsym.ShipModel(shipsym.load_scenario(path))
+    names = [c.name for c in model.channels]
+    assert len(names) == len(set(names))
+    # an output of a state's name (a servo rudder's angle) is that state, exactly
+    p = model.parameter_values()
+    s = model.initial_state(p) + 0.01 * np.arange(model.n_states)
+    y = model.outputs(1.0, s, p).full().ravel()
+    for name in set(names) & set(model.state_names):
+        assert y[model.channel_index(name)] == s[model.state_names.index(name)], name
+
+
+def test_a_channel_declared_twice_is_refused_at_build():
+    from shipsym.core.model import Channel, refuse_duplicate_channels
+    from shipsym.errors import ScenarioError
+
+    with pytest.raises(ScenarioError, match="two output channels are named 'windage_N'"):
+        refuse_duplicate_channels([Channel("windage_N", "N*m", "at G"), Channel("windage_N", "N*m", "at midship")])

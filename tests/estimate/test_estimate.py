@@ -332,7 +332,12 @@ simulation: {{t_end: 1 s, dt: 0.1 s}}
     y = model.outputs(0.0, model.initial_state(p), p).full().ravel()
     out = {c.name: v for c, v in zip(model.channels, y)}
     assert out["windage_Y"] == pytest.approx(-0.5 * 1.225 * 20.0**2 * 3000 * 0.90, rel=1e-12)
-    assert out["windage_N"] == pytest.approx(-5 * out["windage_Y"], rel=1e-12)
+    assert out["windage_N_midship"] == pytest.approx(-5 * out["windage_Y"], rel=1e-12)  # about the body origin
+    x_G, y_G = (p[model.parameters.index(f"vessel.cog[{i}]")] for i in (0, 1))
+    # about G (what res["windage_N"] and the result file give: the same channel now): N_G = N_O - x_G Y + y_G X
+    assert out["windage_N"] == pytest.approx(out["windage_N_midship"] - x_G * out["windage_Y"]
+                                             + y_G * out["windage_X"], rel=1e-12)
+    assert x_G != 0 and out["windage_N"] != pytest.approx(out["windage_N_midship"], rel=1e-3)
     assert out["sails_sail1_awa"] == pytest.approx(math.pi / 2)
     assert out["sails_X"] > 0  # a beam reach drives the ship forward
 

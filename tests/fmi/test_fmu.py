@@ -403,3 +403,62 @@ def test_the_heading_output_is_continuous_as_in_shipsym_run(fmus, fmu, interface
         one_step = fmpy.simulate_fmu(str(fmus[fmu]), fmi_type=interface, stop_time=1000.0, output_interval=1000.0,
                                      output=["psi"])
         assert one_step["psi"][-1] == pytest.approx(res["psi"][-1], abs=1e-9)
+
+
+def _ideal_rudder(command, initial_deg: float):
+    """The 35 deg turn's ship with its ideal rudder (servo 0) at `initial_deg` and another command, to 500 s."""
+    sc = _turn(500.0)
+    forces = tuple(f.with_command(command).replace(initial_angle=np.radians(initial_deg)) if f.kind == "rudder"
+                   else f for f in sc.forces)
+    return sc.replace(forces=forces)
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_an_ideal_rudder_follows_a_command_input_at_its_rate_limit_as_shipsym_run(tmp_path, version):
+    """With the ideal actuator (servo time constant 0) a command input going +20 -> -20 deg at 300 s moved the
+    angle of attack from +11.2 to -28.1 deg within 1 s (the rate limit is 2.34 deg/s) and `rudder_delta` read 0:
+    the closed form ignored the input's history. Now the FMU restarts it from the angle the rudder has when the
+    input changes: the same run as shipsym's step command +20 -> -20 deg at 300 s, state for state."""
+    from shipsym.forces.rudder import StepCommand
+
+    run = co_simulation_scenario(_ideal_rudder(StepCommand(np.radians(-20.0), 300.0, np.radians(20.0)), 20.0))
+    model, res = _run(run)
+    fmu = export_fmu(_ideal_rudder(ConstantCommand(np.radians(20.0)), 20.0), tmp_path / "ideal.fmu",
+                     FmuOptions(fmi_version=version))
+    table = np.array([(0.0, np.radians(20.0)), (300.0 - 1e-9, np.radians(20.0)), (300.0, np.radians(-20.0)),
+                      (500.0, np.radians(-20.0))], dtype=[("time", float), ("rudder.command_angle", float)])
+    names = list(model.state_names) + ["rudder_delta", "rudder_angle_of_attack", "rudder_delta_command"]
+    assert "rudder_delta" not in model.state_names  # the ideal actuator's angle is a closed form, not a state
+    out = fmpy.simulate_fmu(str(fmu), fmi_type="CoSimulation", stop_time=500.0, output_interval=0.5, input=table,
+                            output=names)
+    S = _states(out, model.state_names, res.t)
+    scale = np.abs(res.states).max(axis=0) + 1e-12
+    assert np.all(np.abs(S - res.states) <= 1e-9 * scale)
+    delta = np.degrees(_states(out, ["rudder_delta"], res.t)[:, 0])
+    assert np.max(np.abs(np.diff(delta))) <= 2.34 * 0.5 * (1 + 1e-6)  # deg per 0.5 s output: the rate limit
+    k = int(np.flatnonzero(np.abs(res.t - 310.0) < 1e-9)[0])
+    assert delta[k] == pytest.approx(20.0 - 2.34 * 10.0, abs=0.1)  # half way through the reversal
+    alpha = np.degrees(_states(out, ["rudder_angle_of_attack"], res.t)[:, 0])
+    assert np.max(np.abs(np.diff(alpha))) < 2.0  # no jump of the angle of attack
+
+
+def test_an_ideal_rudder_follows_a_command_input_in_model_exchange_too(tmp_path):
+    """The same reversal through Model Exchange (FMPy's CVode; the input's change a time event) against
+    shipsym's DOPRI5 run of the step command."""
+    from shipsym.forces.rudder import StepCommand
+
+    run = _ideal_rudder(StepCommand(np.radians(-20.0), 300.0, np.radians(20.0)), 20.0)
+    model, res = _run(run)
+    fmu = export_fmu(_ideal_rudder(ConstantCommand(np.radians(20.0)), 20.0), tmp_path / "ideal_me.fmu")
+    table = np.array([(0.0, np.radians(20.0)), (300.0, np.radians(20.0)), (300.0, np.radians(-20.0)),
+                      (500.0, np.radians(-20.0))], dtype=[("time", float), ("rudder.command_angle", float)])
+    out = fmpy.simulate_fmu(str(fmu), fmi_type="ModelExchange", solver="CVode", stop_time=500.0, output_interval=0.5,
+                            relative_tolerance=1e-10, input=table, output=list(model.state_names) + ["rudder_delta"])
+    S = _states(out, model.state_names, res.t)
+    err = np.abs(S - res.states)
+    for block in model.states.values():
+        k = block.indices
+        scale = max(np.abs(res.states[:, k]).max(), 1e-3)
+        assert err[:, k].max() <= 1e-6 * scale, (block.name, err[:, k].max() / scale)
+    delta = np.degrees(_states(out, ["rudder_delta"], res.t)[:, 0])
+    np.testing.assert_allclose(delta, np.degrees(res["rudder_delta"]), rtol=0, atol=1e-6)

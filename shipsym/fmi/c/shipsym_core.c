@@ -117,6 +117,8 @@ static int derived(ss_model *m) {
     return 0;
 }
 
+static int outputs(ss_model *m);
+
 static int first_non_finite(const double *v, int n) {
     int i;
     for (i = 0; i < n; ++i)
@@ -133,6 +135,14 @@ int ss_set(ss_model *m, unsigned vr, double value, int states_settable) {
         if (!isfinite(value)) {
             snprintf(m->message, sizeof(m->message), "%s: not a finite number", SS_P_NAME[vr]);
             return -1;
+        }
+        if (SS_P_REBASE_TIME[vr] >= 0 && value != m->x.p[vr]) {
+            /* an ideal rudder's new command: its angle moves from where it is now at the rate limit */
+            double *y;
+            if (outputs(m)) return -1;
+            y = m->y;
+            m->x.p[SS_P_REBASE_BEFORE[vr]] = y[SS_P_REBASE_Y[vr]];
+            m->x.p[SS_P_REBASE_TIME[vr]] = m->x.time;
         }
         m->x.p[vr] = value;
         /* a prescribed motion given now is extrapolated from now */
