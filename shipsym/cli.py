@@ -313,14 +313,18 @@ def _sensitivity(args: argparse.Namespace) -> int:
     if not of:
         raise ScenarioError("--of", "name at least one quantity")
     result = sensitivities(sc, of, wrt)
-    print(f"{sc.name}: exact sensitivities by forward AD through the RK4 run (dt = {sc.simulation.dt:g} s, "
-          f"outputs every {sc.simulation.output_step:g} s)")
+    print(f"{sc.name}: exact sensitivities by {result.method}")
     print(result.table())
     for q in result.of:
         ranked = ", ".join(f"{n} {v:+.3f}" for n, v in result.ranking(q)[:5])
         print(f"  {q}: {ranked}")
-    ds = result.to_dataset(result_attributes("sensitivity", sc.name, sc.text, scenario_name=sc.name, solver="rk4",
-                                             dt=sc.simulation.dt, output_step=sc.simulation.output_step))
+    for note in result.notes:
+        print(f"  note: {note}")
+    batch = result.method.startswith("forward AD through the batch")
+    ds = result.to_dataset(result_attributes("sensitivity", sc.name, sc.text, scenario_name=sc.name,
+                                             solver="dopri5 (batch)" if batch else "rk4", method=result.method,
+                                             notes="\n".join(result.notes), dt=sc.simulation.dt,
+                                             output_step=sc.simulation.output_step))
     writers = []
     if out is not None:
         writers.append((out, netcdf_writer(ds)))

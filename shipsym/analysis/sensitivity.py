@@ -133,6 +133,11 @@ class Sensitivities:
         ``derivatives[i, j]`` = d of[i] / d wrt[j] (SI per SI).
     parameters : numpy.ndarray
         The parameter values the derivatives are taken at (SI).
+    method : str
+        Which integrator the values and their derivatives come from.
+    notes : tuple of str
+        What a reader must know beside them (a zig-zag's values from `shipsym run` + `manoeuvre`, which
+        reverses the rudder after the RK4 step that crosses the heading, not at the located event).
     """
 
     of: tuple[str, ...]
@@ -140,6 +145,8 @@ class Sensitivities:
     values: np.ndarray
     derivatives: np.ndarray
     parameters: np.ndarray
+    method: str = ""
+    notes: tuple[str, ...] = ()
 
     @property
     def normalised(self) -> np.ndarray:
@@ -240,6 +247,31 @@ def _refuse_undifferentiable(model: ShipModel, wrt: Sequence[str], index: list[i
                                 "not differentiable with respect to it")
     refuse_initial_state_parameters(model, wrt, p0, "which is computed, not differentiated: differentiate with "
                                     "respect to a parameter of the forces")
+    refuse_rudder_limit_kinks(model, wrt, p0)
+
+
+def refuse_rudder_limit_kinks(model: ShipModel, wrt: Sequence[str], p0: np.ndarray) -> None:
+    """Refuse a derivative taken where a rudder's command sits on its limit (command = +-max_angle): the angle is
+    clipped there, the run has two one-sided derivatives (d tactical diameter / d command angle at 35 deg: -2.926
+    per rad below, 0 above) and AD gives their mean (-1.448), a number neither side has."""
+    from ..forces.rudder import Rudder
+
+    for force in model.forces:
+        if not isinstance(force, Rudder):
+            continue
+        names = [force.parameter(k) for k in ("command_angle", "command_before", "max_angle")]
+        present = {n: p0[model.parameters.index(n)] for n in names if n in model.parameters}
+        limit = present.get(names[2])
+        if limit is None:
+            continue
+        for name in names[:2]:
+            value = present.get(name)
+            if value is not None and {name, names[2]} & set(wrt) and \
+                    abs(abs(value) - limit) <= 1e-12 * max(limit, 1e-300):
+                raise AnalysisError(f"{name} = {np.degrees(value):g} deg is at the rudder's limit {names[2]} = "
+                                    f"{np.degrees(limit):g} deg: the angle is clipped there and the run has two "
+                                    "one-sided derivatives (AD would give their mean); differentiate at a command "
+                                    "inside the limit, or with respect to other parameters")
 
 
 def sensitivities(scenario: Scenario | ShipModel, of: Sequence[str], wrt: Sequence[str],
@@ -301,7 +333,8 @@ def sensitivities(scenario: Scenario | ShipModel, of: Sequence[str], wrt: Sequen
         else:
             values.append(float(found[q].value))
             grads.append(np.asarray(found[q].grad))
-    return Sensitivities(tuple(of), tuple(wrt), np.array(values), np.array(grads), p0[index])
+    method = (f"forward AD through the scenario's RK4 run (dt = {sim.dt:g} s, outputs every {sim.output_step:g} s)")
+    return Sensitivities(tuple(of), tuple(wrt), np.array(values), np.array(grads), p0[index], method)
 
 
 def _zigzag(scenario: Scenario, of: Sequence[str], wrt: Sequence[str],
@@ -320,7 +353,32 @@ def _zigzag(scenario: Scenario, of: Sequence[str], wrt: Sequence[str],
     refuse_initial_state_parameters(model, wrt, p0, "which is computed, not differentiated")
     values, grads = zigzag_sensitivities(scenario, wrt, p0[index])
     rows = [ZIGZAG_INDICES.index(q) for q in of]
-    return Sensitivities(tuple(of), tuple(wrt), values[rows], grads[rows], p0[index])
+    sim = scenario.simulation
+    method = (f"forward AD through the batch integrator's DOPRI5 (rtol {sim.rtol:g}, atol {sim.atol:g}), the "
+              "rudder reversals located as events")
+    return Sensitivities(tuple(of), tuple(wrt), values[rows], grads[rows], p0[index], method,
+                         _zigzag_run_notes(model, of, values[rows], parameters))
+
+
+def _zigzag_run_notes(model: ShipModel, of: Sequence[str], values: np.ndarray,
+                      parameters: Mapping[str, float] | None) -> tuple[str, ...]:
+    """The same indices from the scenario's own run (`shipsym run` + `shipsym manoeuvre`: its RK4 reverses the
+    rudder after the step that crosses the switching heading, where the batch locates the crossing), and the
+    difference, so that a reader is not left with two numbers for one index."""
+    from ..solvers.simulate import simulate
+    from .manoeuvres import indices
+
+    run = model.scenario.simulation
+    if run.solver not in ("rk4", None):
+        return ()
+    found = indices(simulate(model, parameters=parameters, progress=False)).values
+    notes = []
+    for q, v in zip(of, values):
+        if q in found and q != "length_time":
+            notes.append(f"{q}: {v:.4f} from the batch's located reversals; `shipsym run` + `shipsym manoeuvre` "
+                         f"(RK4, dt = {run.dt:g} s, the rudder reversed after the step that crosses the heading) "
+                         f"give {found[q]:.4f} ({found[q] - v:+.4f})")
+    return tuple(notes)
 
 
 def _trajectory(model: ShipModel, grid: TimeGrid, dt: float, p0: np.ndarray, index: list[int], turning: list[str],

@@ -143,3 +143,41 @@ def test_the_heading_after_a_full_turn_is_continuous_and_so_are_its_sensitivitie
     assert s.derivatives[0, 0] == pytest.approx(fd, rel=1e-5)
     assert s.normalised[0, 0] == pytest.approx(0.2223, abs=1e-4)
     assert s.normalised[0, 0] == pytest.approx(fd * area / res.at("psi", 600.0), rel=1e-5)
+
+
+def test_a_zigzag_s_sensitivities_say_where_they_come_from_and_what_the_run_gives(capsys):
+    """`shipsym sensitivity kvlcc2_zigzag_10_stbd.yaml --of first_overshoot` said "forward AD through the RK4
+    run" and printed 5.0065 deg, which comes from the batch integrator; `shipsym run` + `manoeuvre` give 5.027.
+    Now the method is the batch's, and the run's value is printed beside it with the difference."""
+    sc = shipsym.load_scenario(SCENARIOS / "kvlcc2_zigzag_10_stbd.yaml")
+    s = sensitivities(sc, ["first_overshoot"], ["rudder.area"])
+    assert s.method.startswith("forward AD through the batch integrator's DOPRI5")
+    run = shipsym.manoeuvre_indices(shipsym.simulate(shipsym.ShipModel(sc), progress=False)).values
+    assert s.values[0] == pytest.approx(5.0065, abs=1e-4) and run["first_overshoot"] == pytest.approx(5.027, abs=1e-3)
+    (note,) = s.notes
+    assert f"give {run['first_overshoot']:.4f} ({run['first_overshoot'] - s.values[0]:+.4f})" in note
+    assert main(["sensitivity", str(SCENARIOS / "kvlcc2_zigzag_10_stbd.yaml"), "--of", "first_overshoot",
+                 "--wrt", "rudder.area"]) == 0
+    out = capsys.readouterr().out
+    assert "by forward AD through the batch integrator's DOPRI5" in out and "RK4 run" not in out.splitlines()[0]
+    assert "note: first_overshoot: 5.0065 from the batch's located reversals" in out
+    turning = sensitivities(sc.replace(forces=shipsym.load_scenario(SCENARIOS / "kvlcc2_turning_35_stbd.yaml")
+                                       .forces), ["u@100"], ["rudder.area"])
+    assert turning.method.startswith("forward AD through the scenario's RK4 run") and turning.notes == ()
+
+
+@pytest.mark.parametrize("wrt", ["rudder.command_angle", "rudder.max_angle"])
+def test_a_derivative_at_the_rudder_limit_is_refused_as_a_kink(turn, wrt):
+    """d(tactical diameter)/d(rudder.command_angle) at the 35 deg limit gave -1.448 per rad from AD, the mean of
+    the one-sided -2.926 and 0: refused; inside the limit the derivative is the run's."""
+    with pytest.raises(AnalysisError, match=r"rudder.command_angle = 35 deg is at the rudder's limit "
+                                            r"rudder.max_angle = 35 deg"):
+        sensitivities(turn, ["tactical_diameter"], [wrt])
+    inside = sensitivities(turn, ["tactical_diameter"], ["rudder.command_angle"],
+                           parameters={"rudder.command_angle": np.radians(30.0)})
+    model = shipsym.ShipModel(turn.replace(simulation=turn.simulation.replace(solver="rk4")))
+    h = 1e-5
+    td = [shipsym.manoeuvre_indices(shipsym.simulate(model, progress=False, parameters={
+        "rudder.command_angle": np.radians(30.0) + d})).values["tactical_diameter"] for d in (h, -h)]
+    assert inside.derivatives[0, 0] == pytest.approx((td[0] - td[1]) / (2 * h), rel=1e-4)
+    assert sensitivities(turn, ["tactical_diameter"], ["rudder.command_before"]).values.size == 1  # not at a kink
