@@ -282,7 +282,7 @@ def _polar(args: argparse.Namespace) -> int:
 def _sweep(args: argparse.Namespace) -> int:
     from .analysis.sweep import load_sweep_spec, sweep
     from .io.files import write_all
-    from .io.results import netcdf_writer
+    from .io.results import netcdf_writer, table_csv_writer
 
     if args.workers < 1:
         raise ScenarioError("--workers", f"expected at least 1; got {args.workers}")
@@ -292,8 +292,8 @@ def _sweep(args: argparse.Namespace) -> int:
                progress=_progress_lines(f"{spec.name}: runs"), announce=lambda line: print(line, file=sys.stderr))
     writers = [netcdf_writer(ds)]
     if args.csv:
-        writers.append(lambda tmp: ds.drop_vars([v for v in ds.data_vars if "time" in ds[v].dims])
-                       .to_dataframe().to_csv(tmp))
+        writers.append(table_csv_writer(ds.drop_vars([v for v in ds.data_vars if "time" in ds[v].dims]
+                                                     + (["time"] if "time" in ds.coords else []))))
     for path in write_all([(outputs[k], w) for k, w in zip(("nc", "csv"), writers)]):
         print(f"wrote {path}")
     return 0
@@ -302,7 +302,7 @@ def _sweep(args: argparse.Namespace) -> int:
 def _sensitivity(args: argparse.Namespace) -> int:
     from .analysis.sensitivity import sensitivities
     from .io.files import checked_output, write_all
-    from .io.results import netcdf_writer, result_attributes
+    from .io.results import netcdf_writer, result_attributes, table_csv_writer
     from .loading.scenario_file import load_scenario
 
     out = checked_output(args.output, "-o/--output", ".nc") if args.output else None
@@ -329,7 +329,7 @@ def _sensitivity(args: argparse.Namespace) -> int:
     if out is not None:
         writers.append((out, netcdf_writer(ds)))
     if csv is not None:
-        writers.append((csv, lambda tmp: ds[["derivative", "normalised"]].to_dataframe().to_csv(tmp)))
+        writers.append((csv, table_csv_writer(ds[["value", "derivative", "normalised", "parameter_value"]])))
     for path in write_all(writers):
         print(f"wrote {path}")
     return 0

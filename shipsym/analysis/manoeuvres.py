@@ -25,6 +25,11 @@ LABELS = {
     "second_overshoot": "second overshoot [deg]", "length_time": "L/V [s]",
 }
 
+#: the manoeuvre indices' units, by identifier (LABELS says what they are)
+INDEX_UNITS = {"advance": "Lpp", "transfer": "Lpp", "tactical_diameter": "Lpp", "time_to_90": "s",
+               "time_to_180": "s", "speed_ratio": "1", "rudder_angle": "deg", "first_overshoot": "deg",
+               "second_overshoot": "deg", "length_time": "s"}
+
 
 @dataclass
 class Indices:

@@ -147,6 +147,8 @@ class Sensitivities:
     parameters: np.ndarray
     method: str = ""
     notes: tuple[str, ...] = ()
+    quantity_units: tuple[str, ...] = ()  #: of each quantity (indices: Lpp, s, deg or 1; outputs: SI)
+    parameter_units: tuple[str, ...] = ()  #: of each parameter (SI)
 
     @property
     def normalised(self) -> np.ndarray:
@@ -161,17 +163,23 @@ class Sensitivities:
         return [(self.wrt[j], float(row[j])) for j in order]
 
     def to_dataset(self, attrs: Mapping[str, object] | None = None) -> "xr.Dataset":  # noqa: F821
-        """The values, derivatives and normalised sensitivities as an xarray Dataset (dims quantity, parameter)."""
+        """The values, derivatives and normalised sensitivities as an xarray Dataset (dims quantity, parameter),
+        with the quantities' and the parameters' units as coordinates `quantity_unit`, `parameter_unit` (the
+        derivative of a row is in quantity_unit per parameter_unit)."""
         import xarray as xr
 
+        unit = dict(zip(self.of, self.quantity_units)) | dict(zip(self.wrt, self.parameter_units))
         return xr.Dataset(
             {"value": ("quantity", self.values, {"long_name": "the quantity (indices: Lpp, s or -; outputs: SI)"}),
              "derivative": (("quantity", "parameter"), self.derivatives,
-                            {"long_name": "d quantity / d parameter (per SI unit of the parameter)"}),
+                            {"long_name": "d quantity / d parameter (quantity_unit per parameter_unit)"}),
              "normalised": (("quantity", "parameter"), self.normalised,
-                            {"long_name": "d ln(quantity) / d ln(parameter)"}),
+                            {"long_name": "d ln(quantity) / d ln(parameter)", "units": "1"}),
              "parameter_value": ("parameter", self.parameters, {"long_name": "the parameter's value (SI)"})},
-            coords={"quantity": list(self.of), "parameter": list(self.wrt)}, attrs=dict(attrs or {}))
+            coords={"quantity": list(self.of), "parameter": list(self.wrt),
+                    "quantity_unit": ("quantity", [unit.get(q, "") for q in self.of]),
+                    "parameter_unit": ("parameter", [unit.get(w, "") for w in self.wrt])},
+            attrs=dict(attrs or {}))
 
     def table(self) -> str:
         """A text table: the quantities' values, then one row per parameter with its normalised sensitivity
@@ -334,7 +342,20 @@ def sensitivities(scenario: Scenario | ShipModel, of: Sequence[str], wrt: Sequen
             values.append(float(found[q].value))
             grads.append(np.asarray(found[q].grad))
     method = (f"forward AD through the scenario's RK4 run (dt = {sim.dt:g} s, outputs every {sim.output_step:g} s)")
-    return Sensitivities(tuple(of), tuple(wrt), np.array(values), np.array(grads), p0[index], method)
+    return Sensitivities(tuple(of), tuple(wrt), np.array(values), np.array(grads), p0[index], method,
+                         quantity_units=quantity_units(model, of), parameter_units=_units_of(model, wrt))
+
+
+def quantity_units(model: ShipModel, of: Sequence[str]) -> tuple[str, ...]:
+    """The unit of each quantity: a manoeuvre index's (Lpp, s, deg, 1), a variable's SI unit at a time."""
+    from .manoeuvres import INDEX_UNITS
+
+    unit_of = dict(zip(model.state_names, model.state_units)) | {c.name: c.unit for c in model.channels}
+    return tuple(unit_of.get(q.partition("@")[0], "") if "@" in q else INDEX_UNITS.get(q, "") for q in of)
+
+
+def _units_of(model: ShipModel, wrt: Sequence[str]) -> tuple[str, ...]:
+    return tuple(model.parameters.units[model.parameters.index(n)] or "1" for n in wrt)
 
 
 def _zigzag(scenario: Scenario, of: Sequence[str], wrt: Sequence[str],
@@ -357,7 +378,8 @@ def _zigzag(scenario: Scenario, of: Sequence[str], wrt: Sequence[str],
     method = (f"forward AD through the batch integrator's DOPRI5 (rtol {sim.rtol:g}, atol {sim.atol:g}), the "
               "rudder reversals located as events")
     return Sensitivities(tuple(of), tuple(wrt), values[rows], grads[rows], p0[index], method,
-                         _zigzag_run_notes(model, of, values[rows], parameters))
+                         _zigzag_run_notes(model, of, values[rows], parameters), quantity_units(model, of),
+                         _units_of(model, wrt))
 
 
 def _zigzag_run_notes(model: ShipModel, of: Sequence[str], values: np.ndarray,

@@ -23,12 +23,8 @@ from ..scenario.spec import Scenario
 from ..scenario.units import parse_quantity
 from ..scenario.yamlfile import path_argument
 from ..solvers.base import TimeGrid, memory_budget
-from .manoeuvres import LABELS, indices
+from .manoeuvres import INDEX_UNITS, LABELS, indices
 
-#: the manoeuvre indices' units, by identifier (LABELS says what they are)
-INDEX_UNITS = {"advance": "Lpp", "transfer": "Lpp", "tactical_diameter": "Lpp", "time_to_90": "s",
-               "time_to_180": "s", "speed_ratio": "1", "rudder_angle": "deg", "first_overshoot": "deg",
-               "second_overshoot": "deg", "length_time": "s"}
 #: the most runs one sweep may have
 MAX_RUNS = 1_000_000
 
@@ -105,10 +101,21 @@ def _parameter_value(model: ShipModel, name: str, value: Any, where: str) -> flo
         near = difflib.get_close_matches(name, model.parameters.names, n=1)
         raise ScenarioError(where, f"the ship has no parameter {name!r}" + (f"; did you mean {near[0]!r}?" if near
                                                                             else ""))
+    _refuse_bare_number(model, name, value, where)
     try:
         return model.parameters.checked(model.parameters.index(name), value)
     except ScenarioError as exc:
         raise ScenarioError(where, exc.message) from None
+
+
+def _refuse_bare_number(model: ShipModel, name: str, value: Any, where: str) -> None:
+    """A sweep file follows the scenario files' rule: a value of a parameter with a unit carries its unit (`100
+    rpm`, not 100, which ran as 100 rad/s); a bare 0 and dimensionless parameters' numbers are taken as they are."""
+    unit = model.parameters.units[model.parameters.index(name)]
+    bare = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
+    if bare and unit not in ("", "1") and value != 0:
+        raise ScenarioError(where, f"{value!r}: a bare number; {name} is in {unit}: give the unit, e.g. "
+                                   f"'{value:g} {unit}' (values with units, as in scenario files)")
 
 
 def _at(path: str, key: Any) -> str:
@@ -117,7 +124,9 @@ def _at(path: str, key: Any) -> str:
 
 
 def _in_unit(model: ShipModel, name: str, value: Any, where: str) -> float:
-    """A number (SI) or a value with a unit, in the unit of parameter `name` (no range: a spread, a step)."""
+    """A value with a unit (a bare number only for a dimensionless parameter), in the unit of parameter `name` (no
+    range: a spread, a step)."""
+    _refuse_bare_number(model, name, value, where)
     return model.parameters.in_si(model.parameters.index(name), value, where)
 
 

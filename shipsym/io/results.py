@@ -138,6 +138,19 @@ def csv_writer(ds: "xr.Dataset"):
     return writer
 
 
+def table_csv_writer(ds: "xr.Dataset"):
+    """A writer of a Dataset's table (a sweep's cases, a sensitivity's rows) as CSV, every column headed
+    `name [unit]` (coordinates and variables; `[]` for no unit), for `write_all`."""
+    def writer(tmp: str) -> None:
+        frame = ds.to_dataframe().reset_index()
+        def unit(name: str) -> str:
+            return str(ds[name].attrs.get("units", "")) if name in ds.variables else ""
+        frame.columns = [f"{n} [{unit(n)}]" for n in frame.columns]
+        frame.to_csv(tmp, index=False)
+
+    return writer
+
+
 def write_netcdf(ds: "xr.Dataset", path: str | Path) -> None:
     """Write NetCDF through a temporary file renamed into place (no half-written output)."""
     atomic_write(Path(path), netcdf_writer(ds))

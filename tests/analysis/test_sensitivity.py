@@ -101,6 +101,14 @@ def test_command_writes_the_dataset(tmp_path, capsys):
     assert ds["normalised"].dims == ("quantity", "parameter")
     assert ds.attrs["scenario_name"] == "kvlcc2_turning_35_stbd" and "shipsym_version" in ds.attrs
     assert (tmp_path / "s.csv").read_text().count("\n") == 5
+    import csv
+
+    rows = list(csv.DictReader((tmp_path / "s.csv").read_text().splitlines()))
+    assert set(rows[0]) >= {"quantity []", "parameter []", "quantity_unit []", "parameter_unit []", "value []",
+                            "derivative []", "normalised [1]", "parameter_value []"}
+    units = {(r["quantity []"], r["parameter []"]): (r["quantity_unit []"], r["parameter_unit []"]) for r in rows}
+    assert units[("tactical_diameter", "rudder.area")] == ("Lpp", "m^2")
+    assert units[("psi@300", "mmg_hull.N_r")] == ("rad", "1")
 
 
 def test_zigzag_overshoot_derivatives_equal_central_differences():

@@ -1,5 +1,6 @@
 """Sweeps: every run equals the same run made alone, samples have the stated distributions, bad input is one
 line, and the command writes its files."""
+import re
 from pathlib import Path
 
 import numpy as np
@@ -45,7 +46,7 @@ def test_grid_runs_equal_single_runs(tmp_path):
 
 def test_cases_and_the_process_pool_give_the_same_runs(tmp_path):
     path = _file(tmp_path, {"cases": [{"rudder.area": "110 m^2"}, {"rudder.area": "120 m^2", "mmg_hull.N_r": -0.05},
-                                      {"mmg_hull.N_r": -0.045}, {"rudder.area": 130.0}]})
+                                      {"mmg_hull.N_r": -0.045}, {"rudder.area": "130 m^2"}]})
     one, pool = sweep(path, workers=1), sweep(path, workers=2)
     assert one["tactical_diameter"].dims == ("case",) and one.sizes["case"] == 4
     np.testing.assert_array_equal(one["tactical_diameter"].values, pool["tactical_diameter"].values)
@@ -74,11 +75,19 @@ def test_samples_have_the_stated_distributions(tmp_path):
 @pytest.mark.parametrize("section, keep, message", [
     ({"grid": {"rudder.aera": [100.0]}}, None, "no parameter 'rudder.aera'; did you mean 'rudder.area'?"),
     ({"grid": {"rudder.area": ["100 m"]}}, None, "rudder.area"),
-    ({"grid": {"rudder.area": [-5.0]}}, None, "rudder.area"),
-    ({"grid": {"rudder.area": [100.0]}, "cases": [{"rudder.area": 90.0}]}, None, "give exactly one of"),
+    ({"grid": {"rudder.area": ["-5 m^2"]}}, None, "rudder.area"),
+    ({"grid": {"rudder.area": ["100 m^2"]}, "cases": [{"rudder.area": "90 m^2"}]}, None, "give exactly one of"),
     ({"cases": []}, None, "expected a list of {parameter: value} mappings"),
-    ({"grid": {"rudder.area": [100.0]}}, {"at": {"u": ["300.05 s"]}}, "not an output time"),
-    ({"grid": {"rudder.area": [100.0]}}, {"extremes": ["speed"]}, "no such state or output variable"),
+    ({"grid": {"rudder.area": ["100 m^2"]}}, {"at": {"u": ["300.05 s"]}}, "not an output time"),
+    ({"grid": {"rudder.area": ["100 m^2"]}}, {"extremes": ["speed"]}, "no such state or output variable"),
+    # bare numbers ran as SI: 100 meant as rpm ran as 100 rad/s (955 rpm) and failed later, far from the cause
+    ({"grid": {"propeller.speed": [100, 105]}}, None,
+     "sweep.grid.propeller.speed[0]: 100: a bare number; propeller.speed is in rad/s: give the unit, e.g. '100 rad/s'"),
+    ({"grid": {"rudder.area": {"from": "90 m^2", "to": "100 m^2", "step": 5}}}, None,
+     "sweep.grid.rudder.area.step: 5: a bare number; rudder.area is in m^2"),
+    ({"cases": [{"rudder.area": 130.0}]}, None, "sweep.cases[0].rudder.area: 130.0: a bare number"),
+    ({"samples": {"count": 10, "uniform": {"rudder.area": [100, "120 m^2"]}}}, None,
+     "sweep.samples.uniform.rudder.area[0]: 100: a bare number"),
     ({"samples": {"count": 10, "normal": {"mmg_hull.Y_v": {"mean": -0.3}}}}, None, "expected {mean, std}"),
     ({"samples": {"count": 10, "multivariate": {"names": ["mmg_hull.N_v"], "mean": [0.0],
                                                 "covariance": [[-1.0]]}}}, None, "positive semi-definite"),
@@ -88,15 +97,14 @@ def test_samples_have_the_stated_distributions(tmp_path):
                                                 "covariance": [[1e-6], [0.0, 1e-6]]}}}, None, "SI numbers"),
 ])
 def test_bad_sweeps_are_one_line_errors(tmp_path, section, keep, message):
-    with pytest.raises(ScenarioError, match=message.replace("(", r"\(").replace(")", r"\)").replace("{", r"\{")
-                       .replace("}", r"\}").replace("?", r"\?")):
+    with pytest.raises(ScenarioError, match=re.escape(message)):
         load_sweep_spec(_file(tmp_path, section, keep))
 
 
 def test_series_over_the_memory_budget_are_refused(tmp_path, monkeypatch):
     monkeypatch.setenv("SHIPSYM_MEMORY_BUDGET", "0.000001")
     with pytest.raises(ScenarioError, match="over the memory budget"):
-        load_sweep_spec(_file(tmp_path, {"grid": {"rudder.area": [100.0, 110.0]}}, {"series": ["psi"]}))
+        load_sweep_spec(_file(tmp_path, {"grid": {"rudder.area": ["100 m^2", "110 m^2"]}}, {"series": ["psi"]}))
 
 
 def test_sweep_command_writes_netcdf_and_csv(tmp_path, capsys):
@@ -109,5 +117,6 @@ def test_sweep_command_writes_netcdf_and_csv(tmp_path, capsys):
 
     ds = xr.open_dataset(out)
     assert ds.attrs["swept_parameters"] == "rudder.area" and "tactical_diameter" in ds
-    assert csv.read_text().splitlines()[0].startswith("rudder.area,")
+    header = csv.read_text().splitlines()[0].split(",")
+    assert header[0] == "rudder.area [m^2]" and "tactical_diameter [Lpp]" in header and "time_to_90 [s]" in header
     assert main(["sweep", str(path), "--workers", "0"]) == 2
