@@ -46,6 +46,16 @@ def parallel_map(fn: Callable[[Any], Any], work: Sequence[Any], *, dask_address:
         return _collect(pool.map(fn, work), n, report)
 
 
+def check_scheduler(address: str) -> None:
+    """Refuse, before any work, a Dask address where no scheduler answers (one line, within the connect timeout):
+    a command with little work must not run it locally and exit 0 as if it had used the scheduler."""
+    try:
+        from distributed import Client
+    except ImportError:
+        raise ScenarioError("--dask", "Dask is needed: pip install -e '.[dask]'") from None
+    _dask_client(Client, address).close()
+
+
 def _dask_client(Client, address: str):
     """A client of the Dask scheduler at `address`, or a one-line error within the connect timeout: the
     connection runs in a thread given DASK_CONNECT_TIMEOUT (+ 2 s), since a server that is not a Dask scheduler

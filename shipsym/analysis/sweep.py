@@ -10,12 +10,12 @@ import re
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
 from ..core.model import ShipModel
-from ..errors import AnalysisError, ScenarioError
+from ..errors import AnalysisError, ScenarioError, ShipsymError
 from ..loading.study_file import load_ship, open_study_file
 from ..scenario.keys import Key, table
 from ..scenario.schema import Node
@@ -155,7 +155,8 @@ def _samples(model: ShipModel, node: Node) -> tuple[tuple[str, ...], tuple[np.nd
     count = int(node.number("count", positive=True, integer=True))
     if count > MAX_RUNS:
         raise ScenarioError(node.sub("count"), f"more than {MAX_RUNS:,} samples")
-    rng = np.random.default_rng(int(node.number("seed", 0, integer=True)))
+    seed = node.number("seed", 0, integer=True, between=(0, 2**63 - 1))  # numpy's seeds: whole numbers >= 0
+    rng = np.random.default_rng(int(seed))
     names: list[str] = []
     columns: list[np.ndarray] = []
     for name, bounds in node.node("uniform", {}).data.items():
@@ -311,14 +312,36 @@ def _keep(spec: SweepSpec, res) -> dict[str, Any]:
     return out
 
 
-def _run_chunk(work: tuple[str, list[list[float]]]) -> list[dict[str, Any]]:
+def case_label(spec: SweepSpec, row: Sequence[float], k: int) -> str:
+    """Which run this is, for its errors: its place and its parameters in their units (`case 3 of 18: rudder.area
+    = 90 m^2, mmg_hull.Y_v = -0.33`)."""
+    table = spec.model.parameters
+
+    def shown(name: str, value: float) -> str:
+        unit = table.units[table.index(name)]
+        return f"{name} = {float(value):g}" + (f" {unit}" if unit not in ("", "1") else "")
+
+    values = ", ".join(shown(n, v) for n, v in zip(spec.names, row))
+    return f"{'grid point' if spec.kind == 'grid' else 'case'} {k} of {spec.runs} ({values})"
+
+
+def _run_case(spec: SweepSpec, run, row: Sequence[float], k: int) -> dict[str, Any]:
+    """One run's kept values; an error names the case (its place and parameters) before its own message."""
+    try:
+        return _keep(spec, run.run(parameters=dict(zip(spec.names, map(float, row)))))
+    except ShipsymError as exc:
+        message = f"{spec.name}: {case_label(spec, row, k)}: {exc}"
+        raise (ScenarioError("", message) if isinstance(exc, ScenarioError) else type(exc)(message)) from None
+
+
+def _run_chunk(work: tuple[str, int, list[list[float]]]) -> list[dict[str, Any]]:
     """Runs of a chunk of cases (in a worker process): the model built (or loaded from the cache) once."""
     from ..solvers.simulate import prepare
 
-    path, rows = work
+    path, first, rows = work
     spec = load_sweep_spec(path)
     run = prepare(spec.model)
-    return [_keep(spec, run.run(parameters=dict(zip(spec.names, row)))) for row in rows]
+    return [_run_case(spec, run, row, first + j) for j, row in enumerate(rows)]
 
 
 def sweep(spec: SweepSpec | str | Path, *, workers: int = 2, dask_address: str | None = None,
@@ -346,19 +369,24 @@ def sweep(spec: SweepSpec | str | Path, *, workers: int = 2, dask_address: str |
         the parameters as variables. Variables: the manoeuvre indices (units in their attributes), the values
         at times (``u_at_600s``), extremes (``phi_max``, ``phi_min``) and series (dims ..., ``time``).
     """
-    from ..parallel import parallel_map
+    from ..parallel import check_scheduler, parallel_map
     from ..solvers.simulate import prepare
 
     if not isinstance(spec, SweepSpec):
         spec = load_sweep_spec(spec)
+    if dask_address:  # before any run: a sweep of two runs never asked the scheduler and exited 0
+        if spec.integrator == "batch":
+            raise ScenarioError("--dask", "the batch integrator runs its cases together in this process: drop "
+                                          "--dask, or use integrator: runs")
+        check_scheduler(dask_address)
     rows = spec.case_values()
     if spec.integrator == "batch":
         return _dataset(spec, _batch(spec, rows, progress, announce))
     run = prepare(spec.model)
     results = []
-    for row in rows[:2]:  # the first run may wait for the loop's compilation: the second is timed
+    for k, row in enumerate(rows[:2], start=1):  # the first run may wait for the loop's compilation; the second timed
         tic = time.perf_counter()
-        results.append(_keep(spec, run.run(parameters=dict(zip(spec.names, row)))))
+        results.append(_run_case(spec, run, row, k))
         per_run = time.perf_counter() - tic
     if announce is not None:
         announce(f"{spec.name}: {spec.runs:,} runs of {spec.ship.name}, about {per_run * spec.runs:.3g} s on one "
@@ -367,12 +395,12 @@ def sweep(spec: SweepSpec | str | Path, *, workers: int = 2, dask_address: str |
     if rest:
         if workers <= 1 and not dask_address:
             for k, row in enumerate(rest, start=3):
-                results.append(_keep(spec, run.run(parameters=dict(zip(spec.names, row)))))
+                results.append(_run_case(spec, run, row, k))
                 if progress is not None and (k % max(1, spec.runs // 10) == 0 or k == spec.runs):
                     progress(k, spec.runs)
         else:
             size = max(1, int(np.ceil(len(rest) / (4 * max(workers, 1)))))
-            chunks = [(str(spec.path), rest[k:k + size]) for k in range(0, len(rest), size)]
+            chunks = [(str(spec.path), 3 + k, rest[k:k + size]) for k in range(0, len(rest), size)]
             for part in parallel_map(_run_chunk, chunks, dask_address=dask_address, workers=workers,
                                      progress=progress):
                 results.extend(part)

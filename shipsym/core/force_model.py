@@ -103,6 +103,13 @@ class ForceResult:
     validity: tuple[Validity, ...] = ()
 
 
+#: the admissible ranges of the vessel particulars a force model copies into its own parameters (`mmg_hull.lpp`,
+#: `mmg_hull.draught`): a sweep or an override of them is checked as the vessel file's keys are (a draught of 0
+#: ran, dividing by it)
+PARTICULAR_RANGES: dict[str, dict[str, Any]] = {"lpp": {"positive": True}, "draught": {"positive": True},
+                                                "breadth": {"positive": True}}
+
+
 class Scope:
     """Parameters of one force-model instance, named '<instance>.<name>'."""
 
@@ -114,7 +121,8 @@ class Scope:
         self.admissible = admissible or {}
 
     def scalar(self, name: str, value: float, unit: str = "") -> ca.SX:
-        return self.params.add(parameter_name(self.prefix, name), value, unit, self.admissible.get(name))
+        limits = self.admissible.get(name, PARTICULAR_RANGES.get(name))
+        return self.params.add(parameter_name(self.prefix, name), value, unit, limits)
 
     def symbol(self, name: str) -> ca.SX:
         """The symbol of a parameter this scope already defined."""

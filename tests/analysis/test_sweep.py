@@ -120,3 +120,41 @@ def test_sweep_command_writes_netcdf_and_csv(tmp_path, capsys):
     header = csv.read_text().splitlines()[0].split(",")
     assert header[0] == "rudder.area [m^2]" and "tactical_diameter [Lpp]" in header and "time_to_90 [s]" in header
     assert main(["sweep", str(path), "--workers", "0"]) == 2
+
+
+def test_a_failing_case_is_named_by_its_place_and_its_parameters(tmp_path):
+    """An error of a run said neither which case it was nor its values (`np.float64(90.0)`)."""
+    from shipsym.errors import AnalysisError
+
+    path = _file(tmp_path, {"grid": {"rudder.area": ["1 m^2", "120 m^2"]}})
+    with pytest.raises(AnalysisError, match=re.escape("s: grid point 1 of 2 (rudder.area = 1 m^2): ")) as info:
+        sweep(path, workers=1)
+    assert "np.float64" not in str(info.value)
+
+
+@pytest.mark.parametrize("section, message", [
+    ({"cases": [{"mmg_hull.draught": "0 m"}]}, "sweep.cases[0].mmg_hull.draught: expected a positive value; got 0 m"),
+    ({"samples": {"count": 3, "seed": -3, "uniform": {"rudder.area": ["100 m^2", "120 m^2"]}}},
+     "sweep.samples.seed: expected a value in [0, 9.22337e+18]; got -3"),
+])
+def test_what_ran_or_crashed_before_is_refused_by_its_path(tmp_path, section, message):
+    """A hull draught of 0 ran (dividing by it); `seed: -3` was numpy's traceback."""
+    with pytest.raises(ScenarioError, match=re.escape(message)):
+        load_sweep_spec(_file(tmp_path, section))
+
+
+def test_a_dask_address_without_a_scheduler_is_refused_before_any_run(tmp_path, capsys, monkeypatch):
+    """With two runs the scheduler was never asked: the sweep ran locally and exited 0."""
+    import socket
+
+    pytest.importorskip("distributed")
+    monkeypatch.setenv("SHIPSYM_DASK_TIMEOUT", "1")
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]  # nothing listens there once closed
+    path = _file(tmp_path, {"grid": {"rudder.area": ["100 m^2", "120 m^2"]}})
+    out = tmp_path / "o.nc"
+    assert main(["sweep", str(path), "--dask", f"tcp://127.0.0.1:{port}", "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert f"--dask: cannot reach a Dask scheduler at 'tcp://127.0.0.1:{port}'" in err and "Traceback" not in err
+    assert not out.exists()
