@@ -433,6 +433,9 @@ def _vessel_estimate(args: argparse.Namespace) -> int:
     out = checked_output(args.output, "--output")
     if out.suffix.lower() not in (".yaml", ".yml"):
         raise ScenarioError("--output", f"expected a .yaml file; got {args.output!r}")
+    if out.exists() and out.resolve() == Path(args.particulars).resolve():
+        raise ScenarioError("--output", f"{args.output} is the particulars file itself: it would be overwritten; "
+                                        "give another file")
     particulars = read_particulars(args.particulars)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # written into the file and printed below, once each

@@ -107,7 +107,8 @@ def parse_particulars(node: Node) -> Particulars:
         volume = node.number("block_coefficient", between=(0.3, 0.95)) * lpp * beam * d_m
     rudder, prop = node.node("rudder"), node.node("propeller")
     p = Particulars(
-        name=node.string("name"), lpp=lpp, beam=beam, draught_fore=d_f, draught_aft=d_a, volume=volume,
+        name=_one_line(node.string("name"), node.sub("name")), lpp=lpp, beam=beam, draught_fore=d_f,
+        draught_aft=d_a, volume=volume,
         lcb_percent=node.number("lcb_percent", between=(-10.0, 10.0)), kg=q("kg", "length", positive=True),
         service_speed=q("service_speed", "speed", positive=True),
         rho=q("water_density", "density", RHO_SEA, positive=True),
@@ -152,6 +153,13 @@ def refuse_absurd(p: Particulars, node: Node) -> None:
         if not low <= value <= high:
             raise ScenarioError(node.sub(key), f"gives {label} = {value:.3g}; no ship has it outside {low:g} … "
                                 f"{high:g} (a unit or a key mistaken?)")
+
+
+def _one_line(name: str, path: str) -> str:
+    """A ship's name is one line of printable text (it heads the vessel file and names results)."""
+    if not name.strip() or any(not c.isprintable() for c in name):
+        raise ScenarioError(path, f"expected a ship's name on one line of printable text; got {name!r}")
+    return name
 
 
 def read_particulars(path: str | Path) -> Particulars:

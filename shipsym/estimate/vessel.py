@@ -298,6 +298,21 @@ def windage_sections(p: Particulars) -> tuple[Section, ...]:
     return tuple(out)
 
 
+def yaml_string(text: str) -> str:
+    """`text` as a YAML scalar that reads back as this string: plain when YAML reads it so (`KVLCC2`), else
+    double-quoted JSON (a name such as `St. Mary's: 2`, `[A]`, `*x`, `yes` or `123` read as other YAML or types)."""
+    import json
+
+    import yaml
+
+    try:
+        if yaml.safe_load(f"k: {text}") == {"k": text} and "#" not in text:
+            return text
+    except yaml.YAMLError:
+        pass
+    return json.dumps(text, ensure_ascii=False)
+
+
 def vessel_file_text(v: EstimatedVessel) -> str:
     """The vessel file (YAML) of an estimate, each value commented with its formula and source.
 
@@ -333,8 +348,8 @@ def vessel_file_text(v: EstimatedVessel) -> str:
                 lines.extend(f"{indent}  - {flow}" for flow in item.value.items)
             else:
                 text = item.text()
-                if isinstance(item.value, str) and (":" in text or "#" in text or text != text.strip()):
-                    text = repr(text).replace("'", '"')
+                if isinstance(item.value, str):
+                    text = yaml_string(text)
                 lines.append(f"{indent}{item.key}: {text}" + (f"  # {item.comment}" if item.comment else ""))
 
     emit(v.sections, "")

@@ -38,6 +38,9 @@ def checked_output(path: str | Path, option: str, suffix: str | None = None) -> 
         raise OutputError(f"{option}: expected a {suffix} file; got {str(path)!r}")
     if path.is_dir():
         raise OutputError(f"{option}: {path} is a folder; give a file name")
+    if path.exists() and not path.stat().st_mode & 0o222:  # by its mode: root's access() would say writable
+        raise OutputError(f"{option}: {path} is write-protected (mode {path.stat().st_mode & 0o777:o}); remove it "
+                          "or give another file")
     parent = path.parent
     for p in [parent, *parent.parents]:
         if p.exists():

@@ -350,3 +350,62 @@ def test_bad_wind_areas_name_the_particulars_key(tmp_path, capsys):
     line = next(k + 1 for k, t in enumerate(bad.read_text().splitlines()) if t.startswith("windage:"))
     assert f"p.yaml:{line}: windage.lateral_area: wrong unit" in capsys.readouterr().err
     assert not (tmp_path / "v.yaml").exists()
+
+
+S175 = ROOT / "scenarios/vessels/s175_particulars.yaml"
+
+
+def test_the_particulars_file_is_never_its_own_output(tmp_path, capsys):
+    particulars = tmp_path / "p.yaml"
+    particulars.write_text(S175.read_text())
+    before = particulars.read_text()
+    assert main(["vessel", "estimate", str(particulars), "-o", str(tmp_path / "." / "p.yaml"),
+                 "--method", "yoshimura"]) == 2
+    assert "is the particulars file itself" in capsys.readouterr().err
+    assert particulars.read_text() == before
+
+
+def test_a_write_protected_output_is_not_replaced(tmp_path, capsys):
+    out = tmp_path / "v.yaml"
+    out.write_text("kept\n")
+    out.chmod(0o444)
+    assert main(["vessel", "estimate", str(S175), "-o", str(out), "--method", "yoshimura"]) == 2
+    assert "v.yaml is write-protected (mode 444)" in capsys.readouterr().err
+    assert out.read_text() == "kept\n"
+
+
+@pytest.mark.parametrize("name", ["St. Mary's: 2", "[A] ship", "*star", "yes", "123", "a # b", " padded ",
+                                  "Ærø — ferry"])
+def test_any_ships_name_reloads_as_itself(tmp_path, name):
+    """A name with an apostrophe and a colon, a leading [ or *, `yes` or `123` wrote a vessel file that was not
+    valid YAML or reloaded with another name or type."""
+    import yaml
+
+    from shipsym.loading.scenario_file import parse_scenario
+
+    particulars = tmp_path / "p.yaml"
+    data = yaml.safe_load(S175.read_text())
+    data["name"] = name
+    particulars.write_text(yaml.safe_dump(data, allow_unicode=True))
+    out = tmp_path / "v.yaml"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert main(["vessel", "estimate", str(particulars), "-o", str(out), "--method", "yoshimura"]) == 0
+    assert yaml.safe_load(out.read_text())["name"] == name
+    scenario = parse_scenario(f"name: t\nvessel: {{file: {out}}}\nforces: [{{model: gravity}}]\n"
+                              "simulation: {t_end: 1 s, dt: 0.1 s}\n", tmp_path / "t.yaml")
+    assert scenario.vessel is not None
+
+
+@pytest.mark.parametrize("name", ["two\nlines", "a\ttab", ""])
+def test_a_name_that_is_not_one_line_of_text_is_refused(tmp_path, capsys, name):
+    import yaml
+
+    particulars = tmp_path / "p.yaml"
+    data = yaml.safe_load(S175.read_text())
+    data["name"] = name
+    particulars.write_text(yaml.safe_dump(data))
+    assert main(["vessel", "estimate", str(particulars), "-o", str(tmp_path / "v.yaml")]) == 2
+    err = capsys.readouterr().err
+    assert "name: expected a ship's name on one line of printable text" in err and "Traceback" not in err
+    assert not (tmp_path / "v.yaml").exists()
