@@ -139,10 +139,12 @@ def _codegen(args: argparse.Namespace) -> int:
 
 def _fmu(args: argparse.Namespace) -> int:
     from .fmi.export import FmuOptions, export_fmu
-    from .io.files import checked_output
+    from .io.files import checked_folder, checked_output
     from .loading.scenario_file import load_scenario
 
     out = checked_output(args.output, "-o/--output", ".fmu")
+    if args.cross_check:  # before the build: a file or a read-only folder there is one line, not a traceback after
+        checked_folder(args.cross_check, "--cross-check")
     options = FmuOptions(int(args.fmi), args.interface in ("cs", "both"), args.interface in ("me", "both"))
     scenario = load_scenario(args.scenario)
     path = export_fmu(scenario, out, options, announce=announce)

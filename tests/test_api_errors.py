@@ -4,6 +4,7 @@ the public functions: nothing but a ShipsymError escapes, and what is accepted r
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -212,3 +213,59 @@ def test_manoeuvre_indices_by_identifier(turn):
     assert idx["advance"] == shipsym.manoeuvre_indices(res.to_dataset())["advance"]
     with pytest.raises(ShipsymError, match="no index 'advance / Lpp'"):
         idx["advance / Lpp"]
+
+
+def _vessel_with_list_particulars(tmp_path):
+    import yaml
+
+    data = yaml.safe_load((SCENARIOS / "vessels" / "kvlcc2.yaml").read_text())
+    data["particulars"] = [1, 2]
+    path = tmp_path / "v.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def test_what_gave_tracebacks_is_one_shipsym_error(tmp_path, turn):
+    """Each of these was a bare Python or CasADi traceback (ZeroDivisionError, a CasADi slice assertion,
+    IsADirectoryError, AttributeError)."""
+    from shipsym.analysis.sensitivity import sensitivities
+    from shipsym.studies.vessel_check import check_vessel
+
+    cases = {
+        "check_vessel(speed=inf)": (lambda: check_vessel(SCENARIOS / "vessels" / "kvlcc2.yaml", math.inf),
+                                    "--speed: expected a positive, finite speed"),
+        "sensitivities(of=[])": (lambda: sensitivities(turn.scenario, [], ["rudder.area"]),
+                                 "of: expected a list of at least one quantity"),
+        "a vessel file whose particulars are a list": (lambda: check_vessel(_vessel_with_list_particulars(tmp_path),
+                                                                            7.0),
+                                                       "v.yaml: particulars: expected a mapping of keys; got a list"),
+    }
+    try:
+        from shipsym.fmi.export import export_fmu
+
+        (tmp_path / "a.fmu").mkdir()
+        cases["export_fmu to a folder"] = (lambda: export_fmu(turn.scenario, tmp_path / "a.fmu"),
+                                           "path: .*a.fmu is a folder; give a file name")
+    except ImportError:
+        pass
+    for name, (call, message) in cases.items():
+        with pytest.raises(ShipsymError, match=message):
+            call()
+
+
+def test_a_cross_check_folder_that_is_a_file_or_read_only_is_refused_before_the_build(tmp_path, capsys):
+    from shipsym.cli import main
+
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    readonly = tmp_path / "ro"
+    readonly.mkdir()
+    readonly.chmod(0o555)
+    cases = [(afile, "--cross-check: {} is a file, not a folder")]
+    if os.getuid() != 0:  # root writes anywhere
+        cases.append((readonly, "--cross-check: cannot write in {}"))
+    for folder, message in cases:
+        out = tmp_path / "t.fmu"
+        assert main(["fmu", str(SCENARIOS / "towed_box.yaml"), "-o", str(out), "--cross-check", str(folder)]) == 2
+        err = capsys.readouterr().err
+        assert message.format(folder) in err and "Traceback" not in err and not out.exists()

@@ -314,7 +314,10 @@ def sensitivities(scenario: Scenario | ShipModel, of: Sequence[str], wrt: Sequen
     """
     if isinstance(scenario, ShipModel):
         scenario = scenario.scenario
-    if of and all(q in ZIGZAG_INDICES for q in of) and zigzag_command(scenario) is not None:
+    if isinstance(of, str) or not len(of):
+        raise ScenarioError("of", f"expected a list of at least one quantity (e.g. ['tactical_diameter', "
+                                  f"'psi@600']); got {of!r}")
+    if all(q in ZIGZAG_INDICES for q in of) and zigzag_command(scenario) is not None:
         return _zigzag(scenario, of, wrt, parameters)
     sim = scenario.simulation
     model = ShipModel(scenario.replace(simulation=replace(sim, solver="rk4")))

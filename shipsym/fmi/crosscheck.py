@@ -43,6 +43,9 @@ def reference_rows(model: ShipModel) -> tuple[list[str], np.ndarray]:
 def write_cross_check(scenario: Scenario, fmu: str | Path, directory: str | Path,
                       options: FmuOptions = FmuOptions()) -> list[Path]:
     """The cross-check folders of `fmu` (exported from `scenario` with `options`) under `directory`."""
+    from ..io.files import checked_folder
+
+    checked_folder(directory, "directory")
     scn = co_simulation_scenario(scenario)
     model = ShipModel(scn)
     lay = layout(model, options.model_exchange, options.co_simulation)

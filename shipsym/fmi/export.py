@@ -255,7 +255,10 @@ def export_fmu(scenario: Scenario, path: str | Path, options: FmuOptions = FmuOp
         The model cannot be exported with these options (switching logic in Model Exchange, C code too large),
         or the FMU cannot be built here (no C compiler, no FMPy for the standard's headers).
     """
+    from ..io.files import checked_output
+
     say = announce or (lambda _msg: None)
+    path = checked_output(path, "path", ".fmu")  # a folder, a missing parent: one line before the build
     cc = compiler()
     if cc is None:
         raise ExportError("building an FMU needs a C compiler (gcc, or $CC)")

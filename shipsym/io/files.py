@@ -58,6 +58,22 @@ def checked_output(path: str | Path, option: str, suffix: str | None = None) -> 
     return path
 
 
+def checked_folder(path: str | Path, option: str) -> Path:
+    """An output folder that exists or can be made and can be written; otherwise an error naming the option."""
+    path = Path(path)
+    for p in [path, *path.parents]:
+        if p.exists():
+            if not p.is_dir():
+                raise OutputError(f"{option}: {p} is a file, not a folder")
+            break
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        probe_write(path)
+    except OSError as exc:
+        raise OutputError(f"{option}: cannot write in {path} ({exc.strerror})") from None
+    return path
+
+
 def _remove_stale(path: Path) -> None:
     now = time.time()
     for old in path.parent.glob(f".{path.name}.*.tmp"):

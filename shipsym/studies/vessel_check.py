@@ -67,7 +67,13 @@ class VesselCheck:
 def manoeuvring_mapping(vessel: Path, speed: float, rpm: float) -> dict:
     """The scenario of a 35 deg turn of the vessel file's own models (as a parsed mapping)."""
     data = read_yaml(read_text(vessel, "vessel"), vessel.name)
-    models = (data or {}).get("models") or {}
+    if not isinstance(data, dict):
+        raise ScenarioError(vessel.name, f"expected a vessel file (a mapping of keys); got {type(data).__name__}")
+    for key in ("models", "particulars"):
+        if not isinstance(data.get(key) or {}, dict):
+            raise ScenarioError(f"{vessel.name}: {key}", f"expected a mapping of keys; got a "
+                                                         f"{type(data[key]).__name__}")
+    models = data.get("models") or {}
     missing = [m for m in MANOEUVRING_MODELS if m not in models]
     if missing:
         raise ScenarioError(f"{vessel.name}: models", f"a vessel check needs the models {', '.join(missing)} "
@@ -115,8 +121,8 @@ def check_vessel(vessel: str | Path, speed: float) -> VesselCheck:
     vessel = Path(vessel)
     if not vessel.is_file():
         raise ScenarioError("", f"no such vessel file: {vessel}")
-    if not speed > 0:
-        raise ScenarioError("--speed", f"expected a positive speed; got {speed:g} m/s")
+    if not 0 < speed < float("inf"):
+        raise ScenarioError("--speed", f"expected a positive, finite speed; got {speed:g} m/s")
     first = _scenario(vessel, speed, 60.0)
     v = first.vessel
     rho = v.rho
