@@ -561,3 +561,32 @@ def test_every_argument_has_help():
             if a.option_strings == [] and a.help is None and a.dest not in ("hydrodb_command",):
                 missing.append(f"{name} {a.dest}")
     assert not missing, missing
+
+
+def test_messages_point_the_right_way(tmp_path, capsys):
+    """A particulars file without `draught` said "draught_fore: missing required field"; `shipsym run` and
+    `vessel check` on a particulars file said "name: expected letters, digits…"; a missing vessel file did not say
+    the folder it was looked for in (paths in a scenario are relative to the scenario's folder)."""
+    particulars = SCENARIOS / "vessels" / "s175_particulars.yaml"
+    no_draught = tmp_path / "p.yaml"
+    no_draught.write_text("".join(line for line in particulars.read_text().splitlines(keepends=True)
+                                  if not line.startswith("draught:")))
+    scenario = tmp_path / "s.yaml"
+    scenario.write_text("name: s\nvessel: {file: vessels/kcs.yaml}\nforces: [{model: gravity}]\n"
+                        "simulation: {t_end: 1 s, dt: 0.1 s}\n")
+    cases = [
+        (["vessel", "estimate", str(no_draught), "-o", str(tmp_path / "v.yaml")],
+         "p.yaml: draught: missing: give draught (even keel), or draught_fore and draught_aft"),
+        (["run", str(particulars), "-o", str(tmp_path / "r.nc")],
+         "this is a main-particulars file, not a scenario: make a vessel file of it with `shipsym vessel estimate"),
+        (["vessel", "check", str(particulars), "--speed", "20 kn"],
+         "this is a main-particulars file, not a vessel file"),
+        (["run", str(scenario), "-o", str(tmp_path / "r.nc")],
+         f"vessel.file: no such vessel file: kcs.yaml in {tmp_path / 'vessels'} (a path in a scenario is relative "
+         "to the scenario's folder)"),
+    ]
+    for argv, message in cases:
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err
+        assert message in err and "Traceback" not in err, (argv, err)
+    assert list(tmp_path.glob("*.nc")) == [] and not (tmp_path / "v.yaml").exists()

@@ -95,6 +95,9 @@ def parse_particulars(node: Node) -> Particulars:
     if node.has("draught"):
         d = q("draught", "length", positive=True)
         d_f = d_a = d
+    elif not (node.has("draught_fore") or node.has("draught_aft")):
+        raise ScenarioError(node.sub("draught"), "missing: give draught (even keel), or draught_fore and "
+                                                 "draught_aft")
     else:
         d_f, d_a = q("draught_fore", "length", positive=True), q("draught_aft", "length", positive=True)
     d_m = 0.5 * (d_f + d_a)

@@ -91,7 +91,8 @@ def read_vessel_file(node: Node, env: EnvironmentSpec) -> VesselSpec:
     scale = node.number("scale", 1.0, positive=True)
     node.finish()
     if not path.is_file():
-        raise ScenarioError(node.sub("file"), f"no such vessel file: {path}")
+        raise ScenarioError(node.sub("file"), f"no such vessel file: {path.name} in {path.parent.resolve()} "
+                                              "(a path in a scenario is relative to the scenario's folder)")
     text = read_text(path, node.sub("file"))
     data = read_yaml(text, f"{node.sub('file')}: {path.name}")
     lines = key_lines(text)
@@ -481,9 +482,24 @@ def parse_scenario(text: str, path: Path | None = None, overrides: Mapping[str, 
     return scenario_from_mapping(data, text, path)
 
 
+#: keys only a main-particulars file has (`shipsym vessel estimate`'s input)
+PARTICULARS_ONLY = frozenset({"block_coefficient", "lcb_percent", "kg", "service_speed"})
+
+
+def refuse_particulars_file(data: Any, expected: str) -> None:
+    """A main-particulars file given where a scenario or a vessel file belongs: say what it is and what makes
+    a vessel file of it (its `name` with spaces was refused as a scenario name, pointing nowhere)."""
+    if isinstance(data, dict) and len(PARTICULARS_ONLY & set(data)) >= 2 and "forces" not in data \
+            and "models" not in data:
+        raise ScenarioError("", f"this is a main-particulars file, not {expected}: make a vessel file of it with "
+                                "`shipsym vessel estimate PARTICULARS.yaml -o VESSEL.yaml`, then name the vessel "
+                                "file in a scenario (`vessel: {file: VESSEL.yaml}`)")
+
+
 def scenario_from_mapping(data: Any, text: str, path: Path | None = None) -> Scenario:
     """A scenario from its parsed YAML mapping (`text`: what is recorded as its source)."""
     base = path.parent if path else Path(".")
+    refuse_particulars_file(data, "a scenario")
     top = Node(data, "", base, schema=SCENARIO_KEYS)
     name = top.string("name", path.stem if path else "scenario")
     if not _NAME.fullmatch(name):

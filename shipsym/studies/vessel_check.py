@@ -18,7 +18,7 @@ from ..analysis.stability import analyse_stability
 from ..analysis.equilibrium import self_propulsion_speed
 from ..core.model import ShipModel
 from ..errors import ScenarioError
-from ..loading.scenario_file import scenario_from_mapping
+from ..loading.scenario_file import refuse_particulars_file, scenario_from_mapping
 from ..scenario.spec import Scenario
 from ..scenario.units import parse_quantity
 from ..scenario.yamlfile import read_text, read_yaml
@@ -67,6 +67,7 @@ class VesselCheck:
 def manoeuvring_mapping(vessel: Path, speed: float, rpm: float) -> dict:
     """The scenario of a 35 deg turn of the vessel file's own models (as a parsed mapping)."""
     data = read_yaml(read_text(vessel, "vessel"), vessel.name)
+    refuse_particulars_file(data, "a vessel file")
     if not isinstance(data, dict):
         raise ScenarioError(vessel.name, f"expected a vessel file (a mapping of keys); got {type(data).__name__}")
     for key in ("models", "particulars"):
