@@ -183,8 +183,25 @@ def config_header(model: ShipModel, lay: Layout, guid: str, options: FmuOptions,
           for what, column in zip(("TIME", "BEFORE", "Y"), np.array(lay.p_rebase, dtype=int).T)),
         f"static const char *const SS_P_NAME[SS_NP] = {{{names(model.parameters.names)}}};",
         f"static const char *const SS_S_NAME[SS_NS] = {{{names(model.state_names)}}};",
+        *_parameter_ranges(model),
         *_continuous_angles(model),
         "#endif", ""])
+
+
+def _parameter_ranges(model: ShipModel) -> list[str]:
+    """Each parameter's admissible range (SS_POSITIVE, SS_NONNEGATIVE, SS_BETWEEN with its bounds), so that the
+    FMU refuses what `shipsym run` refuses (a negative rudder area, a mass of 0)."""
+    kinds, low, high = [], [], []
+    for limits in (model.parameters.ranges[k] if k < len(model.parameters.ranges) else None
+                   for k in range(model.parameters.size)):
+        limits = limits or {}
+        between = limits.get("between")
+        kinds.append(3 if between else 1 if limits.get("positive") else 2 if limits.get("nonnegative") else 0)
+        low.append(float(between[0]) if between else 0.0)
+        high.append(float(between[1]) if between else 0.0)
+    return [f"static const int SS_P_RANGE[SS_NP] = {{{_c_array(kinds)}}};",
+            f"static const double SS_P_LOW[SS_NP] = {{{_c_array(low)}}};",
+            f"static const double SS_P_HIGH[SS_NP] = {{{_c_array(high)}}};"]
 
 
 def _continuous_angles(model: ShipModel) -> list[str]:

@@ -462,3 +462,78 @@ def test_an_ideal_rudder_follows_a_command_input_in_model_exchange_too(tmp_path)
         assert err[:, k].max() <= 1e-6 * scale, (block.name, err[:, k].max() / scale)
     delta = np.degrees(_states(out, ["rudder_delta"], res.t)[:, 0])
     np.testing.assert_allclose(delta, np.degrees(res["rudder_delta"]), rtol=0, atol=1e-6)
+
+
+def _initialised(fmus, tmp_path, name, cls=FMU2Slave):
+    messages: list = []
+    md, fmu = _slave(fmus[name], tmp_path / name, messages, cls)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    return fmu, vr, messages
+
+
+@pytest.mark.parametrize("case, message", [
+    ("rudder area -112.5 m^2", "rudder.area = -112.5: expected a positive value (SI)"),
+    ("mass 0", "vessel.mass = 0: expected a positive value (SI)"),
+    ("a NaN start time", "fmi2SetupExperiment: time nan s: not a finite number"),
+    ("a NaN state in initialisation", "state u: not a finite number"),
+    ("a NaN communication point", "doStep from t = nan s by 0.5 s: not finite numbers"),
+    ("a solver step of 1e-12 s", "more than the 1000000 one doStep takes"),
+    ("one doStep of 1e7 s", "a communication step of 10000000 s is 1e+08 internal steps"),
+])
+def test_the_fmu_refuses_what_shipsym_run_refuses_and_never_hangs(fmus, tmp_path, case, message):
+    """Each returned OK and computed on, or gave no answer in 25 s; now fmi2Error with a logged message, at
+    once."""
+    import time
+
+    fmu, vr, messages = _initialised(fmus, tmp_path, "turn")
+    start = time.monotonic()
+    with pytest.raises(Exception, match="status 3"):
+        if case == "a NaN start time":
+            fmu.setupExperiment(startTime=float("nan"))
+        fmu.setupExperiment(startTime=0.0)
+        fmu.enterInitializationMode()
+        if case.startswith("rudder area"):
+            fmu.setReal([vr["rudder.area"]], [-112.5])
+        if case == "mass 0":
+            fmu.setReal([vr["vessel.mass"]], [0.0])
+        if case == "a NaN state in initialisation":
+            fmu.setReal([vr["u"]], [float("nan")])
+        if case == "a solver step of 1e-12 s":
+            fmu.setReal([vr["solver.step"]], [1e-12])
+        fmu.exitInitializationMode()
+        fmu.doStep(float("nan") if case == "a NaN communication point" else 0.0,
+                   1e7 if case == "one doStep of 1e7 s" else 0.5)
+    assert time.monotonic() - start < 5
+    assert any(message in m for _, m in messages), messages
+    fmu.freeInstance()
+
+
+def test_model_exchange_refuses_a_nan_time(fmus, tmp_path):
+    fmu, vr, messages = _initialised(fmus, tmp_path, "turn", FMU2Model)
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    fmu.enterContinuousTimeMode()
+    with pytest.raises(Exception, match="status 3"):
+        fmu.setTime(float("nan"))
+    assert any("fmi2SetTime: time nan s: not a finite number" in m for _, m in messages)
+    fmu.freeInstance()
+
+
+def test_fmi3_refuses_a_negative_rudder_area_and_a_nan_start(fmus, tmp_path):
+    from fmpy.fmi3 import FMU3Slave
+
+    md = fmpy.read_model_description(str(fmus["turn3"]))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    for case in ("area", "start"):
+        messages: list = []
+        fmu = FMU3Slave(guid=md.guid, unzipDirectory=fmpy.extract(str(fmus["turn3"]), str(tmp_path / case)),
+                        modelIdentifier=md.coSimulation.modelIdentifier, instanceName="ship")
+        fmu.instantiate(logMessage=lambda env, status, category, message: messages.append(message.decode()))
+        with pytest.raises(Exception):
+            fmu.enterInitializationMode(startTime=float("nan") if case == "start" else 0.0)
+            fmu.setFloat64([vr["rudder.area"]], [-112.5])
+        expected = ("rudder.area = -112.5: expected a positive value" if case == "area" else
+                    "fmi3EnterInitializationMode: time nan s: not a finite number")
+        assert any(expected in m for m in messages), messages
+        fmu.freeInstance()

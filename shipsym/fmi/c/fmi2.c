@@ -140,8 +140,8 @@ fmi2Status fmi2SetupExperiment(fmi2Component comp, fmi2Boolean toleranceDefined,
     (void)stopTimeDefined;
     (void)stopTime;
     if (!allowed(c, INSTANTIATED, "fmi2SetupExperiment")) return fmi2Error;
+    if (ss_set_time(&c->model, startTime)) return failed(c, "fmi2SetupExperiment");
     c->model.x.t_start = startTime;
-    ss_set_time(&c->model, startTime);
     return fmi2OK;
 }
 
@@ -453,7 +453,7 @@ fmi2Status fmi2CompletedIntegratorStep(fmi2Component comp, fmi2Boolean noSetFMUS
 fmi2Status fmi2SetTime(fmi2Component comp, fmi2Real time) {
     instance *c = comp;
     if (!allowed(c, INSTANTIATED | INITIALISATION | EVENT_MODE | CONTINUOUS_MODE, "fmi2SetTime")) return fmi2Error;
-    ss_set_time(&c->model, time);
+    if (ss_set_time(&c->model, time)) return failed(c, "fmi2SetTime");
     return fmi2OK;
 }
 

@@ -188,8 +188,8 @@ fmi3Status fmi3EnterInitializationMode(fmi3Instance inst, fmi3Boolean toleranceD
     (void)stopTimeDefined;
     (void)stopTime;
     if (!allowed(c, INSTANTIATED, "fmi3EnterInitializationMode")) return fmi3Error;
+    if (ss_set_time(&c->model, startTime)) return failed(c, "fmi3EnterInitializationMode");
     c->model.x.t_start = startTime;
-    ss_set_time(&c->model, startTime);
     c->mode = INITIALISATION;
     return fmi3OK;
 }
@@ -546,7 +546,7 @@ fmi3Status fmi3CompletedIntegratorStep(fmi3Instance inst, fmi3Boolean noSetFMUSt
 fmi3Status fmi3SetTime(fmi3Instance inst, fmi3Float64 time) {
     instance *c = inst;
     if (!allowed(c, EVENT_MODE | CONTINUOUS_MODE, "fmi3SetTime")) return fmi3Error;
-    ss_set_time(&c->model, time);
+    if (ss_set_time(&c->model, time)) return failed(c, "fmi3SetTime");
     return fmi3OK;
 }
 

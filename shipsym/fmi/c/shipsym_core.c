@@ -136,6 +136,16 @@ int ss_set(ss_model *m, unsigned vr, double value, int states_settable) {
             snprintf(m->message, sizeof(m->message), "%s: not a finite number", SS_P_NAME[vr]);
             return -1;
         }
+        if ((SS_P_RANGE[vr] == SS_POSITIVE && !(value > 0)) || (SS_P_RANGE[vr] == SS_NONNEGATIVE && !(value >= 0)) ||
+            (SS_P_RANGE[vr] == SS_BETWEEN && !(value >= SS_P_LOW[vr] && value <= SS_P_HIGH[vr]))) {
+            if (SS_P_RANGE[vr] == SS_BETWEEN)
+                snprintf(m->message, sizeof(m->message), "%s = %.17g: expected a value in [%.17g, %.17g] (SI)",
+                         SS_P_NAME[vr], value, SS_P_LOW[vr], SS_P_HIGH[vr]);
+            else
+                snprintf(m->message, sizeof(m->message), "%s = %.17g: expected a %s value (SI)", SS_P_NAME[vr], value,
+                         SS_P_RANGE[vr] == SS_POSITIVE ? "positive" : "non-negative");
+            return -1;
+        }
         if (SS_P_REBASE_TIME[vr] >= 0 && value != m->x.p[vr]) {
             /* an ideal rudder's new command: its angle moves from where it is now at the rate limit */
             double *y;
@@ -157,6 +167,10 @@ int ss_set(ss_model *m, unsigned vr, double value, int states_settable) {
         if (!states_settable) {
             snprintf(m->message, sizeof(m->message), "state %s can be set before initialisation ends only",
                      SS_S_NAME[vr - SS_VR_S]);
+            return -1;
+        }
+        if (!isfinite(value)) {
+            snprintf(m->message, sizeof(m->message), "state %s: not a finite number", SS_S_NAME[vr - SS_VR_S]);
             return -1;
         }
         m->x.s[vr - SS_VR_S] = value;
@@ -246,8 +260,20 @@ int ss_get(ss_model *m, unsigned vr, double *value) {
 int ss_do_step(ss_model *m, double t, double h) {
     const double tol = 1e-9 * (fabs(t) + fabs(h) + m->x.dt);
     double n_real = h / m->x.dt;
-    long long n = llround(n_real), j;
+    long long n, j;
     int bad;
+    if (!isfinite(t) || !isfinite(h)) {
+        snprintf(m->message, sizeof(m->message), "doStep from t = %g s by %g s: not finite numbers", t, h);
+        return -1;
+    }
+    if (n_real > (double)SS_MAX_STEPS_PER_CALL) {
+        snprintf(m->message, sizeof(m->message),
+                 "a communication step of %.17g s is %.3g internal steps of %.17g s, more than the %lld one doStep "
+                 "takes: give shorter communication steps or a larger solver.step", h, n_real, m->x.dt,
+                 SS_MAX_STEPS_PER_CALL);
+        return -1;
+    }
+    n = llround(n_real);
     if (fabs(t - m->x.time) > tol) {
         snprintf(m->message, sizeof(m->message),
                  "doStep from t = %.17g s, but the FMU is at t = %.17g s (set an earlier FMU state to go back)", t,
@@ -301,9 +327,14 @@ int ss_derivatives(ss_model *m, double *sdot) {
     return 0;
 }
 
-void ss_set_time(ss_model *m, double t) {
+int ss_set_time(ss_model *m, double t) {
+    if (!isfinite(t)) {
+        snprintf(m->message, sizeof(m->message), "time %g s: not a finite number", t);
+        return -1;
+    }
     m->x.time = t;
     invalidate(m, 0);
+    return 0;
 }
 
 int ss_next_breakpoint(ss_model *m, double *t_next) {

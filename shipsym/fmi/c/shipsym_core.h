@@ -15,6 +15,13 @@
 /* what a parameter-vector entry is to an importer */
 enum { SS_PARAMETER = 0, SS_INPUT = 1, SS_MOTION_INPUT = 2, SS_HIDDEN = 3 };
 
+/* a parameter's admissible range, as `shipsym run` checks it (SS_P_RANGE, SS_P_LOW, SS_P_HIGH) */
+enum { SS_ANY = 0, SS_POSITIVE = 1, SS_NONNEGATIVE = 2, SS_BETWEEN = 3 };
+
+/* the most internal RK4 steps one doStep takes: a communication step of 1e5 s at dt = 0.1 s (a longer one is
+   refused, not left to run for hours) */
+#define SS_MAX_STEPS_PER_CALL 1000000LL
+
 /* the value references: p, then s, then ds/dt, then the output channels, then the internal step */
 #define SS_VR_S (SS_NP)
 #define SS_VR_SDOT (SS_NP + SS_NS)
@@ -68,7 +75,7 @@ void ss_restart_angles(ss_model *m);        /* the angles start again at their w
 int ss_is_state(unsigned vr);
 int ss_do_step(ss_model *m, double t, double h);
 int ss_derivatives(ss_model *m, double *sdot);
-void ss_set_time(ss_model *m, double t);
+int ss_set_time(ss_model *m, double t);        /* 0, or -1 (not a finite time) with m->message */
 int ss_next_breakpoint(ss_model *m, double *t_next); /* 1 if a kink of the right-hand side lies after now */
 int ss_directional(ss_model *m, const unsigned *unknown, size_t n_unknown, const unsigned *known,
                    size_t n_known, const double *dv_known, double *dv_unknown);
