@@ -441,7 +441,7 @@ def _vessel_estimate(args: argparse.Namespace) -> int:
     particulars = read_particulars(args.particulars)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # written into the file and printed below, once each
-        vessel = estimate_vessel(particulars, args.method)
+        vessel = estimate_vessel(particulars, args.method, allow_low_gm=args.allow_low_gm)
     text = vessel_file_text(vessel)
     atomic_write(out, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
     for w in vessel.warnings:
@@ -727,6 +727,9 @@ def build_parser(plugins: bool = True) -> argparse.ArgumentParser:
     est = vsub.add_parser("estimate", help="MMG coefficients from main particulars by published regressions")
     est.add_argument("particulars", help="a particulars file (YAML; `shipsym schema particulars` lists its keys)")
     est.add_argument("-o", "--output", required=True, help="the vessel file to write (.yaml)")
+    est.add_argument("--allow-low-gm", action="store_true",
+                     help="write a GM_T below 0.15 m (the IMO intact-stability minimum), or negative, with a warning "
+                     "instead of refusing it")
     est.add_argument("--method", default="kijima", choices=("kijima", "yoshimura", "clarke"),
                      help="hull derivatives: kijima (default; Kijima et al. 1990, full hulls, with trim), yoshimura "
                      "(Yoshimura & Masumoto 2011, fine hulls, cubic terms) or clarke (Kijima's with the linear "

@@ -41,7 +41,9 @@ class Entry:
     scale: float = 1.0  #: SI value / written value (1000 for tonnes)
 
     def text(self) -> str:
-        if isinstance(self.value, str):
+        if isinstance(self.value, bool):
+            v = "true" if self.value else "false"
+        elif isinstance(self.value, str):
             v = self.value
         elif isinstance(self.value, list):
             v = "[" + ", ".join(f"{x:.6g}" for x in self.value) + "]"
@@ -106,7 +108,12 @@ def outside_databases(p: Particulars, estimates: tuple[dict[str, R.Estimate], ..
     return lines
 
 
-def estimate_vessel(p: Particulars, method: str = "kijima") -> EstimatedVessel:
+#: the least initial GM_T an estimate writes without being told to (IMO 2008 IS Code, Part A 2.2: GM_0 of at
+#: least 0.15 m); a smaller one is an input error far more often than a design
+MIN_GM = 0.15  # m
+
+
+def estimate_vessel(p: Particulars, method: str = "kijima", allow_low_gm: bool = False) -> EstimatedVessel:
     """Every coefficient of a vessel file from main particulars, by published regressions.
 
     Parameters
@@ -125,10 +132,14 @@ def estimate_vessel(p: Particulars, method: str = "kijima") -> EstimatedVessel:
         The vessel file's content, each value with its formula, source and database range; ``value(path)``
         gives one (``"models.mmg_hull.Y_v"``), non-dimensional as in the MMG standard method or SI.
 
+    allow_low_gm : bool
+        Write a GM_T below MIN_GM (0.15 m), zero or negative (an unstable ship) with a warning, instead of refusing
+        it.
+
     Raises
     ------
     ScenarioError
-        An unknown method.
+        An unknown method; a GM_T below 0.15 m (the IMO intact-stability minimum) unless `allow_low_gm`.
 
     Warns
     -----
@@ -144,6 +155,16 @@ def estimate_vessel(p: Particulars, method: str = "kijima") -> EstimatedVessel:
     c_m = R.midship_coefficient_kerlen(p)
     kb = R.centre_of_buoyancy_height(p, c_wp.value)
     bm_t = R.transverse_metacentric_radius(p, c_wp.value)
+    gm = kb.value + bm_t.value - p.kg
+    low_gm = None
+    if gm < MIN_GM:
+        what = (f"GM_T = KB + BM_T - KG = {kb.value:.3g} + {bm_t.value:.3g} - {p.kg:.3g} = {gm:.3g} m, below "
+                f"the IMO intact-stability minimum of {MIN_GM:g} m" + (" (the ship is unstable upright)" if gm <= 0
+                                                                      else ""))
+        if not allow_low_gm:
+            raise ScenarioError("kg", f"{what}: check KG (the centre of gravity above the keel), or write it anyway "
+                                      "with --allow-low-gm")
+        low_gm = f"{what}; written as asked (--allow-low-gm)"
     bm_l = R.longitudinal_metacentric_radius(p, c_wp.value)
     area_wp = c_wp.value * L * B
     wetted = R.wetted_surface_holtrop(p, c_m.value, c_wp.value)
@@ -166,7 +187,7 @@ def estimate_vessel(p: Particulars, method: str = "kijima") -> EstimatedVessel:
         interaction = R.interaction_kijima(p) | {
             "kappa": R.Estimate(KAPPA, "slipstream half developed at the rudder (momentum theory)", "assumed")}
     f_alpha = R.rudder_lift_gradient_fujii(p)
-    out_of_range = outside_databases(p, (linear, nonlinear, surge, interaction))
+    out_of_range = outside_databases(p, (linear, nonlinear, surge, interaction)) + ([low_gm] if low_gm else [])
     if method == "yoshimura" and p.trim != 0:
         out_of_range.append(f"{R.YOSHIMURA_2012}: trim {p.trim:.3g} m not accounted for (even-keel formulas; "
                             "--method kijima has a trim correction)")
@@ -288,7 +309,7 @@ def windage_sections(p: Particulars) -> tuple[Section, ...]:
                 items.append(f"effective_height: {sail.effective_height:.6g} m")
             sails.append("{" + ", ".join(items) + "}")
         entries = [Entry("wind", s.wind), Entry("air_density", s.air_density, "kg/m^3"),
-                   Entry("induced_drag", "true" if s.induced_drag else "false"),
+                   Entry("induced_drag", bool(s.induced_drag)),
                    Entry("parasitic_drag_factor", s.parasitic_drag_factor), Entry("flat", s.flat)]
         if s.effective_height is not None:
             entries.append(Entry("effective_height", s.effective_height, "m", "given"))

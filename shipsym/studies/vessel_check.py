@@ -33,6 +33,11 @@ RUDDER_ANGLE = 35.0  # deg, the IMO turning circle
 EXECUTE = 10.0  # s, the rudder is put over after a straight approach
 STEPS_PER_LENGTH = 400  # integration steps per ship length travelled (the KVLCC2's 0.1 s at 15.5 kn)
 TURN_LENGTHS = 40  # run time in ship lengths at the approach speed: a full circle of a 4 L circle and more
+#: the heel a turn may reach: the 2008 IS Code's criterion for passenger ships turning (10 deg), used here as a
+#: stated limit for every ship (a cargo ship has none; a larger heel is worth a look)
+HEEL_LIMIT = 10.0  # deg
+#: the roll left at the end of the turn that counts as settled (a steady turn has none)
+ROLL_SETTLED = 0.5  # deg
 
 
 @dataclass(frozen=True)
@@ -137,7 +142,8 @@ def check_vessel(vessel: str | Path, speed: float) -> VesselCheck:
                             abs(volume / box - 1) < 0.01))
     hydro = first.force("linear_hydrostatics").inputs
     if hydro.waterplane is not None:
-        checks.append(Check("GM_T", hydro.waterplane[1], "m", "positive (upright stable)", hydro.waterplane[1] > 0))
+        checks.append(Check("GM_T", hydro.waterplane[1], "m", "at least 0.15 m (IMO IS Code 2008, A 2.2)",
+                            hydro.waterplane[1] >= 0.15))
     radii = np.sqrt(np.diag(v.inertia) / v.mass)
     for (key, (lo, hi, of)), k in zip(USUAL_RADII.items(), radii):
         ref = part.get("beam" if of == "B" else "lpp")
@@ -156,5 +162,26 @@ def check_vessel(vessel: str | Path, speed: float) -> VesselCheck:
                                 "C' = Y'_v N'_r - N'_v Y'_r > 0: stable", lin.course.stable))
     # the same model with its propeller at the self-propulsion speed, by parameter (no second build)
     speed_parameter = first.force("propeller").parameter("speed")
-    turn = indices(simulate(model, parameters={speed_parameter: omega}, progress=False).to_dataset())
+    run = simulate(model, parameters={speed_parameter: omega}, progress=False)
+    checks += heel_checks(run.t, run["phi"])
+    turn = indices(run.to_dataset())
     return VesselCheck(v.name, speed, tuple(checks), turn)
+
+
+def heel_checks(t: np.ndarray, phi: np.ndarray) -> list[Check]:
+    """The heel in the 35 deg turn: its steady value and remaining roll over the run's last fifth, and the largest
+    heel after the execute, judged against stated limits (HEEL_LIMIT, ROLL_SETTLED); a GM of 0.6 m gave a turn
+    that heeled from -22.5 to +9.5 deg and still rolled +-7.7 deg after 600 s with every check "ok"."""
+    after = t >= EXECUTE
+    tail = t >= t[0] + 0.8 * (t[-1] - t[0])
+    steady = float(np.degrees(np.mean(phi[tail])))
+    roll = float(np.degrees(0.5 * np.ptp(phi[tail])))
+    largest = float(np.degrees(phi[after][np.argmax(np.abs(phi[after]))]))
+    return [
+        Check("steady heel in the 35 deg turn", steady, "deg", f"|heel| <= {HEEL_LIMIT:g} deg (stated limit)",
+              abs(steady) <= HEEL_LIMIT),
+        Check("largest heel in the turn", largest, "deg", f"|heel| <= {HEEL_LIMIT:g} deg (stated limit)",
+              abs(largest) <= HEEL_LIMIT),
+        Check("roll amplitude at the end of the turn", roll, "deg",
+              f"<= {ROLL_SETTLED:g} deg: the roll has settled", roll <= ROLL_SETTLED),
+    ]

@@ -352,12 +352,12 @@ def test_bad_wind_areas_name_the_particulars_key(tmp_path, capsys):
     assert not (tmp_path / "v.yaml").exists()
 
 
-S175 = ROOT / "scenarios/vessels/s175_particulars.yaml"
+S175_FILE = ROOT / "scenarios/vessels/s175_particulars.yaml"
 
 
 def test_the_particulars_file_is_never_its_own_output(tmp_path, capsys):
     particulars = tmp_path / "p.yaml"
-    particulars.write_text(S175.read_text())
+    particulars.write_text(S175_FILE.read_text())
     before = particulars.read_text()
     assert main(["vessel", "estimate", str(particulars), "-o", str(tmp_path / "." / "p.yaml"),
                  "--method", "yoshimura"]) == 2
@@ -369,7 +369,7 @@ def test_a_write_protected_output_is_not_replaced(tmp_path, capsys):
     out = tmp_path / "v.yaml"
     out.write_text("kept\n")
     out.chmod(0o444)
-    assert main(["vessel", "estimate", str(S175), "-o", str(out), "--method", "yoshimura"]) == 2
+    assert main(["vessel", "estimate", str(S175_FILE), "-o", str(out), "--method", "yoshimura"]) == 2
     assert "v.yaml is write-protected (mode 444)" in capsys.readouterr().err
     assert out.read_text() == "kept\n"
 
@@ -384,7 +384,7 @@ def test_any_ships_name_reloads_as_itself(tmp_path, name):
     from shipsym.loading.scenario_file import parse_scenario
 
     particulars = tmp_path / "p.yaml"
-    data = yaml.safe_load(S175.read_text())
+    data = yaml.safe_load(S175_FILE.read_text())
     data["name"] = name
     particulars.write_text(yaml.safe_dump(data, allow_unicode=True))
     out = tmp_path / "v.yaml"
@@ -402,10 +402,61 @@ def test_a_name_that_is_not_one_line_of_text_is_refused(tmp_path, capsys, name):
     import yaml
 
     particulars = tmp_path / "p.yaml"
-    data = yaml.safe_load(S175.read_text())
+    data = yaml.safe_load(S175_FILE.read_text())
     data["name"] = name
     particulars.write_text(yaml.safe_dump(data))
     assert main(["vessel", "estimate", str(particulars), "-o", str(tmp_path / "v.yaml")]) == 2
     err = capsys.readouterr().err
     assert "name: expected a ship's name on one line of printable text" in err and "Traceback" not in err
     assert not (tmp_path / "v.yaml").exists()
+
+
+def _particulars_with_gm(tmp_path, gm: float) -> Path:
+    """The S175-like particulars with KG chosen for the given GM_T (KB + BM_T from the estimate itself)."""
+    import yaml
+
+    base = read_particulars(S175_FILE)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        kb_bm = estimate_vessel(base, "yoshimura").value("models.linear_hydrostatics.gm_transverse") + base.kg
+    data = yaml.safe_load(S175_FILE.read_text())
+    data["kg"] = f"{kb_bm - gm!r} m"
+    path = tmp_path / f"p_{gm:g}.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def test_a_negative_or_tiny_gm_is_refused_unless_asked_for(tmp_path, capsys):
+    """`vessel estimate` wrote `gm_transverse: -0.75 m` with exit 0, and `vessel check` then failed on a line the
+    estimate had written."""
+    out = tmp_path / "v.yaml"
+    for gm in (-0.75, 0.01):
+        assert main(["vessel", "estimate", str(_particulars_with_gm(tmp_path, gm)), "-o", str(out),
+                     "--method", "yoshimura"]) == 2
+        err = capsys.readouterr().err
+        assert "kg: GM_T = KB + BM_T - KG = " in err and f"= {gm:.3g} m, below the IMO intact-stability minimum " \
+            "of 0.15 m" in err and "--allow-low-gm" in err
+        assert not out.exists()
+    assert main(["vessel", "estimate", str(_particulars_with_gm(tmp_path, -0.75)), "-o", str(out), "--method",
+                 "yoshimura", "--allow-low-gm"]) == 0
+    assert "the ship is unstable upright); written as asked" in capsys.readouterr().err
+    assert "# WARNING: GM_T = " in out.read_text()
+
+
+def test_vessel_check_reports_the_heel_of_a_low_gm_turn(tmp_path, capsys):
+    """At GM 0.6 m the 35 deg turn heels far and still rolls at its end, and `vessel check` said "ok" everywhere;
+    now it reports the steady and largest heel and the roll left, and flags them."""
+    out = tmp_path / "v.yaml"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert main(["vessel", "estimate", str(_particulars_with_gm(tmp_path, 0.6)), "-o", str(out),
+                     "--method", "yoshimura"]) == 0
+    capsys.readouterr()
+    from shipsym.studies.vessel_check import check_vessel
+
+    report = check_vessel(out, 20 * 1852 / 3600)
+    checks = {c.name: c for c in report.checks}
+    assert checks["GM_T"].value == pytest.approx(0.6, abs=1e-9) and checks["GM_T"].ok
+    largest = checks["largest heel in the turn"]
+    assert abs(largest.value) > 10 and largest.ok is False
+    assert "largest heel in the turn" in report.report() and "CHECK" in report.report()
