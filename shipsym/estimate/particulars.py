@@ -136,22 +136,44 @@ def parse_particulars(node: Node) -> Particulars:
 ABSURD = {
     "L/B": (2.0, 15.0),  # catamaran hulls and barges aside, ships have 3.5 … 10
     "B/d": (0.8, 10.0),
-    "propeller diameter / aft draught": (0.1, 1.3),  # the propeller is under water
+    "propeller diameter / aft draught": (0.1, 1.0),  # the propeller is under water
     "rudder span / aft draught": (0.1, 1.5),
     "rudder area / (Lpp d)": (0.003, 0.08),  # Lloyd's and DNV guidance: 1.5 … 3 % for single-screw ships
+    "Froude number V / sqrt(g Lpp)": (0.0, 0.6),  # beyond 0.6 a hull planes: no displacement-ship method holds
+    "water density [kg/m^3]": (950.0, 1100.0),  # fresh to dense brine
+    "trim / Lpp": (-0.05, 0.05),  # ships trim by 1-2 % of Lpp at most
+    "windage centre_x / Lpp": (-0.5, 0.5),  # the centroid of the lateral area is on the ship
+    "windage length_overall / Lpp": (1.0, 1.3),
+    "air density [kg/m^3]": (0.9, 1.5),  # air at sea level, -30 … +45 deg C
+    "sail area / Lpp^2": (0.0, 1.0),
 }
 
 
 def refuse_absurd(p: Particulars, node: Node) -> None:
     """Refuse particulars whose proportions no ship has, naming the key and the ratio."""
-    checks = {
-        "L/B": (p.lpp / p.beam, "beam"),
-        "B/d": (p.beam / p.draught, "beam"),
-        "propeller diameter / aft draught": (p.propeller_diameter / p.draught_aft, "propeller.diameter"),
-        "rudder span / aft draught": (p.rudder_span / p.draught_aft, "rudder.span"),
-        "rudder area / (Lpp d)": (p.rudder_area / (p.lpp * p.draught), "rudder.area"),
-    }
-    for label, (value, key) in checks.items():
+    checks = [
+        ("L/B", p.lpp / p.beam, "beam"),
+        ("B/d", p.beam / p.draught, "beam"),
+        ("propeller diameter / aft draught", p.propeller_diameter / p.draught_aft, "propeller.diameter"),
+        ("rudder span / aft draught", p.rudder_span / p.draught_aft, "rudder.span"),
+        ("rudder area / (Lpp d)", p.rudder_area / (p.lpp * p.draught), "rudder.area"),
+        ("Froude number V / sqrt(g Lpp)", p.service_speed / (9.81 * p.lpp) ** 0.5, "service_speed"),
+        ("water density [kg/m^3]", p.rho, "water_density"),
+        ("trim / Lpp", p.trim / p.lpp, "draught_aft"),
+    ]
+    if p.windage is not None:
+        w = p.windage
+        checks += [("windage centre_x / Lpp", w.centre_x / p.lpp, "windage.centre_x"),
+                   ("windage length_overall / Lpp", w.length_overall / p.lpp, "windage.length_overall"),
+                   ("air density [kg/m^3]", w.air_density, "windage.air_density")]
+    if p.sails is not None:
+        checks.append(("air density [kg/m^3]", p.sails.air_density, "sails.air_density"))
+        for k, sail in enumerate(p.sails.sails):
+            checks.append(("sail area / Lpp^2", sail.area / p.lpp**2, f"sails.sails[{k}].area"))
+            if not sail.position[2] < 0:
+                raise ScenarioError(node.sub(f"sails.sails[{k}].z"), f"z = {sail.position[2]:g} m puts the sail's "
+                                    "centre of effort at or below the waterline (z is down): a sail stands above it")
+    for label, value, key in checks:
         low, high = ABSURD[label]
         if not low <= value <= high:
             raise ScenarioError(node.sub(key), f"gives {label} = {value:.3g}; no ship has it outside {low:g} … "

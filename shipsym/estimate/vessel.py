@@ -1,6 +1,7 @@
 """A complete vessel file from main particulars: every value written with its formula and source."""
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from dataclasses import dataclass, field
@@ -149,6 +150,10 @@ def estimate_vessel(p: Particulars, method: str = "kijima", allow_low_gm: bool =
     """
     if method not in METHODS:
         raise ScenarioError("method", f"expected one of {', '.join(METHODS)}; got {method!r}")
+    for f in dataclasses.fields(p):  # Particulars made in Python (not read from a file) are checked here
+        value = getattr(p, f.name)
+        if isinstance(value, float) and not math.isfinite(value):
+            raise ScenarioError(f.name, f"expected a finite number; got {value!r}")
     L, B, d = p.lpp, p.beam, p.draught
     mass = p.rho * p.volume
     c_wp = R.waterplane_coefficient(p)

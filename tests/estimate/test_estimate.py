@@ -460,3 +460,46 @@ def test_vessel_check_reports_the_heel_of_a_low_gm_turn(tmp_path, capsys):
     largest = checks["largest heel in the turn"]
     assert abs(largest.value) > 10 and largest.ok is False
     assert "largest heel in the turn" in report.report() and "CHECK" in report.report()
+
+
+@pytest.mark.parametrize("edit, message", [
+    ({"kg": "95 m"}, "kg: GM_T = KB + BM_T - KG"),
+    ({"service_speed": "200 kn"}, "service_speed: gives Froude number V / sqrt(g Lpp) = 2.48"),
+    ({"water_density": "1 kg/m^3"}, "water_density: gives water density [kg/m^3] = 1"),
+    ({"propeller": {"diameter": "12 m"}}, "propeller.diameter: gives propeller diameter / aft draught = 1.26"),
+    ({"draught_fore": "0.5 m", "draught_aft": "18.5 m", "draught": None}, "draught_aft: gives trim / Lpp = 0.103"),
+    ({"windage": {"centre_x": "5 km"}}, "windage.centre_x: gives windage centre_x / Lpp = 28.6"),
+    ({"windage": {"length_overall": "150 m"}}, "windage.length_overall: gives windage length_overall / Lpp = 0.857"),
+    ({"windage": {"air_density": "1025 kg/m^3"}}, "windage.air_density: gives air density [kg/m^3] = 1.02e+03"),
+    ({"sails": {"z": "5 m"}}, "sails.sails[0].z: z = 5 m puts the sail's centre of effort at or below the waterline"),
+    ({"sails": {"area": "1e9 m^2"}}, "sails.sails[0].area: gives sail area / Lpp^2 = 3.27e+04"),
+])
+def test_physically_absurd_particulars_are_refused_by_their_key(tmp_path, capsys, edit, message):
+    """Each was accepted without a word (a 175 m ship of 24 t in water of 1 kg/m^3, a sail under water, ...)."""
+    import yaml
+
+    data = yaml.safe_load(S175_FILE.read_text() + WIND_PARTICULARS)
+    for key, value in edit.items():
+        if key == "sails":
+            data["sails"]["sails"][0].update(value)
+        elif isinstance(value, dict):
+            data[key].update(value)
+        elif value is None:
+            data.pop(key)
+        else:
+            data[key] = value
+    path = tmp_path / "p.yaml"
+    path.write_text(yaml.safe_dump(data))
+    out = tmp_path / "v.yaml"
+    assert main(["vessel", "estimate", str(path), "-o", str(out), "--method", "yoshimura"]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err, err
+    assert not out.exists()
+
+
+def test_particulars_made_in_python_with_a_nan_are_refused():
+    """`estimate_vessel` with lpp = nan returned NaN coefficients."""
+    from shipsym.errors import ScenarioError
+
+    with pytest.raises(ScenarioError, match="lpp: expected a finite number; got nan"):
+        estimate_vessel(replace(read_particulars(S175_FILE), lpp=float("nan")), "yoshimura")
