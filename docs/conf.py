@@ -1,7 +1,8 @@
 """Sphinx configuration of the shipsym documentation (`python -m sphinx -W -b html docs docs/_build/html`).
 
-The force-model pages and the API list are generated here from the code, at each build, so that they cannot
-drift from it; the gallery runs `scenarios/examples/*.py` and shows the figures they make.
+The force-model pages, the scenario-file reference, the API list and the output table are generated from the
+code (`shipsym/loading/reference_pages.py`), committed, and rewritten at each build when the code changed; the
+gallery runs `scenarios/examples/*.py` and shows the figures they make.
 """
 from __future__ import annotations
 
@@ -59,85 +60,11 @@ def _literal_docstring(app, what, name, obj, options, lines) -> None:
         lines[:] = ["::", ""] + ["    " + line for line in lines] + [""]
 
 
-# --- pages generated from the code --------------------------------------------------------------------------
+# --- pages generated from the code (committed; tests/loading/test_reference_pages.py checks them) ---------------
 
-def _model_pages() -> None:
-    import inspect
+from shipsym.loading.reference_pages import write_reference_pages  # noqa: E402
 
-    from shipsym.forces.registry import REGISTRY
-    from shipsym.scenario.keys import KeyTable, render_markdown
-
-    out = DOCS / "guide" / "models"
-    out.mkdir(exist_ok=True)
-    for kind, cls in REGISTRY.items():
-        module = inspect.getmodule(cls)
-        doc = inspect.getdoc(module) or ""
-        text = [f"# `{kind}`", "", cls.KEYS.summary, "",
-                f"Implemented by `{cls.__name__}` in `{module.__name__}`.", "", "## Equations and sources", "",
-                "```text", doc, "```", "", "## Keys", "",
-                "Given in the scenario's `forces:` entry or in the vessel file's `models." + kind + "` block "
-                "(values with a dimension take units; the unit column is the SI unit inside).", "",
-                render_markdown(KeyTable(cls.KEYS.title, cls.KEYS.entries), 3).split("\n", 2)[2]]
-        page = out / f"{kind}.md"
-        new = "\n".join(text) + "\n"
-        if not page.exists() or page.read_text() != new:
-            page.write_text(new)
-
-
-def _api_page() -> None:
-    import shipsym
-
-    lines = ["# Python API", "", "The names `shipsym` exports: the contract (everything else may move). "
-             "See [the Python API guide](../guide/python_api.md) for how they fit together.", "",
-             "```{eval-rst}", ".. module:: shipsym", ""]
-    for name in sorted(n for n in shipsym.__all__ if not n.startswith("_")):
-        obj = getattr(shipsym, name)
-        if isinstance(obj, type):
-            lines += [f".. autoclass:: shipsym.{name}", ""]
-        elif callable(obj):
-            lines += [f".. autofunction:: shipsym.{name}", ""]
-    lines += ["```", ""]
-    page = DOCS / "reference" / "api.md"
-    new = "\n".join(lines)
-    if not page.exists() or page.read_text() != new:
-        page.write_text(new)
-
-
-def _outputs_table() -> None:
-    """Every variable of the KVLCC2 turning circle's result file, with its unit, from the built model."""
-    from shipsym.core.model import ShipModel
-    from shipsym.io.results import LONG_NAMES
-    from shipsym.loading.scenario_file import load_scenario
-
-    model = ShipModel(load_scenario(ROOT / "scenarios" / "kvlcc2_turning_35_stbd.yaml"))
-    rows = ["| variable | unit | meaning |", "| --- | --- | --- |"]
-    rows += [f"| `{n}` | {u or '-'} | {LONG_NAMES.get(n, n)} |" for n, u in zip(model.state_names, model.state_units)]
-    rows += [f"| `{ch.name}` | {ch.unit or '-'} | {ch.long_name} |" for ch in model.channels]
-    page = DOCS / "reference" / "generated_outputs.md"
-    new = "\n".join(rows) + "\n"
-    if not page.exists() or page.read_text() != new:
-        page.write_text(new)
-
-
-def _scenario_page() -> None:
-    """The scenario-file reference, from the key tables the scenario reader enforces."""
-    from shipsym.loading.reference import reference
-
-    text = ["# Scenario-file reference", "",
-            "Generated from the code (`shipsym schema scenario --markdown`): the keys the scenario reader reads, "
-            "with their units, defaults and ranges. The vessel's keys are in the "
-            "[vessel-file reference](vessel_file.md), each force model's on its page of the user guide.", "",
-            reference("scenario", markdown=True)]
-    page = DOCS / "reference" / "scenario_file.md"
-    new = "\n".join(text)
-    if not page.exists() or page.read_text() != new:
-        page.write_text(new)
-
-
-_model_pages()
-_scenario_page()
-_api_page()
-_outputs_table()
+write_reference_pages(DOCS)
 
 
 # --- the gallery: figures are `Figure` objects the examples keep (no pyplot, no backend switch) --------------
