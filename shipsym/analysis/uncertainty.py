@@ -141,6 +141,10 @@ def _sample_values(res, of: Sequence[str], lpp: float, rudder_output: str) -> np
     return np.array(out)
 
 
+#: the most Monte Carlo samples one propagation draws (a sweep's MAX_RUNS: 1e12 asked for 7 TB)
+MAX_SAMPLES = 1_000_000
+
+
 def propagate(scenario: Scenario, of: Sequence[str], names: Sequence[str], mean: Sequence[float],
               cov: np.ndarray, *, samples: int = 1000, seed: int = 0, level: float = 0.95,
               integrator: str = "runs", progress: Callable[[int, int], None] | None = None) -> Propagation:
@@ -176,8 +180,18 @@ def propagate(scenario: Scenario, of: Sequence[str], names: Sequence[str], mean:
     Propagation
         Nominal values, first-order and Monte Carlo standard deviations and intervals, and their differences.
     """
-    names, mean = tuple(names), np.asarray(mean, dtype=float)
-    cov = np.asarray(cov, dtype=float)
+    names = tuple(names)
+    try:
+        mean, cov = np.asarray(mean, dtype=float), np.asarray(cov, dtype=float)
+    except (TypeError, ValueError):
+        raise ScenarioError("covariance", "expected numbers (SI) for the means and the covariance") from None
+    if not (np.all(np.isfinite(mean)) and np.all(np.isfinite(cov))):
+        raise ScenarioError("covariance", "expected finite means and a finite covariance (SI)")
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples > MAX_SAMPLES:
+        raise ScenarioError("samples", f"expected a whole number of Monte Carlo samples up to {MAX_SAMPLES:,}; got "
+                                       f"{samples!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ScenarioError("seed", f"expected a whole number >= 0; got {seed!r}")
     if cov.shape != (len(names), len(names)) or mean.shape != (len(names),):
         raise ScenarioError("covariance", f"expected {len(names)} means and a {len(names)}x{len(names)} covariance; "
                             f"got {mean.shape[0] if mean.ndim else 0} and {cov.shape}")

@@ -2,6 +2,8 @@
 sensitivities) against Monte Carlo, seeded, with the comparison flagging nonlinearity."""
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -71,3 +73,18 @@ def test_bad_covariances_are_refused(turn):
         propagate(sc, OF, NAMES, mean, np.eye(2))
     with pytest.raises(ScenarioError, match="at least 100"):
         propagate(sc, OF, NAMES, mean, np.eye(3) * 1e-8, samples=10)
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"cov": [["a", 0, 0], [0, 1, 0], [0, 0, 1]]}, "covariance: expected numbers (SI)"),
+    ({"cov": np.eye(3) * np.inf}, "covariance: expected finite means and a finite covariance"),
+    ({"samples": 10**12}, "samples: expected a whole number of Monte Carlo samples up to 1,000,000"),
+    ({"samples": 200.5}, "samples: expected a whole number"),
+    ({"seed": -3}, "seed: expected a whole number >= 0; got -3"),
+])
+def test_what_was_a_traceback_or_a_memory_error_is_one_line(turn, change, message):
+    """A string in the covariance was a ValueError, 1e12 samples a MemoryError (7 TB), a negative seed numpy's."""
+    sc, mean = turn
+    args = {"cov": np.eye(3) * 1e-8, "samples": 100, "seed": 0} | change
+    with pytest.raises(ScenarioError, match=re.escape(message)):
+        propagate(sc, OF, NAMES, mean, args["cov"], samples=args["samples"], seed=args["seed"])
