@@ -400,6 +400,13 @@ def test_the_heading_output_is_continuous_as_in_shipsym_run(fmus, fmu, interface
     np.testing.assert_allclose(rows[:, 1], res["psi_wrapped"], rtol=0, atol=tolerance)
     assert np.all((rows[:, 1] > -np.pi) & (rows[:, 1] <= np.pi))
     if interface == "CoSimulation":
+        # the rudder angle the FMU reports is the angle the forces use: it differed from shipsym run's by 0.00175
+        # rad and passed the 35 deg limit (35.1 deg) while it was an integrated copy of it
+        out = fmpy.simulate_fmu(str(fmus[fmu]), fmi_type=interface, stop_time=1000.0, output_interval=0.5,
+                                output=["rudder_delta"])
+        delta = _states(out, ["rudder_delta"], res.t)[:, 0]
+        np.testing.assert_allclose(delta, res["rudder_delta"], rtol=0, atol=1e-12)
+        assert np.degrees(delta.max()) <= 35.0 + 1e-9
         one_step = fmpy.simulate_fmu(str(fmus[fmu]), fmi_type=interface, stop_time=1000.0, output_interval=1000.0,
                                      output=["psi"])
         assert one_step["psi"][-1] == pytest.approx(res["psi"][-1], abs=1e-9)
