@@ -187,3 +187,24 @@ def test_a_bad_budget_is_refused_on_a_warm_start_too(tmp_path, monkeypatch, caps
     err = capsys.readouterr().err
     assert "shipsym: error: SHIPSYM_CACHE_MAX_GB: expected a positive number of GB; got 'lots'" in err
     assert "Traceback" not in err and not (tmp_path / "r.nc").exists()
+
+
+def test_what_a_killed_build_left_is_removed_once_stale(tmp_path, monkeypatch):
+    """A pool worker ended by SIGTERM runs no clean-up: its build's work folder stays in the cache; builds remove
+    such folders (and temporary files) once older than an hour, and leave a fresh one (a build under way)."""
+    import time
+
+    from shipsym.solvers import compiled
+
+    monkeypatch.setenv("SHIPSYM_CACHE", str(tmp_path))
+    old, fresh = tmp_path / "tmpold123", tmp_path / "tmpnew456"
+    background, temp = tmp_path / ".chunk_0123.abcd", tmp_path / ".loop_0123.x9.tmp"
+    for folder in (old, fresh, background):
+        folder.mkdir()
+        (folder / "source.c").write_text("int x;")
+    temp.write_text("half")
+    past = time.time() - 2 * compiled.STALE_WORK_SECONDS
+    for path in (old, background, temp):
+        os.utime(path, (past, past))
+    compiled.prune_libraries()  # what every build calls first
+    assert not old.exists() and not background.exists() and not temp.exists() and fresh.exists()

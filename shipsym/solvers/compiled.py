@@ -91,6 +91,7 @@ def prune_libraries() -> list[Path]:
     """Remove the compile cache's least recently used libraries (a load or a build marks a library used),
     with their records, when they take more than `cache_budget()`, down to PRUNE_TO of it. A library another
     process has loaded stays usable by it (its pages outlive the file's name)."""
+    remove_stale_work()
     budget = cache_budget()
     libs = []
     for lib in cache_dir().glob("*.so"):
@@ -116,6 +117,26 @@ def prune_libraries() -> list[Path]:
                 record.unlink(missing_ok=True)
         except (OSError, ValueError, AttributeError, DamagedEntry):
             continue  # a damaged record is discarded when it is read
+    return removed
+
+
+#: a build's work folder older than this is what a killed process left (a build takes minutes at most)
+STALE_WORK_SECONDS = 3600.0  # s
+
+
+def remove_stale_work() -> list[Path]:
+    """Remove the work folders and temporary files that builds killed outright left in the cache (a pool worker
+    ended by SIGTERM runs no clean-up; a stop of the command itself removes its own at once)."""
+    now, removed = time.time(), []
+    root = cache_dir()
+    for path in [*root.glob("tmp*"), *root.glob(".*.tmp"), *root.glob(".*_*.*")]:
+        try:
+            st = path.lstat()
+        except OSError:
+            continue
+        if now - st.st_mtime > STALE_WORK_SECONDS and (path.is_dir() or path.suffix == ".tmp"):
+            remove_entry(path)
+            removed.append(path)
     return removed
 
 
