@@ -303,7 +303,7 @@ def _peer_turning(ds, tol: float):
         **{f"{name}_dash": value for name, value in c.items() if name[0] in "XYN"},
     )
     t = ds["time"].values
-    delta = ds[model.state_names[model.states[rud.state("delta")].index]].values
+    delta = ds[rud.output("delta")].values  # the angle the forces use (an ideal rudder has no state)
     nps = np.full_like(t, ds[prop.output("rps")].values[0])
     wall = np.inf
     for _ in range(3):
