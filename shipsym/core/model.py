@@ -484,10 +484,10 @@ class ShipModel:
             results[k] = ctx.results[model.name] = model.build(ctx, Scope(p, model.name, model.admissible), states)
         euler = ctx.euler
         terms = _ForceTerms(ca.SX.zeros(6), A)
-        terms.channels += [Channel("phi", "rad", "roll angle (continuous in time)", continuous=True),
-                           Channel("theta", "rad", "pitch angle"),
-                           Channel("psi", "rad", "yaw angle, the heading (continuous in time: 2 pi more after a "
-                                   "full turn)", continuous=True)]
+        terms.channels += [Channel(name, "rad", long_name + (" (continuous in time)" if name in CONTINUOUS_ANGLES
+                                                             else ""), continuous=name in CONTINUOUS_ANGLES)
+                           for name, long_name in (("phi", "roll angle"), ("theta", "pitch angle"),
+                                                   ("psi", "yaw angle, the heading"))]
         terms.outputs += [euler[0], euler[1], euler[2]]
         for k, model in enumerate(models):
             res = results[k]
