@@ -77,7 +77,7 @@ def test_bad_covariances_are_refused(turn):
 
 @pytest.mark.parametrize("change, message", [
     ({"cov": [["a", 0, 0], [0, 1, 0], [0, 0, 1]]}, "covariance: expected numbers (SI)"),
-    ({"cov": np.eye(3) * np.inf}, "covariance: expected finite means and a finite covariance"),
+    ({"cov": np.diag([np.inf, 1e-8, 1e-8])}, "covariance: expected finite means and a finite covariance"),
     ({"samples": 10**12}, "samples: expected a whole number of Monte Carlo samples up to 1,000,000"),
     ({"samples": 200.5}, "samples: expected a whole number"),
     ({"seed": -3}, "seed: expected a whole number >= 0; got -3"),
