@@ -41,20 +41,7 @@ def checked_output(path: str | Path, option: str, suffix: str | None = None) -> 
     if path.exists() and not path.stat().st_mode & 0o222:  # by its mode: root's access() would say writable
         raise OutputError(f"{option}: {path} is write-protected (mode {path.stat().st_mode & 0o777:o}); remove it "
                           "or give another file")
-    parent = path.parent
-    for p in [parent, *parent.parents]:
-        if p.exists():
-            if not p.is_dir():
-                raise OutputError(f"{option}: {p} is a file, not a folder")
-            break
-    try:
-        parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise OutputError(f"{option}: cannot create the folder {parent} ({exc.strerror})") from None
-    try:
-        probe_write(parent)
-    except OSError as exc:
-        raise OutputError(f"{option}: cannot write in {parent} ({exc.strerror})") from None
+    checked_folder(path.parent, option)
     return path
 
 
@@ -68,6 +55,9 @@ def checked_folder(path: str | Path, option: str) -> Path:
             break
     try:
         path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(f"{option}: cannot create the folder {path} ({exc.strerror})") from None
+    try:
         probe_write(path)
     except OSError as exc:
         raise OutputError(f"{option}: cannot write in {path} ({exc.strerror})") from None
