@@ -160,9 +160,14 @@ class DamagedEntry(Exception):
     """A sealed entry whose content does not match its digest (or is not a sealed entry at all)."""
 
 
+def _depends_line(depends: dict[str, Any]) -> bytes:
+    """What an entry depends on, as the one line sealed before its content (canonical JSON)."""
+    return json.dumps(depends, sort_keys=True, separators=(",", ":")).encode()
+
+
 def seal(content: bytes, depends: dict[str, Any]) -> bytes:
     """A cache entry's bytes: content and what it depends on (versions, keys), under the SHA-256 of both."""
-    body = json.dumps(depends, sort_keys=True, separators=(",", ":")).encode() + b"\n" + content
+    body = _depends_line(depends) + b"\n" + content
     return SEAL + hashlib.sha256(body).hexdigest().encode() + b"\n" + body
 
 
@@ -175,7 +180,7 @@ def unseal(data: bytes, depends: dict[str, Any] | None) -> bytes:
     if hashlib.sha256(body).hexdigest().encode() != digest:
         raise DamagedEntry("its content does not match its digest")
     head, _, content = body.partition(b"\n")
-    if depends is not None and head != json.dumps(depends, sort_keys=True, separators=(",", ":")).encode():
+    if depends is not None and head != _depends_line(depends):
         raise DamagedEntry("it was made for other versions or another key")
     return content
 

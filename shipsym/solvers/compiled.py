@@ -174,15 +174,19 @@ def _discard(lib: Path, why: str) -> None:
     remove_entry(_sidecar(lib))
 
 
+def _compiler_env(work: Path) -> dict[str, str]:
+    """The environment of a compiler whose temporary files (cc1's .s) belong in the work folder `work`."""
+    return dict(os.environ, TMPDIR=str(work), TMP=str(work), TEMP=str(work))
+
+
 def run_compiler(command: list[str], work: Path) -> subprocess.CompletedProcess:
     """Run a compiler in a process group of its own with its temporary files in `work` (a private folder the
     caller removes): when the command is stopped (SIGTERM, Ctrl-C) or fails, the whole group is ended (the
     driver and its cc1, as, ld), so that no compiler outlives it and no temporary file stays behind."""
     import signal
 
-    env = dict(os.environ, TMPDIR=str(work), TMP=str(work), TEMP=str(work))
     proc = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True, env=env, process_group=0)
+                            text=True, env=_compiler_env(work), process_group=0)
     try:
         out, err = proc.communicate()
     except BaseException:
@@ -295,10 +299,9 @@ def _start_background(source: str, lib: Path, flags: list[str], cc: str, nicenes
               f"mv -f {q['rec']} {q['side']} && mv -f {q['out']} {q['lib']}; rm -rf {q['work']} {q['lock']}")
     # its own process group (a stop of the command stops it: stop_background_builds), in the command's session:
     # with the kernel's autogroups a new session would be scheduled as a peer of the command, niced or not
-    # the compiler's own temporary files (cc1's .s) go into the work folder, removed with it whatever happens
-    env = dict(os.environ, TMPDIR=str(work), TMP=str(work), TEMP=str(work))
+    # the compiler's own temporary files go into the work folder, removed with it whatever happens
     proc = subprocess.Popen(["sh", "-c", script], stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL, process_group=0, env=env)
+                            stderr=subprocess.DEVNULL, process_group=0, env=_compiler_env(work))
     _BACKGROUND.append(proc)
     _BACKGROUND_FILES[proc.pid] = (lock, work)
     return True
