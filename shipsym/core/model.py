@@ -376,8 +376,7 @@ class ShipModel:
             setattr(self, key, function)
         self.states = blocks
         for key, value in state.items():
-            if key != "digest":
-                setattr(self, key, value)
+            setattr(self, key, value)
         return True
 
     def _build(self, scenario: Scenario) -> None:

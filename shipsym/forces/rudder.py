@@ -360,7 +360,7 @@ class Rudder(ForceModel):
         max_angle = scope.scalar("max_angle", self.inputs.max_angle, "rad")
         rate = scope.scalar("rate_limit", self.inputs.rate, "rad/s")
         if self.ideal:
-            delta_c, delta, _, times = self._ideal_angle(ctx, scope, max_angle, rate)
+            delta_c, delta, times = self._ideal_angle(ctx, scope, max_angle, rate)
             return self._forces(ctx, scope, delta, ca.SX(0, 1), delta_c, [], None, times, steady=ca.SX(0, 1))
         delta_c_raw, extra_rates, extra_update = self.inputs.command.angle(ctx, scope, states)
         T_servo = scope.scalar("servo_time_constant", self.inputs.T_servo, "s")
@@ -382,7 +382,7 @@ class Rudder(ForceModel):
         )
 
     def _ideal_angle(self, ctx: ForceContext, scope: Scope, max_angle, rate):
-        """(delta_c, delta, delta_dot) of the ideal actuator: from the angle before the step (a constant
+        """(delta_c, delta, kink times) of the ideal actuator: from the angle before the step (a constant
         command: from the initial angle at t = 0) to the command at exactly the rate limit."""
         clip = lambda a: ca.fmin(ca.fmax(a, -max_angle), max_angle)  # noqa: E731
         cmd = self.inputs.command
@@ -395,9 +395,8 @@ class Rudder(ForceModel):
         change = target - before
         tau = ca.fmax(ctx.t - t0, 0)
         delta = before + ca.fmin(ca.fmax(change, -rate * tau), rate * tau)
-        moving = ca.logic_and(ctx.t >= t0, rate * tau < ca.fabs(change))
         delta_c = ca.if_else(ctx.t >= t0, target, before)
-        return delta_c, delta, ca.if_else(moving, ca.sign(change) * rate, 0), (t0, t0 + ca.fabs(change) / rate)
+        return delta_c, delta, (t0, t0 + ca.fabs(change) / rate)
 
     def _forces(self, ctx, scope, delta, delta_dot, delta_c, extra_rates, update, times=(), steady=None) -> ForceResult:
         L = scope.scalar("lpp", self.inputs.L, "m")

@@ -116,11 +116,7 @@ class QuantityMemo:
 
     def _load(self) -> dict[str, float]:
         if self.values is None:
-            self.values = {}
-            try:
-                self.values = self.read()
-            except OSError:
-                pass
+            self.values = self.read()  # read_sealed takes a missing or unreadable file as no table
         return self.values
 
     def get(self, text: str, dimension: str) -> float | None:
