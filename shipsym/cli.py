@@ -322,9 +322,8 @@ def _sensitivity(args: argparse.Namespace) -> int:
         print(f"  {q}: {ranked}")
     for note in result.notes:
         print(f"  note: {note}")
-    batch = result.method.startswith("forward AD through the batch")
     ds = result.to_dataset(result_attributes("sensitivity", sc.name, sc.text, scenario_name=sc.name,
-                                             solver="dopri5 (batch)" if batch else "rk4", method=result.method,
+                                             solver=result.solver, method=result.method,
                                              notes="\n".join(result.notes), dt=sc.simulation.dt,
                                              output_step=sc.simulation.output_step))
     writers = []

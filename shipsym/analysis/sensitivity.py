@@ -134,7 +134,9 @@ class Sensitivities:
     parameters : numpy.ndarray
         The parameter values the derivatives are taken at (SI).
     method : str
-        Which integrator the values and their derivatives come from.
+        Which integrator the values and their derivatives come from, in words.
+    solver : str
+        That integrator by name, as result files record it: ``rk4``, or ``dopri5 (batch)`` for a zig-zag's.
     notes : tuple of str
         What a reader must know beside them (a zig-zag's values from `shipsym run` + `manoeuvre`, which
         reverses the rudder after the RK4 step that crosses the heading, not at the located event).
@@ -147,6 +149,7 @@ class Sensitivities:
     parameters: np.ndarray
     method: str = ""
     notes: tuple[str, ...] = ()
+    solver: str = "rk4"
     quantity_units: tuple[str, ...] = ()  #: of each quantity (indices: Lpp, s, deg or 1; outputs: SI)
     parameter_units: tuple[str, ...] = ()  #: of each parameter (SI)
 
@@ -381,8 +384,8 @@ def _zigzag(scenario: Scenario, of: Sequence[str], wrt: Sequence[str],
     method = (f"forward AD through the batch integrator's DOPRI5 (rtol {sim.rtol:g}, atol {sim.atol:g}), the "
               "rudder reversals located as events")
     return Sensitivities(tuple(of), tuple(wrt), values[rows], grads[rows], p0[index], method,
-                         _zigzag_run_notes(model, of, values[rows], parameters), quantity_units(model, of),
-                         _units_of(model, wrt))
+                         _zigzag_run_notes(model, of, values[rows], parameters), "dopri5 (batch)",
+                         quantity_units(model, of), _units_of(model, wrt))
 
 
 def _zigzag_run_notes(model: ShipModel, of: Sequence[str], values: np.ndarray,

@@ -233,8 +233,8 @@ class SimulationResult:
         return simulation_dataset(self)
 
 
-def continuous_angles(model: ShipModel, outputs: np.ndarray, axis: int = 0) -> np.ndarray:
-    """The outputs (time along `axis`) with each continuous angle channel (`Channel.continuous`: the heading, the
+def continuous_angles(model: ShipModel, outputs: np.ndarray) -> np.ndarray:
+    """The outputs (a row per output time) with each continuous angle channel (`Channel.continuous`: the heading, the
     heel) unwrapped in time from its first value: a turning ship's heading goes on past 180 deg instead of
     jumping by 2 pi. Its wrapped value stays in the channel NAME_wrapped. Exact as long as the angle changes by
     less than pi between two outputs (a ship would have to turn 18 deg/s at a 10 s output step)."""
@@ -242,9 +242,7 @@ def continuous_angles(model: ShipModel, outputs: np.ndarray, axis: int = 0) -> n
     if not rows or outputs.size == 0:
         return outputs
     out = np.array(outputs, dtype=float, copy=True)
-    index = [slice(None)] * out.ndim
-    index[1 - axis if out.ndim == 2 else 0] = rows
-    out[tuple(index)] = np.unwrap(out[tuple(index)], axis=axis)
+    out[:, rows] = np.unwrap(out[:, rows], axis=0)
     return out
 
 

@@ -18,6 +18,7 @@ from ..analysis.stability import analyse_stability
 from ..analysis.equilibrium import self_propulsion_speed
 from ..core.model import ShipModel
 from ..errors import ScenarioError
+from ..estimate.vessel import MIN_GM
 from ..loading.scenario_file import refuse_particulars_file, scenario_from_mapping
 from ..scenario.spec import Scenario
 from ..scenario.units import parse_quantity
@@ -142,8 +143,8 @@ def check_vessel(vessel: str | Path, speed: float) -> VesselCheck:
                             abs(volume / box - 1) < 0.01))
     hydro = first.force("linear_hydrostatics").inputs
     if hydro.waterplane is not None:
-        checks.append(Check("GM_T", hydro.waterplane[1], "m", "at least 0.15 m (IMO IS Code 2008, A 2.2)",
-                            hydro.waterplane[1] >= 0.15))
+        checks.append(Check("GM_T", hydro.waterplane[1], "m", f"at least {MIN_GM:g} m (IMO IS Code 2008, A 2.2)",
+                            hydro.waterplane[1] >= MIN_GM))
     radii = np.sqrt(np.diag(v.inertia) / v.mass)
     for (key, (lo, hi, of)), k in zip(USUAL_RADII.items(), radii):
         ref = part.get("beam" if of == "B" else "lpp")
