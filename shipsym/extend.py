@@ -41,8 +41,8 @@ _NAMES = {
     "KNOT": ("shipsym.scenario.units", "KNOT"),
     "DEGREE": ("shipsym.scenario.units", "DEGREE"),
     "lazy_exports": ("shipsym.lazy", "lazy_exports"),
-    "forcing_force_name": ("shipsym.core.names", "forcing_force_name"),
-    "extra_force_name": ("shipsym.core.names", "extra_force_name"),
+    "forcing_force_name": ("shipsym.names", "forcing_force_name"),
+    "extra_force_name": ("shipsym.names", "extra_force_name"),
 }
 
 __all__ = sorted(_NAMES)

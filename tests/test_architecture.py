@@ -1,7 +1,8 @@
 """The package's shape: imports run one way (no cycle among modules) and no private name crosses modules.
 
-Every import counts, at module level or inside a function (a lazy import hides a cycle, it does not remove
-it); imports under `if TYPE_CHECKING:` are type annotations only and are left out.
+Every import counts, at module level, inside a function (a lazy import hides a cycle, it does not remove it)
+or under `if TYPE_CHECKING:` (a type-only import is still a dependency: the records that name a class of a
+higher layer cannot be read, documented or checked without it).
 """
 from __future__ import annotations
 
@@ -22,24 +23,11 @@ def _modules() -> dict[str, Path]:
     return {_module_name(p): p for pkg in PACKAGES for p in (ROOT / pkg).rglob("*.py")}
 
 
-def _is_type_checking(node: ast.If) -> bool:
-    test = node.test
-    return (isinstance(test, ast.Name) and test.id == "TYPE_CHECKING") or (
-        isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING")
-
-
 def _imports(tree: ast.AST):
-    """Import statements, skipping `if TYPE_CHECKING:` blocks."""
-    stack = [tree]
-    while stack:
-        node = stack.pop()
-        for child in ast.iter_child_nodes(node):
-            if isinstance(child, ast.If) and _is_type_checking(child):
-                stack.extend(child.orelse)
-                continue
-            if isinstance(child, (ast.Import, ast.ImportFrom)):
-                yield child
-            stack.append(child)
+    """Import statements anywhere in the module, `if TYPE_CHECKING:` blocks included."""
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Import, ast.ImportFrom)):
+            yield node
 
 
 def _resolve(module: str, is_package: bool, node: ast.ImportFrom) -> str:
@@ -110,6 +98,21 @@ def _cycles(edges: dict[str, set[str]]) -> list[list[str]]:
         if v not in index:
             visit(v)
     return found
+
+
+def test_type_only_imports_are_counted():
+    tree = ast.parse("from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from .b import B\n"
+                     "def f():\n    from .c import C\n")
+    assert sorted(n.module for n in _imports(tree)) == ["b", "c", "typing"]
+
+
+def test_the_vocabulary_imports_nothing_of_shipsym():
+    """`shipsym/names.py` is the ground floor: every layer asks it for names, so it may import none of them."""
+    tree = ast.parse((ROOT / "shipsym" / "names.py").read_text())
+    imported = [n.module if isinstance(n, ast.ImportFrom) else a.name
+                for n in _imports(tree) for a in (n.names if isinstance(n, ast.Import) else [n])]
+    assert all(not (m or "").startswith("shipsym") for m in imported)
+    assert all(n.level == 0 for n in _imports(tree) if isinstance(n, ast.ImportFrom))
 
 
 def test_cycle_finder_finds_a_cycle():

@@ -21,7 +21,8 @@ import casadi as ca
 import numpy as np
 from scipy.optimize import least_squares
 
-from ..core.forcing import FORCE_COMPONENTS, dof_rates
+from ..core.forcing import dof_rates
+from ..names import FORCE_COMPONENTS
 from ..core.kinematics import normalised, quaternion_from_euler
 from ..core.model import ShipModel
 from ..loading.transforms import hold_at_initial

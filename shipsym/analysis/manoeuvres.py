@@ -13,7 +13,7 @@ import numpy as np
 import xarray as xr
 
 from ..errors import AnalysisError
-from ..core.names import force_of_kind, output_name
+from ..names import force_of_kind, output_name
 
 
 #: the indices by identifier, with the label a report prints; lengths in Lpp, times in s, angles in deg

@@ -27,7 +27,7 @@ from ..core.model import ShipModel
 from ..errors import AnalysisError
 from ..forces.rudder import ConstantCommand
 from ..scenario.spec import Scenario
-from ..core.names import state_variable_name
+from ..names import state_variable_name
 from .equilibrium import Equilibrium, SteadyProblem, attitude_state, course_rate_of
 
 RIGID_STATES = ("z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r")

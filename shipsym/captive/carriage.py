@@ -18,7 +18,7 @@ from typing import ClassVar
 import casadi as ca
 import numpy as np
 
-from ..core.forcing import DOF_NAMES
+from ..names import DOF_NAMES
 from ..core.parameters import Parameters
 from ..forces.rudder import ConstantCommand
 from ..scenario.motions import Constant, Motion

@@ -28,7 +28,7 @@ from ..solvers.simulate import PreparedRun, prepare
 from ..io.results import result_attributes
 from .carriage import captive_scenario
 from .programme import MEAN_FRACTION, CaptiveSpec, CaptiveTest, load_captive_spec
-from ..core.names import EXTRA_FORCE, force_output_names, output_name
+from ..names import EXTRA_FORCE, force_output_names, output_name
 
 #: the time series kept for every test (model outputs and states), beside the hydrodynamic force
 SERIES = ("x", "y", "psi", "u", "v", "r", "z", "theta", "phi")

@@ -20,7 +20,7 @@ from .kinematics import EulerTrig, skew
 from .parameters import Parameters
 from ..scenario.keys import KeyTable
 from ..scenario.schema import Node
-from .names import output_name, parameter_name, state_block_name
+from ..names import output_name, parameter_name, state_block_name
 
 if TYPE_CHECKING:
     from ..scenario.spec import VesselSpec

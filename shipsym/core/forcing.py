@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..scenario.spec import DOF_NAMES
+from ..names import DOF_NAMES
 from .kinematics import (
     EulerTrig,
     Sym,
@@ -29,9 +29,6 @@ from .kinematics import (
     rotation_body_to_ned,
     rotation_body_to_ned_rate,
 )
-
-FORCE_COMPONENTS: tuple[str, ...] = ("X", "Y", "Z", "K", "M", "N")
-
 
 def T_qw_rate(q_dot: Sym) -> Sym:
     """Eq. 14 (text): T_qw_dot, the time derivative of T_qw."""

@@ -15,12 +15,14 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ForcingError, ParameterError, ScenarioError
-from .force_model import ForceContext, ForceModel, ForceResult, Scope, Validity
-from ..scenario.spec import BODY_VELOCITIES, InitialSpec, Scenario
+from ..names import (BODY_VELOCITIES, DOF_NAMES, ENVIRONMENT, EXTRA_FORCE, FORCE_COMPONENTS, FORCE_MODELS_ATTRIBUTE,
+                     VESSEL, force_models_attribute, forcing_force_name, motion_owner, output_name, parameter_name,
+                     prescribed_name, state_block_name, state_variable_name)
+from ..scenario.spec import InitialSpec, Scenario
+from . import model_cache
 from .dynamics import fictitious_force, free_acceleration, generalised_mass, total_mass
+from .force_model import ForceContext, ForceModel, ForceResult, Scope, Validity
 from .forcing import (
-    DOF_NAMES,
-    FORCE_COMPONENTS,
     SINGULAR_RATIO,
     ForcingLayout,
     diagnose_singular,
@@ -32,10 +34,6 @@ from .forcing import (
     hadamard_ratio,
     solve_forcing_reduced,
 )
-from . import model_cache
-from .names import (ENVIRONMENT, EXTRA_FORCE, FORCE_MODELS_ATTRIBUTE, VESSEL, force_models_attribute,
-                    forcing_force_name, motion_owner, output_name, parameter_name, prescribed_name,
-                    state_block_name, state_variable_name)
 from .kinematics import (
     T_qw,
     euler_angles,
@@ -527,7 +525,7 @@ class ShipModel:
         layout = self.layout = ForcingLayout(forcing.forced)
         Xi_hat = ca.SX.zeros(6)
         for dof, motion in forcing.motions.items():
-            Xi_hat[dof] = motion.expression(t, p, motion_owner(DOF_NAMES[dof]))
+            Xi_hat[dof] = motion.expression(t, p, motion_owner(DOF_NAMES[dof]), DOF_UNITS[dof])
         Xi_hat_dot = ca.jacobian(Xi_hat, t)
         Xi_hat_ddot = ca.jacobian(Xi_hat_dot, t)
         T_tau_mu = Scope(p, "forcing").matrix("T_tau_mu", forcing.T_tau_mu)

@@ -14,7 +14,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ParameterError, ScenarioError
-from .names import indexed_name
+from ..names import indexed_name
 
 
 @dataclass

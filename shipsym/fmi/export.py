@@ -77,7 +77,7 @@ def motion_at(motion: Motion, t: float) -> tuple[float, float, float]:
     """A prescribed motion's value, rate and acceleration at time t (exact: CasADi differentiation)."""
     params = Parameters()
     ts = ca.SX.sym("t")
-    x = motion.expression(ts, params, "motion")
+    x = motion.expression(ts, params, "motion", "1")  # the units are not used here
     dx = ca.jacobian(x, ts)
     f = ca.Function("motion", [ts, params.vector], [x, dx, ca.jacobian(dx, ts)])
     return tuple(float(v) for v in f(t, params.table().defaults))

@@ -23,7 +23,7 @@ from ..hydro.waves import Waves
 from ..hydro.hydrodb import load_for_vessel
 from ..core.force_model import ForceContext, ForceModel, ForceResult, Scope
 from ..scenario.keys import Key, table
-from ..core.forcing import FORCE_COMPONENTS
+from ..names import FORCE_COMPONENTS
 
 MIRROR = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
 

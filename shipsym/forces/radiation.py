@@ -24,7 +24,7 @@ from ..hydro.hydrodb import load_for_vessel
 from ..hydro.state_space import StateSpace, fit_state_space
 from ..core.force_model import ForceContext, ForceModel, ForceResult, Scope
 from ..scenario.keys import Key, table
-from ..core.forcing import FORCE_COMPONENTS
+from ..names import FORCE_COMPONENTS
 
 _DOF = {"surge": 0, "sway": 1, "heave": 2, "roll": 3, "pitch": 4, "yaw": 5}
 

@@ -1,8 +1,9 @@
 """Simulation results as an xarray Dataset, written atomically to NetCDF or CSV."""
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
@@ -12,7 +13,23 @@ from .files import atomic_write
 if TYPE_CHECKING:
     import xarray as xr
 
-    from ..solvers.base import SimulationResult
+    from ..core.model import ShipModel
+
+
+class RunResult(Protocol):
+    """A run's result as the files see it (`solvers.base.SimulationResult`; the files sit below the solvers)."""
+
+    model: ShipModel
+    t: np.ndarray  #: s, the output times
+    states: np.ndarray  #: one row per output time
+    outputs: np.ndarray  #: the model's channels, one row per output time
+    p: np.ndarray  #: the parameter values of the run (SI), in the model's order
+    solver: str
+    dt: float
+    steps: int
+    wall_time: float
+    code: str
+    options: Mapping[str, Any]
 
 LONG_NAMES = {
     "x": "x of the body origin O_b, NED", "y": "y of the body origin O_b, NED", "z": "z of the body origin O_b, NED",
@@ -37,7 +54,7 @@ def result_attributes(kind: str, name: str, scenario_text: str, **more: object) 
             **more}
 
 
-def simulation_variables(result: SimulationResult) -> tuple[dict, dict, dict]:
+def simulation_variables(result: RunResult) -> tuple[dict, dict, dict]:
     """The contents of a run's result, without xarray: (coordinates, variables, attributes), each variable as
     (dimension, values, attributes) — what `simulation_dataset` and the direct NetCDF writer both take."""
     model = result.model
@@ -79,7 +96,7 @@ class RunTable:
     (``table[name].values``, ``.attrs``, ``name in table``, ``table.attrs``, ``table.data_vars``): `shipsym run`
     writes its figure and CSV without importing xarray and pandas (a second of start-up)."""
 
-    def __init__(self, result: SimulationResult) -> None:
+    def __init__(self, result: RunResult) -> None:
         coords, data, self.attrs = simulation_variables(result)
         self._variables = {name: Variable(np.asarray(values), attrs)
                            for name, (_, values, attrs) in {**coords, **data}.items()}
@@ -92,7 +109,7 @@ class RunTable:
         return name in self._variables
 
 
-def simulation_dataset(result: SimulationResult) -> "xr.Dataset":
+def simulation_dataset(result: RunResult) -> "xr.Dataset":
     """The dataset of a run: coordinate `time`, states, Euler angles, forces, extra force and mu."""
     import xarray as xr
 
@@ -100,7 +117,7 @@ def simulation_dataset(result: SimulationResult) -> "xr.Dataset":
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
-def simulation_netcdf_writer(result: SimulationResult):
+def simulation_netcdf_writer(result: RunResult):
     """A writer (tmp path -> None) of a run's result as NetCDF straight from its arrays, for `write_all`: the
     file xarray writes for `simulation_dataset(result)` (a test reads both back identical), without importing
     xarray and pandas (or dask, where it is installed) — the larger part of a short run's start-up."""

@@ -21,8 +21,8 @@ from ..scenario.initial import DOF_DIMENSION, INITIAL_KEYS, read_initial
 from ..scenario.keys import Key, merged, point, table
 from ..scenario.motions import MOTION_KEYS, Motion, parse_motion
 from ..scenario.schema import Node
-from ..scenario.spec import (DOF_NAMES, EnvironmentSpec, ForcingSpec, Scenario, SimulationSpec, VesselSpec,
-                             nearest_grid_ends)
+from ..scenario.spec import EnvironmentSpec, ForcingSpec, Scenario, SimulationSpec, VesselSpec, nearest_grid_ends
+from ..names import DOF_NAMES
 from ..scenario.units import FroudeScaling
 from ..scenario.yamlfile import key_lines, located_in_file, path_argument, read_text, read_yaml
 from ..solvers.names import SOLVER_NAMES

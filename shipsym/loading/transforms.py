@@ -9,7 +9,8 @@ import numpy as np
 
 from ..errors import ScenarioError
 from ..scenario.schema import Node
-from ..scenario.spec import DOF_NAMES, ForcingSpec, Scenario
+from ..scenario.spec import ForcingSpec, Scenario
+from ..names import DOF_NAMES
 
 #: the T_tau_mu column of each shorthand: a force along or a moment about one body axis at G
 FORCE_SHORTHANDS = {

@@ -8,7 +8,8 @@ from typing import Any
 from ..errors import ScenarioError
 from .keys import Key, table
 from .schema import Node
-from .spec import BODY_VELOCITIES, DOF_NAMES, InitialSpec
+from .spec import InitialSpec
+from ..names import BODY_VELOCITIES, DOF_NAMES
 
 #: the dimension of each DOF's value, by scenario name
 DOF_DIMENSION = {"x": "length", "y": "length", "z": "length", "phi": "angle", "theta": "angle", "psi": "angle"}

@@ -8,26 +8,35 @@ from __future__ import annotations
 import csv
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, ClassVar
+from typing import ClassVar, Protocol
 
 import casadi as ca
 import numpy as np
 
 from ..errors import ScenarioError
+from ..names import parameter_name
 from .keys import Key, table
 from .schema import Node
 
-if TYPE_CHECKING:  # a motion becomes an expression of the model's parameters when the model is built
-    from ..core.parameters import Parameters
+
+class ParameterSink(Protocol):
+    """Where a motion's numbers become symbolic parameters when the model is built (the model's `Parameters`)."""
+
+    def add(self, name: str, value: float, unit: str = "", admissible=None) -> ca.SX: ...
 
 
 class Motion:
-    """A prescribed motion Xi_i(t)."""
+    """A prescribed motion Xi_i(t) of a DOF whose unit is `unit` (m or rad)."""
 
     kind: ClassVar[str]
 
-    def expression(self, t: ca.SX, params: Parameters, prefix: str) -> ca.SX:
+    def expression(self, t: ca.SX, params: ParameterSink, owner: str, unit: str) -> ca.SX:
+        """Xi_i(t), its numbers added to `params` as parameters of `owner` ('forcing.psi.value', …)."""
         raise NotImplementedError
+
+
+def _rate_unit(unit: str, power: int = 1) -> str:
+    return f"{unit}/s" if power == 1 else f"{unit}/s^{power}"
 
 
 @dataclass(frozen=True)
@@ -35,8 +44,8 @@ class Constant(Motion):
     kind: ClassVar[str] = "constant"
     value: float
 
-    def expression(self, t, params, prefix):
-        return params.add(f"{prefix}.value", self.value) + 0 * t
+    def expression(self, t, params, owner, unit):
+        return params.add(parameter_name(owner, "value"), self.value, unit) + 0 * t
 
 
 @dataclass(frozen=True)
@@ -47,8 +56,9 @@ class Ramp(Motion):
     initial: float
     rate: float
 
-    def expression(self, t, params, prefix):
-        return params.add(f"{prefix}.initial", self.initial) + params.add(f"{prefix}.rate", self.rate) * t
+    def expression(self, t, params, owner, unit):
+        x0 = params.add(parameter_name(owner, "initial"), self.initial, unit)
+        return x0 + params.add(parameter_name(owner, "rate"), self.rate, _rate_unit(unit)) * t
 
 
 @dataclass(frozen=True)
@@ -61,11 +71,11 @@ class Harmonic(Motion):
     period: float
     phase: float
 
-    def expression(self, t, params, prefix):
-        mean = params.add(f"{prefix}.mean", self.mean)
-        amp = params.add(f"{prefix}.amplitude", self.amplitude)
-        period = params.add(f"{prefix}.period", self.period, "s")
-        phase = params.add(f"{prefix}.phase", self.phase, "rad")
+    def expression(self, t, params, owner, unit):
+        mean = params.add(parameter_name(owner, "mean"), self.mean, unit)
+        amp = params.add(parameter_name(owner, "amplitude"), self.amplitude, unit)
+        period = params.add(parameter_name(owner, "period"), self.period, "s")
+        phase = params.add(parameter_name(owner, "phase"), self.phase, "rad")
         return mean + amp * ca.sin(2 * ca.pi * t / period + phase)
 
 
@@ -80,11 +90,11 @@ class SmoothStep(Motion):
     start: float
     duration: float
 
-    def expression(self, t, params, prefix):
-        a = params.add(f"{prefix}.start_value", self.start_value)
-        b = params.add(f"{prefix}.end_value", self.end_value)
-        t0 = params.add(f"{prefix}.start", self.start, "s")
-        T = params.add(f"{prefix}.duration", self.duration, "s")
+    def expression(self, t, params, owner, unit):
+        a = params.add(parameter_name(owner, "start_value"), self.start_value, unit)
+        b = params.add(parameter_name(owner, "end_value"), self.end_value, unit)
+        t0 = params.add(parameter_name(owner, "start"), self.start, "s")
+        T = params.add(parameter_name(owner, "duration"), self.duration, "s")
         s = ca.fmin(ca.fmax((t - t0) / T, 0), 1)
         return a + (b - a) * s**3 * (10 - 15 * s + 6 * s**2)
 
@@ -97,8 +107,8 @@ class Table(Motion):
     time: np.ndarray
     value: np.ndarray
 
-    def expression(self, t, params, prefix):
-        spline = ca.interpolant(prefix.replace(".", "_"), "bspline", [self.time], self.value)
+    def expression(self, t, params, owner, unit):
+        spline = ca.interpolant(owner.replace(".", "_"), "bspline", [self.time], self.value)
         return spline(ca.fmin(ca.fmax(t, self.time[0]), self.time[-1]))
 
 
@@ -118,9 +128,10 @@ class Input(Motion):
     #: the parameter keys of an input motion, in the order of the fields
     KEYS: ClassVar[tuple[str, ...]] = ("value", "rate", "acceleration", "reference_time")
 
-    def expression(self, t, params, prefix):
-        x, v, a = (params.add(f"{prefix}.{k}", getattr(self, k)) for k in self.KEYS[:3])
-        tau = t - params.add(f"{prefix}.reference_time", self.reference_time, "s")
+    def expression(self, t, params, owner, unit):
+        x, v, a = (params.add(parameter_name(owner, k), getattr(self, k), _rate_unit(unit, n) if n else unit)
+                   for n, k in enumerate(self.KEYS[:3]))
+        tau = t - params.add(parameter_name(owner, "reference_time"), self.reference_time, "s")
         return x + v * tau + a * tau**2 / 2
 
 

@@ -5,17 +5,24 @@ prescribed motions, which need a C² spline for their second derivative.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import casadi as ca
 import numpy as np
 
 from ..errors import ScenarioError
+from ..names import output_name
 from .motions import read_table
 from .schema import Node
 
-if TYPE_CHECKING:  # a signal becomes an expression in the scope of the force model that reads it
-    from ..core.force_model import Scope
+
+class SignalScope(Protocol):
+    """The scope of the force model that reads a signal (`core.force_model.Scope`): a constant signal becomes
+    one of its parameters."""
+
+    prefix: str
+
+    def scalar(self, name: str, value: float, unit: str = "") -> ca.SX: ...
 
 
 class Signal:
@@ -41,11 +48,11 @@ class Signal:
         """The table's times (kinks of the linear interpolation); none for a constant."""
         return () if self.table is None else tuple(float(v) for v in self.table[0])
 
-    def expression(self, t: ca.SX, scope: Scope, name: str, unit: str) -> ca.SX:
+    def expression(self, t: ca.SX, scope: SignalScope, name: str, unit: str) -> ca.SX:
         if self.table is None:
             return scope.scalar(name, self.constant, unit)
         time, value = self.table
-        table = ca.interpolant(f"{scope.prefix}_{name}".replace(".", "_"), "linear", [time], value)
+        table = ca.interpolant(output_name(scope.prefix, name).replace(".", "_"), "linear", [time], value)
         return table(ca.fmin(ca.fmax(t, time[0]), time[-1]))
 
 

@@ -5,7 +5,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Any, Mapping
+from typing import Any, Mapping, Protocol
 
 import numpy as np
 
@@ -13,13 +13,25 @@ from ..errors import ScenarioError
 from .motions import Motion
 from .units import FroudeScaling
 
-if TYPE_CHECKING:
-    from ..core.force_model import ForceModel
-    from ..hydro.waves import Waves
 
-#: the DOFs as scenario files name them, in the order of the position state (x, y, z, then the Euler angles)
-DOF_NAMES: tuple[str, ...] = ("x", "y", "z", "phi", "theta", "psi")
-BODY_VELOCITIES = ("u", "v", "w", "p", "q", "r")
+
+class ForceRecord(Protocol):
+    """A scenario's force model as its records see it: a name and a kind (`core.force_model.ForceModel`, parsed
+    by the loader; the scenario records sit below the force-model contract and only hold them)."""
+
+    name: str
+    kind: str
+
+
+class WaveRecord(Protocol):
+    """The scenario's incident waves as its records see them (`hydro.waves.Waves`, built by the loader)."""
+
+    amplitude: np.ndarray  #: m, of each Airy component
+    omega: np.ndarray  #: rad/s
+    direction: np.ndarray  #: rad, the direction the component travels to
+    phase: np.ndarray  #: rad
+    depth: float  #: m (inf: deep water)
+
 
 
 def _frozen_array(a) -> np.ndarray:
@@ -60,7 +72,7 @@ class VesselSpec(_Replaceable):
     scaling: FroudeScaling | None = None
     rho: float = 1025.0  #: water density of the scenario (for derived vessel data)
     g: float = 9.81
-    waves: "Waves | None" = None  #: the scenario's incident waves, for wave force models
+    waves: "WaveRecord | None" = None  #: the scenario's incident waves, for wave force models
 
     def __post_init__(self) -> None:
         for name in ("cog", "inertia", "added_mass"):
@@ -81,7 +93,7 @@ class VesselSpec(_Replaceable):
 class EnvironmentSpec(_Replaceable):
     rho: float = 1025.0
     g: float = 9.81
-    waves: "Waves | None" = None
+    waves: "WaveRecord | None" = None
 
 
 @dataclass(frozen=True)
@@ -172,7 +184,7 @@ class Scenario(_Replaceable):
     path: Path | None
     vessel: VesselSpec
     environment: EnvironmentSpec
-    forces: tuple["ForceModel", ...]
+    forces: tuple[ForceRecord, ...]
     forcing: ForcingSpec | None
     initial: InitialSpec
     simulation: SimulationSpec = field(default_factory=lambda: SimulationSpec(10.0, 0.01))
@@ -180,7 +192,7 @@ class Scenario(_Replaceable):
     def __post_init__(self) -> None:
         object.__setattr__(self, "forces", tuple(self.forces))
 
-    def force(self, name: str) -> "ForceModel":
+    def force(self, name: str) -> Any:
         """The force model of that name."""
         for f in self.forces:
             if f.name == name:
@@ -189,18 +201,18 @@ class Scenario(_Replaceable):
             "forces", f"no force model named {name!r} (models: {', '.join(f.name for f in self.forces)})"
         )
 
-    def first_force(self, kind: str) -> "ForceModel":
+    def first_force(self, kind: str) -> Any:
         """The first force model of a kind (a scenario may name its rudder `main_rudder`)."""
         for f in self.forces:
             if f.kind == kind:
                 return f
         raise ScenarioError("forces", f"no {kind} force model (models: {', '.join(f.name for f in self.forces)})")
 
-    def find_force(self, kind: str) -> "ForceModel | None":
+    def find_force(self, kind: str) -> Any:
         """The first force model of a kind, or None if the scenario has none (`first_force` refuses)."""
         return next((f for f in self.forces if f.kind == kind), None)
 
-    def with_force(self, model: "ForceModel") -> "Scenario":
+    def with_force(self, model: ForceRecord) -> "Scenario":
         """A copy with the force model of the same name replaced by `model`."""
         self.force(model.name)
         return self.replace(forces=tuple(model if f.name == model.name else f for f in self.forces))

@@ -5,7 +5,7 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 from ..scenario.units import DEGREE
-from ..core.names import EXTRA_FORCE, output_name, prescribed_name
+from ..names import EXTRA_FORCE, output_name, prescribed_name
 
 PER_DEGREE = 1 / DEGREE  # deg per rad
 

@@ -23,8 +23,8 @@ from .common import (
 )
 from .figures import forces_figure, motions_figure, trajectory_figure, zigzag_figure
 from ..scenario.units import KNOT
-from ..core.forcing import FORCE_COMPONENTS
-from ..core.names import EXTRA_FORCE, extra_force_name, forcing_force_name, output_name
+from ..names import FORCE_COMPONENTS
+from ..names import EXTRA_FORCE, extra_force_name, forcing_force_name, output_name
 
 MANOEUVRES = ("kvlcc2_turning_35_stbd", "kvlcc2_turning_35_port", "kvlcc2_zigzag_10_stbd", "kvlcc2_zigzag_20_stbd")
 

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..core.names import extra_force_name, forcing_force_name
+from ..names import extra_force_name, forcing_force_name
 from ..io.plotting import save_figure
 from .common import PAPER_PSI_1200, PAPER_PSI_300, degrees_text, heading_deg, mean_over, run_case, scenario, value_at
 from .figures import forces_figure, motions_figure

@@ -1,9 +1,18 @@
-"""How the model names what it exposes: parameters, outputs and states of the vessel, the force models and the
-forcing. One place for the convention: the model assembly, the force models, the analyses and the result files
-ask these functions (or a force model's `parameter`/`output`/`state`), never format a name of their own."""
+"""shipsym's vocabulary, on the ground floor: the DOFs, body velocities and force components, and how the model
+names what it exposes (parameters, outputs and states of the vessel, the force models and the forcing).
+
+One place for the convention: the scenario records, the model assembly, the force models, the solvers, the
+analyses and the result files ask these names and functions (or a force model's `parameter`/`output`/`state`),
+never format a name of their own. This module imports nothing of shipsym's, so that every layer may use it.
+"""
 from __future__ import annotations
 
-from .forcing import FORCE_COMPONENTS
+#: the DOFs as scenario files name them, in the order of the position state (x, y, z, then the Euler angles)
+DOF_NAMES: tuple[str, ...] = ("x", "y", "z", "phi", "theta", "psi")
+#: the body-axis velocities u, v, w (surge, sway, heave) and p, q, r (roll, pitch, yaw rates), in state order
+BODY_VELOCITIES: tuple[str, ...] = ("u", "v", "w", "p", "q", "r")
+#: a force at G in body axes: the forces X, Y, Z and the moments K, M, N, in that order
+FORCE_COMPONENTS: tuple[str, ...] = ("X", "Y", "Z", "K", "M", "N")
 
 VESSEL = "vessel"  #: the prefix of the vessel's parameters (mass, cog, inertia, added mass)
 ENVIRONMENT = "environment"  #: the prefix of the environment's parameters (water density)
