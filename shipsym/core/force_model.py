@@ -9,7 +9,7 @@ from __future__ import annotations
 import dataclasses
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import TYPE_CHECKING, Any, Callable, ClassVar
 
 from collections.abc import Mapping
 from types import MappingProxyType
@@ -18,9 +18,10 @@ import casadi as ca
 
 from .kinematics import EulerTrig, skew
 from .parameters import Parameters
-from ..scenario.keys import KeyTable
+from ..scenario.keys import Key, KeyTable, UndeclaredKey
+from ..scenario.units import same_unit
 from ..scenario.schema import Node
-from ..names import output_name, parameter_name, state_block_name
+from ..names import indexed_name, output_name, parameter_name, state_block_name
 
 if TYPE_CHECKING:
     from ..scenario.spec import VesselSpec
@@ -110,38 +111,100 @@ PARTICULAR_RANGES: dict[str, dict[str, Any]] = {"lpp": {"positive": True}, "drau
                                                 "breadth": {"positive": True}}
 
 
+#: the source of a parameter that a model computes from its keys rather than reads from one (damping B[i,j]
+#: from critical fractions, a waterplane from a mesh): the model's YAML path, then this
+DERIVED = " (derived)"
+
+
 class Scope:
-    """Parameters of one force-model instance, named '<instance>.<name>'."""
+    """Parameters of one force-model instance, named '<instance>.<name>'. `sources`: the YAML path of each of the
+    model's keys (and '' the model's own), recorded as where each parameter of the same name came from."""
 
     def __init__(
-        self, params: Parameters, prefix: str, admissible: Mapping[str, Mapping[str, Any]] | None = None
+        self, params: Parameters, prefix: str, admissible: Mapping[str, Mapping[str, Any]] | None = None,
+        sources: Mapping[str, str] | None = None, keys: KeyTable | None = None,
     ) -> None:
         self.params = params
         self.prefix = prefix
         self.admissible = admissible or {}
+        self.sources = sources or {}
+        #: the model's declared keys: a parameter of a key's name takes the key's unit (checked if one is given)
+        self.keys = keys
 
-    def scalar(self, name: str, value: float, unit: str = "") -> ca.SX:
+    def declared(self, name: str) -> Key | None:
+        """The key a parameter of this name stands for ('area'; 'command_ki' is the key 'ki' of the mapping
+        'command'), if the model declares it with a dimension."""
+        if self.keys is None:
+            return None
+        key = self.keys.entries.get(name)
+        if key is None:
+            outer, _, inner = name.partition("_")
+            nested = self.keys.entries.get(outer)
+            key = nested.keys.entries.get(inner) if nested is not None and nested.keys is not None else None
+        return key if key is not None and key.dimension is not None else None
+
+    def unit(self, name: str, unit: str | None) -> str:
+        """The unit of parameter `name`: its declared key's; one written in the build must be the same (a
+        build that registers a declared key in another unit is a defect, caught on the first build)."""
+        key = self.declared(name)
+        if key is None:
+            return unit or ""
+        if unit is not None and not same_unit(unit, key.unit):
+            raise UndeclaredKey(f"{self.prefix}.{name}: built in {unit!r}, but its key is declared in {key.unit!r}")
+        return key.unit
+
+    def source(self, name: str) -> str:
+        """Where the parameter `name` of this model came from: its key's YAML path ('equilibrium_z' from the key
+        'equilibrium', as 'forces[1].equilibrium.z'), a vessel particular's, else the model's, derived."""
+        if name in self.sources:
+            return self.sources[name]
+        key, _, sub = name.partition("_")
+        if sub and key in self.sources:
+            return f"{self.sources[key]}.{sub}"
+        if name in PARTICULAR_RANGES:
+            return f"vessel.particulars.{name}"
+        return self.sources[""] + DERIVED if "" in self.sources else ""  # '': a model made in Python
+
+    def scalar(self, name: str, value: float, unit: str | None = None) -> ca.SX:
+        """A parameter '<model>.<name>'; its unit is its declared key's (or `unit`, for one that is no key)."""
         limits = self.admissible.get(name, PARTICULAR_RANGES.get(name))
-        return self.params.add(parameter_name(self.prefix, name), value, unit, limits)
+        return self.params.add(parameter_name(self.prefix, name), value, self.unit(name, unit), limits,
+                               self.source(name))
 
     def symbol(self, name: str) -> ca.SX:
         """The symbol of a parameter this scope already defined."""
         return self.params.symbol(parameter_name(self.prefix, name))
 
-    def vector(self, name: str, values, unit: str = "") -> ca.SX:
-        return self.params.add_vector(parameter_name(self.prefix, name), values, unit)
+    def vector(self, name: str, values, unit: str | None = None) -> ca.SX:
+        return self.params.add_vector(parameter_name(self.prefix, name), values, self.unit(name, unit),
+                                      self.source(name))
 
-    def matrix(self, name: str, values, unit: str = "") -> ca.SX:
-        """Non-zero entries become parameters; zeros stay structural zeros (sparser, faster code)."""
+    def matrix(self, name: str, values, unit: str | Callable[[int, int], str] = "") -> ca.SX:
+        """Non-zero entries become parameters; zeros stay structural zeros (sparser, faster code). `unit`: one
+        for all entries, or a function of (i, j) (`rigid_body_unit` for a 6x6 matrix of the six DOFs)."""
         import numpy as np
 
         values = np.atleast_2d(np.asarray(values, dtype=float))
         out = ca.SX.zeros(*values.shape)
+        source = self.source(name)
         for i in range(values.shape[0]):
             for j in range(values.shape[1]):
                 if values[i, j] != 0.0:
-                    out[i, j] = self.params.add(parameter_name(self.prefix, name, (i, j)), values[i, j], unit)
+                    where = indexed_name(source, (i, j)) if source and not source.endswith(DERIVED) else source
+                    out[i, j] = self.params.add(parameter_name(self.prefix, name, (i, j)), values[i, j],
+                                                unit(i, j) if callable(unit) else unit, source=where)
         return out
+
+
+def rigid_body_unit(base: str, column_power: int = 1) -> Callable[[int, int], str]:
+    """The unit of entry (i, j) of a 6x6 matrix over the six DOFs whose translational block is in `base`, the
+    column's DOF entering to `column_power`: an added mass ('kg': kg, kg*m, kg*m^2), a linear damping ('kg/s'),
+    a stiffness ('N/m'), a quadratic damping ('kg/m', power 2). A moment row adds a metre, a rotation column one
+    per power (a radian is no unit)."""
+    def unit(i: int, j: int) -> str:
+        metres = (i >= 3) + column_power * (j >= 3)
+        return base if metres == 0 else f"{base}*m" if metres == 1 else f"{base}*m^{metres}"
+    return unit
 
 
 class ForceModel(ABC):
@@ -164,7 +227,7 @@ class ForceModel(ABC):
     exclusive_keys: ClassVar[tuple[frozenset[str], ...]] = ()
 
     def __init__(self, name: str, inputs: Any, admissible: Mapping[str, Mapping[str, Any]] | None = None,
-                 defaults_taken: Mapping[str, Any] | None = None) -> None:
+                 defaults_taken: Mapping[str, Any] | None = None, sources: Mapping[str, str] | None = None) -> None:
         if not isinstance(inputs, self.Inputs):
             raise TypeError(f"{type(self).__name__} takes a {self.Inputs.__name__} record")
         object.__setattr__(self, "name", name)
@@ -173,6 +236,8 @@ class ForceModel(ABC):
         object.__setattr__(self, "admissible", MappingProxyType(dict(admissible or {})))
         #: the keys its YAML did not give whose documented defaults it took (recorded in result files)
         object.__setattr__(self, "defaults_taken", MappingProxyType(dict(defaults_taken or {})))
+        #: the YAML path of each of its keys ('' its own), where its parameters came from (`Parameter.source`)
+        object.__setattr__(self, "sources", MappingProxyType(dict(sources or {})))
 
     @classmethod
     @abstractmethod
@@ -183,7 +248,8 @@ class ForceModel(ABC):
     def from_node(cls, name: str, node: Node, vessel: "VesselSpec") -> "ForceModel":
         node.schema = cls.KEYS
         inputs = cls.parse(node, vessel)
-        return cls(name, inputs, node.ranges, node.defaults_taken)
+        sources = {"": node.path, **{key: node.sub(key) for key in cls.KEYS}}
+        return cls(name, inputs, node.ranges, node.defaults_taken, sources)
 
     def __setattr__(self, key: str, value: Any) -> None:
         raise AttributeError(f"a force model is immutable (tried to set {key!r}); use replace()")
@@ -238,7 +304,7 @@ class ForceModel(ABC):
     def replace(self, **changes: Any) -> "ForceModel":
         """A copy with some inputs changed (fields of `inputs`); the original is left as it is."""
         return type(self)(self.name, dataclasses.replace(self.inputs, **changes), self.admissible,
-                          {k: v for k, v in self.defaults_taken.items() if k not in changes})
+                          {k: v for k, v in self.defaults_taken.items() if k not in changes}, self.sources)
 
     @abstractmethod
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:

@@ -16,12 +16,12 @@ import numpy as np
 
 from ..errors import ForcingError, ParameterError, ScenarioError
 from ..names import (BODY_VELOCITIES, DOF_NAMES, ENVIRONMENT, EXTRA_FORCE, FORCE_COMPONENTS, FORCE_MODELS_ATTRIBUTE,
-                     VESSEL, force_models_attribute, forcing_force_name, motion_owner, output_name, parameter_name,
-                     prescribed_name, state_block_name, state_variable_name)
+                     FORCING, VESSEL, force_models_attribute, forcing_force_name, motion_owner, output_name,
+                     parameter_name, prescribed_name, state_block_name, state_variable_name)
 from ..scenario.spec import InitialSpec, Scenario
 from . import model_cache
 from .dynamics import fictitious_force, free_acceleration, generalised_mass, total_mass
-from .force_model import ForceContext, ForceModel, ForceResult, Scope, Validity
+from .force_model import DERIVED, ForceContext, ForceModel, ForceResult, Scope, Validity, rigid_body_unit
 from .forcing import (
     SINGULAR_RATIO,
     ForcingLayout,
@@ -196,6 +196,32 @@ def refuse_duplicate_channels(channels: list[Channel]) -> None:
         seen.add(ch.name)
 
 
+def _vessel_source(name: str) -> str:
+    """The key path of a vessel parameter, in the scenario's vessel section or its vessel file: 'vessel.cog[0]'
+    was given by 'vessel.centre_of_gravity', the inertia by the radii of gyration."""
+    key = name.partition(".")[2].partition("[")[0]
+    given = {"cog": "centre_of_gravity", "Ixx": "radii_of_gyration", "Iyy": "radii_of_gyration",
+             "Izz": "radii_of_gyration"}.get(key, key)
+    return ".".join((VESSEL, given)) + (DERIVED if key.startswith("I") else "")
+
+
+#: the forcing's matrix of extra-force columns, as its parameters are named ('forcing.T_tau_mu[1,0]')
+T_TAU_MU = "T_tau_mu"
+
+
+def _forcing_source(name: str) -> str:
+    """The scenario key path of a forcing parameter: 'forcing.psi.value' was given at 'forcing.dofs.psi.value',
+    the T_tau_mu entries by 'forcing.extra_force'."""
+    owner, _, key = name.partition(".")[2].partition(".")
+    if owner in DOF_NAMES:
+        return ".".join((FORCING, "dofs", owner, key))
+    if owner.startswith(T_TAU_MU):
+        return f"{FORCING}.extra_force{DERIVED}"
+    if key == "natural_frequency":
+        return f"{FORCING}.stabilisation.natural_period{DERIVED}"
+    return name
+
+
 def _symmetric_inertia(params: Parameters, I: np.ndarray) -> ca.SX:
     """Inertia tensor parameters; zero products of inertia stay structural zeros."""
     out = ca.SX.zeros(3, 3)
@@ -351,20 +377,20 @@ class ShipModel:
         state["states"] = tuple(self.states.values())
         state["function_names"] = tuple(functions)
         table = self.parameters
-        state["parameter_table"] = (table.names, table.units, table.defaults, table.ranges)
+        state["parameter_table"] = (table.names, table.units, table.defaults, table.ranges, table.sources)
         state["n_states"] = self.s.numel()
         return state, packer.encode()
 
     def _restore(self, state: dict[str, Any], packed: str) -> bool:
         """Take the attributes of a model entry; False (nothing taken) if they are not those of a model."""
         try:
-            names, units, defaults, ranges = state.pop("parameter_table")
+            names, units, defaults, ranges, sources = state.pop("parameter_table")
             n_states, function_names = int(state.pop("n_states")), state.pop("function_names")
             functions = ca.StringDeserializer(packed).unpack()
             blocks = StateBlocks(state.pop("states"))
             if len(functions) != len(function_names) or set(state) & set(self._SCENARIO_ATTRIBUTES):
                 raise ValueError("not the attributes of a model")
-            table = ParameterTable(names, units, defaults, ca.SX.sym("p", len(names)), ranges)
+            table = ParameterTable(names, units, defaults, ca.SX.sym("p", len(names)), ranges, sources)
         except (ValueError, TypeError, KeyError, AttributeError, RuntimeError):
             return False  # a sealed entry of this code is readable: this happens only with a planted one
         self.t = ca.SX.sym("t")
@@ -459,12 +485,15 @@ class ShipModel:
         replaced = sorted({d for f in scenario.forces for d in f.replaced_added_mass_dofs()})
         A_vessel = np.array(vessel.added_mass)
         A_vessel[np.ix_(replaced, replaced)] = 0.0  # e.g. a radiation database's A(inf) replaces them
-        A = Scope(p, VESSEL).matrix("added_mass", A_vessel)
+        A = Scope(p, VESSEL).matrix("added_mass", A_vessel, rigid_body_unit("kg"))
         rho = p.add(parameter_name(ENVIRONMENT, "water_density"), env.rho, "kg/m^3", {"positive": True})
         g = p.add("environment.gravity", env.g, "m/s^2", {"positive": True})
         sim = scenario.simulation
         k_q = p.add("numerics.quaternion_gain", quaternion_gain(sim.quaternion_gain, sim.solver == "rk4"), "1/s",
                     {"nonnegative": True})
+        p.claim(VESSEL, _vessel_source)
+        p.claim(ENVIRONMENT, lambda name: name)
+        p.claim("numerics.quaternion_gain", lambda name: "simulation.quaternion_gain")
         q = normalised(X[3:7])
         ctx = ForceContext(t=self.t, X=X, V=V, q=q, R=rotation_body_to_ned(q), euler=euler_angles(q),
                            trig=euler_trig(q), r_G=r_G, mass=m, rho=rho, g=g)
@@ -478,7 +507,8 @@ class ShipModel:
         for k in build_order(models):
             model = models[k]
             states = self.s[int(offsets[k]):int(offsets[k + 1])]
-            results[k] = ctx.results[model.name] = model.build(ctx, Scope(p, model.name, model.admissible), states)
+            results[k] = ctx.results[model.name] = model.build(ctx, Scope(p, model.name, model.admissible,
+                                                                             model.sources, model.KEYS), states)
         euler = ctx.euler
         terms = _ForceTerms(ca.SX.zeros(6), A)
         terms.channels += [Channel(name, "rad", long_name + (" (continuous in time)" if name in CONTINUOUS_ANGLES
@@ -528,7 +558,7 @@ class ShipModel:
             Xi_hat[dof] = motion.expression(t, p, motion_owner(DOF_NAMES[dof]), DOF_UNITS[dof])
         Xi_hat_dot = ca.jacobian(Xi_hat, t)
         Xi_hat_ddot = ca.jacobian(Xi_hat_dot, t)
-        T_tau_mu = Scope(p, "forcing").matrix("T_tau_mu", forcing.T_tau_mu)
+        T_tau_mu = Scope(p, FORCING).matrix(T_TAU_MU, forcing.T_tau_mu)
         if forcing.derivation == "closed_form":
             A_L, B_s = dof_acceleration_terms_closed_form(q, V, r_G)
         else:
@@ -544,6 +574,7 @@ class ShipModel:
             rate_error = Xi_hat_dot - dof_rates(q, V, r_G)
             sel = ca.DM(layout.forced_selection() @ layout.forced_selection().T)
             target = target + ca.mtimes(sel, 2 * zeta * wn * rate_error + wn**2 * error)
+        p.claim(FORCING, _forcing_source)
         W = forcing_matrix(A_L, M_T_inv, T_tau_mu, layout.T_Xi_lambda(), cos_theta)
         mu = solve_forcing_reduced(A_L, M_T_inv, T_tau_mu, forcing_rhs(target, cos_theta, A_L, V_dot, B_s), layout)
         tau_hat = ca.mtimes(T_tau_mu, mu)
@@ -652,7 +683,7 @@ class ShipModel:
 
     def parameter_values(self, overrides: Mapping[str, float] | None = None) -> np.ndarray:
         """The parameter vector p (SI), defaults with some values replaced by name."""
-        return self.parameters.values(overrides)
+        return self.parameters.value_vector(overrides)
 
     def initial_state(self, p_values: np.ndarray | None = None, initial: InitialSpec | None = None,
                       t0: float | None = None) -> np.ndarray:

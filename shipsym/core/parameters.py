@@ -1,12 +1,14 @@
 """Named symbolic parameters: every number of a scenario enters the compiled functions as an input.
 
 A parameter sweep changes the value vector only, so one compiled function serves the whole sweep.
-`Parameters` collects them while a model is built; the model then keeps a frozen `ParameterTable`.
+`Parameters` collects them while a model is built; the model then keeps a frozen `ParameterTable`, a read-only
+mapping of names to `Parameter` records (`model.parameters["rudder.area"].unit == "m^2"`), ordered as the p
+input of the compiled functions.
 """
 from __future__ import annotations
 
 import difflib
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -26,10 +28,13 @@ class Parameters:
     units: list[str] = field(default_factory=list)
     symbols: list[ca.SX] = field(default_factory=list)
     ranges: list[Mapping[str, Any] | None] = field(default_factory=list)
+    sources: list[str] = field(default_factory=list)
 
-    def add(self, name: str, value: float, unit: str = "", admissible: Mapping[str, Any] | None = None) -> ca.SX:
+    def add(self, name: str, value: float, unit: str = "", admissible: Mapping[str, Any] | None = None,
+            source: str = "") -> ca.SX:
         """A new scalar parameter; returns its symbol. `admissible`: its range, as the YAML key states it
-        ({"positive": True}, {"nonnegative": True}, {"between": (lo, hi)}), checked on overrides."""
+        ({"positive": True}, {"nonnegative": True}, {"between": (lo, hi)}), checked on overrides; `source`:
+        the scenario key path its value came from ('forces[5].area', 'kvlcc2.yaml:40: models.rudder.area')."""
         if name in self.names:
             raise ValueError(f"parameter {name!r} defined twice")
         sym = ca.SX.sym(name)
@@ -38,11 +43,21 @@ class Parameters:
         self.units.append(unit)
         self.symbols.append(sym)
         self.ranges.append(dict(admissible) if admissible else None)
+        self.sources.append(source)
         return sym
 
-    def add_vector(self, name: str, values: np.ndarray | list[float], unit: str = "") -> ca.SX:
+    def add_vector(self, name: str, values: np.ndarray | list[float], unit: str = "", source: str = "") -> ca.SX:
         """A column of scalar parameters name[0], name[1], …"""
-        return ca.vertcat(*[self.add(indexed_name(name, i), v, unit) for i, v in enumerate(np.ravel(values))])
+        def where(i: int) -> str:
+            return indexed_name(source, i) if source and not source.endswith(")") else source  # ')': derived
+        return ca.vertcat(*[self.add(indexed_name(name, i), v, unit, source=where(i))
+                            for i, v in enumerate(np.ravel(values))])
+
+    def claim(self, prefix: str, source_of) -> None:
+        """Give the parameters named `prefix…` that have no source yet the one `source_of(name)` returns."""
+        for k, name in enumerate(self.names):
+            if name.startswith(prefix) and not self.sources[k]:
+                self.sources[k] = source_of(name)
 
     def symbol(self, name: str) -> ca.SX:
         return self.symbols[self.names.index(name)]
@@ -53,19 +68,46 @@ class Parameters:
         return ca.vertcat(*self.symbols) if self.symbols else ca.SX(0, 1)
 
     def table(self) -> "ParameterTable":
-        return ParameterTable(tuple(self.names), tuple(self.units), tuple(self.values), self.vector, tuple(self.ranges))
+        return ParameterTable(tuple(self.names), tuple(self.units), tuple(self.values), self.vector, tuple(self.ranges),
+                              tuple(self.sources))
 
 
 @dataclass(frozen=True)
-class ParameterTable:
-    """The parameters of a built model: names, SI units and default values, in the order of the p input."""
+class Parameter:
+    """One parameter of a built model: what `model.parameters[name]` gives."""
+
+    name: str  #: 'rudder.area': '<owner>.<key>' (`names.parameter_name`)
+    unit: str  #: its SI unit, as pint reads it ('m^2', 'rad/s', '' for a pure number)
+    default: float  #: the value of the scenario (SI)
+    admissible: Mapping[str, Any] | None  #: its range as its YAML key states it (None: any finite value)
+    source: str  #: the scenario key path its value came from ('forces[5].area'; '(derived)' when computed)
+    index: int  #: its position in the p input of the model's functions
+
+
+@dataclass(frozen=True, eq=False)
+class ParameterTable(Mapping[str, Parameter]):
+    """The parameters of a built model: a read-only mapping of names to `Parameter` records, in the order of the
+    p input; `names`, `units`, `defaults` give the columns."""
 
     names: tuple[str, ...]
     units: tuple[str, ...]
     defaults: tuple[float, ...]
-    symbols: ca.SX = field(repr=False, compare=False)
+    symbols: ca.SX = field(repr=False)
     #: each parameter's admissible range (None: any finite value), as its YAML key states it
-    ranges: tuple[Mapping[str, Any] | None, ...] = field(default=(), repr=False, compare=False)
+    ranges: tuple[Mapping[str, Any] | None, ...] = field(default=(), repr=False)
+    #: the scenario key path each parameter's value came from
+    sources: tuple[str, ...] = field(default=(), repr=False)
+
+    def __getitem__(self, name: str) -> Parameter:
+        k = self.index(name) if isinstance(name, str) else None
+        if k is None:
+            raise ParameterError(f"parameters are looked up by name (text); got {name!r}")
+        return Parameter(self.names[k], self.units[k], self.defaults[k],
+                         self.ranges[k] if k < len(self.ranges) else None,
+                         self.sources[k] if k < len(self.sources) else "", k)
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.names)
 
     @property
     def size(self) -> int:
@@ -79,7 +121,7 @@ class ParameterTable:
             hint = f"; did you mean {', '.join(near)}?" if near else ""
             raise ParameterError(f"the model has no parameter {name!r}{hint}") from None
 
-    def values(self, overrides: Mapping[str, float | str] | None = None) -> np.ndarray:
+    def value_vector(self, overrides: Mapping[str, float | str] | None = None) -> np.ndarray:
         """The numeric parameter vector (SI), with some values replaced by name: a number (SI) or a value with
         a unit ('120 m^2', '15 deg'), checked finite and within the parameter's admissible range."""
         p = np.array(self.defaults, dtype=float)
@@ -124,7 +166,7 @@ class ParameterTable:
             raise ScenarioError(where, f"expected a finite value within ±{LARGEST_SI:g}; got {value!r}")
         return value
 
-    def __contains__(self, name: str) -> bool:
+    def __contains__(self, name: object) -> bool:
         return name in self.names
 
     def __len__(self) -> int:

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..errors import ScenarioError
 from ..scenario.schema import Node
-from ..core.force_model import ForceContext, ForceModel, ForceResult, Scope
+from ..core.force_model import ForceContext, ForceModel, ForceResult, Scope, rigid_body_unit
 from ..scenario.keys import Key, table
 
 _DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
@@ -112,7 +112,7 @@ class LinearDamping(ForceModel):
         return DampingInputs(read_matrix_6x6(node, "linear_damping_force", "linear_damping_moment", nonnegative=True))
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
-        return ForceResult(-ca.mtimes(scope.matrix("B", self.inputs.B), ctx.V))
+        return ForceResult(-ca.mtimes(scope.matrix("B", self.inputs.B, rigid_body_unit("kg/s")), ctx.V))
 
 
 class QuadraticDamping(ForceModel):
@@ -132,4 +132,5 @@ class QuadraticDamping(ForceModel):
         )
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
-        return ForceResult(-ca.mtimes(scope.matrix("B", self.inputs.B), ca.fabs(ctx.V) * ctx.V))
+        B = scope.matrix("B", self.inputs.B, rigid_body_unit("kg/m", column_power=2))
+        return ForceResult(-ca.mtimes(B, ca.fabs(ctx.V) * ctx.V))

@@ -24,7 +24,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ScenarioError
-from ..core.force_model import ForceContext, ForceModel, ForceResult, Scope
+from ..core.force_model import ForceContext, ForceModel, ForceResult, Scope, rigid_body_unit
 from ..scenario.keys import Key, point, table
 from .froude_krylov import MESH_KEYS
 
@@ -138,7 +138,7 @@ class LinearHydrostatics(ForceModel):
     def stiffness(self, scope: Scope, rho: ca.SX, g: ca.SX, volume: ca.SX) -> ca.SX:
         """The 6x6 stiffness matrix K about the reference point."""
         if self.inputs.K is not None:
-            return scope.matrix("K", self.inputs.K)
+            return scope.matrix("K", self.inputs.K, rigid_body_unit("N/m"))
         awp_v, gmt_v, gml_v, xf_v = self.inputs.waterplane
         awp = scope.scalar("waterplane_area", awp_v, "m^2")
         gmt = scope.scalar("gm_transverse", gmt_v, "m")

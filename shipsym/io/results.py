@@ -74,21 +74,38 @@ def simulation_variables(result: RunResult) -> tuple[dict, dict, dict]:
         "steps": result.steps,  # RK4 or DOPRI5 steps (0: CVODES, whose steps are internal)
         "wall_time_s": result.wall_time,
         "code": result.code,
-        "parameter_names": "\n".join(model.parameters.names),
-        "parameter_values": np.asarray(result.p),
     })
     for key, value in result.options.items():
         if value is not None:
             attrs[f"solver_{key}"] = value
-    coords = {"time": ("time", np.asarray(result.t, float), {"units": "s", "long_name": "time"})}
+    table = model.parameters
+    coords = {"time": ("time", np.asarray(result.t, float), {"units": "s", "long_name": "time"}),
+              PARAMETER: (PARAMETER, np.array(table.names, dtype=object), {"long_name": "parameter name"})}
+    data[PARAMETER_VALUES] = (PARAMETER, np.asarray(result.p, float),
+                              {"long_name": "the parameter values of the run (SI, in the units of parameter_unit)"})
+    data[PARAMETER_UNIT] = (PARAMETER, np.array(table.units, dtype=object),
+                            {"long_name": "SI unit of the parameter ('' for a pure number)"})
     return coords, data, attrs
 
 
-class Variable:
-    """One variable of a `RunTable`: its values and attributes (as an xarray DataArray gives them)."""
+#: the dimension of a result's parameters, its coordinate (the names, 'rudder.area') and the variable of their
+#: values: `ds.parameter_values.sel(parameter="rudder.area")`
+PARAMETER = "parameter"
+PARAMETER_VALUES = "parameter_values"
+PARAMETER_UNIT = "parameter_unit"
 
-    def __init__(self, values: np.ndarray, attrs: dict) -> None:
-        self.values, self.attrs = values, attrs
+
+def parameters_of(ds: "xr.Dataset") -> dict[str, float]:
+    """The parameter values (SI) a result file records, by name."""
+    names = [str(n) for n in ds[PARAMETER].values]
+    return dict(zip(names, (float(v) for v in ds[PARAMETER_VALUES].values)))
+
+
+class Variable:
+    """One variable of a `RunTable`: its values, attributes and dimensions (as an xarray DataArray gives them)."""
+
+    def __init__(self, values: np.ndarray, attrs: dict, dims: tuple[str, ...] = ("time",)) -> None:
+        self.values, self.attrs, self.dims = values, attrs, dims
 
 
 class RunTable:
@@ -98,8 +115,8 @@ class RunTable:
 
     def __init__(self, result: RunResult) -> None:
         coords, data, self.attrs = simulation_variables(result)
-        self._variables = {name: Variable(np.asarray(values), attrs)
-                           for name, (_, values, attrs) in {**coords, **data}.items()}
+        self._variables = {name: Variable(np.asarray(values), attrs, (dim,))
+                           for name, (dim, values, attrs) in {**coords, **data}.items()}
         self.data_vars = tuple(data)
 
     def __getitem__(self, name: str) -> Variable:
@@ -127,8 +144,14 @@ def simulation_netcdf_writer(result: RunResult):
         import netCDF4
 
         with netCDF4.Dataset(tmp, "w", format="NETCDF4") as nc:
-            nc.createDimension("time", len(coords["time"][1]))
+            for dim in ("time", PARAMETER):
+                nc.createDimension(dim, len(coords[dim][1]))
             for name, (dim, values, var_attrs) in {**coords, **data}.items():
+                if values.dtype == object:  # names and units: variable-length strings, as xarray writes them
+                    var = nc.createVariable(name, str, (dim,))
+                    var.setncatts(var_attrs)
+                    var[:] = np.asarray(values)
+                    continue
                 # xarray's default encoding of a float variable: NaN as its fill value
                 var = nc.createVariable(name, "f8", (dim,), fill_value=np.nan)
                 var.set_auto_maskandscale(False)  # the arrays go in as they are: no masked-array pass (30 ms)
@@ -147,7 +170,7 @@ def netcdf_writer(ds: "xr.Dataset"):
 def csv_writer(ds: "xr.Dataset"):
     """A writer of the time series as CSV (header: name [unit]), for `write_all`."""
     def writer(tmp: str) -> None:
-        names = [n for n in ds.data_vars]
+        names = [n for n in ds.data_vars if ds[n].dims == ("time",)]  # the time series (not the parameters)
         header = ["time [s]"] + [f"{n} [{ds[n].attrs.get('units', '')}]" for n in names]
         table = np.column_stack([ds["time"].values] + [ds[n].values for n in names])
         np.savetxt(tmp, table, delimiter=",", header=",".join(header), comments="", fmt="%.10g")

@@ -258,3 +258,15 @@ class FroudeScaling:
         dims = registry().Quantity(1, DIMENSIONS[dimension][1]).dimensionality
         a, b, c = dims.get("[mass]", 0), dims.get("[length]", 0), dims.get("[time]", 0)
         return self.density_ratio**a * self.scale ** (-3 * a - b - c / 2)
+
+
+def same_unit(a: str, b: str) -> bool:
+    """Whether two SI unit spellings are the same unit ('m^2' and 'm**2', '' and '-' for none, 'N*s/m' and
+    'kg/s')."""
+    a, b = ("" if u in ("", "-", "1") else u.replace("**", "^") for u in (a, b))
+    if a == b:
+        return True
+    try:
+        return abs(registry().Quantity(1.0, a or "dimensionless").to(b or "dimensionless").magnitude - 1) < 1e-12
+    except Exception:  # noqa: BLE001 — not convertible (or not a unit) is not the same
+        return False

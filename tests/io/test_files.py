@@ -8,7 +8,7 @@ import pytest
 import xarray as xr
 
 from shipsym.io.files import OutputError, checked_output, write_all
-from shipsym.io.results import (csv_writer, read_results, result_attributes, simulation_dataset,
+from shipsym.io.results import (csv_writer, parameters_of, read_results, result_attributes, simulation_dataset,
                                 simulation_netcdf_writer)
 
 
@@ -73,7 +73,9 @@ def test_the_direct_netcdf_writer_writes_the_file_xarray_writes(towed_box, tmp_p
     with xr.open_dataset(tmp_path / "direct.nc") as direct, xr.open_dataset(tmp_path / "xarray.nc") as reference:
         xr.testing.assert_identical(direct.load(), reference.load())
         assert np.isnan(direct[res.model.channels[0].name].values[3])
-        np.testing.assert_array_equal(direct.attrs["parameter_values"], res.p)
+        np.testing.assert_array_equal(direct["parameter_values"].values, res.p)
+        assert parameters_of(direct)["forcing.x.rate"] == res.p[res.model.parameters["forcing.x.rate"].index]
+        assert list(direct["parameter_unit"].values[:2]) == ["kg", "m"]  # vessel.mass, vessel.cog[0]
     with netCDF4.Dataset(tmp_path / "direct.nc") as a, netCDF4.Dataset(tmp_path / "xarray.nc") as b:
         assert set(a.variables) == set(b.variables) and a.data_model == b.data_model
         for name in a.variables:
