@@ -26,7 +26,7 @@ import numpy as np
 
 from shipsym import AnalysisError, Scenario, ScenarioError, ShipModel, load_scenario, simulate
 from shipsym.extend import (DEGREE, AutopilotCommand, LoopBuild, RateCommand, Rudder, check_stop, open_study_file,
-                            result_attributes, rk4_step)
+                            result_attributes, rk4_steps)
 
 #: servo of the autopilot run that makes the initial guess when the rudder's actuator is ideal
 GUESS_SERVO_TIME_CONSTANT = 0.5  # s, full scale, assumed
@@ -163,8 +163,7 @@ class OCPResult:
 
     def psi(self) -> np.ndarray:
         """The heading at the nodes [rad], continuous in time as in every shipsym result (no 2 pi jumps)."""
-        q = self.states[:, self.model.states.attitude.indices]
-        return np.unwrap(np.arctan2(2 * (q[:, 1] * q[:, 2] + q[:, 0] * q[:, 3]), 1 - 2 * (q[:, 2] ** 2 + q[:, 3] ** 2)))
+        return self.model.heading(self.states)
 
 
 class HeadingOCP:
@@ -180,16 +179,13 @@ class HeadingOCP:
         self.i_delta = model.states[self.rudder.state("delta")].index
         ns, n_p = model.n_states, model.parameters.size
         # the interval map: `substeps` RK4 steps with the control in the rudder-rate parameter
-        step = rk4_step(model)
+        steps = rk4_steps(model, spec.substeps)
         x, u, t0 = ca.SX.sym("x", ns), ca.SX.sym("u"), ca.SX.sym("t0")
         P, d = ca.SX.sym("p", n_p), ca.SX.sym("d", model.derived.numel_out())
         Pu = ca.vertcat(P[: self.k_rate], u, P[self.k_rate + 1:])
-        sa, dt = ca.vertcat(x, 0), h / spec.substeps
-        for _ in range(spec.substeps):
-            sa = step(sa, t0, dt, Pu, d)
         # an SX function: CasADi differentiates it exactly (constraint Jacobian and Lagrangian Hessian are
         # maps of its derivatives over the intervals, evaluated by CasADi's SX virtual machine)
-        F = ca.Function("interval", [x, u, t0, P, d], [sa[:ns]], {"cse": True})
+        F = ca.Function("interval", [x, u, t0, P, d], [steps(x, t0, h, Pu, d)], {"cse": True})
         self.hessian = spec.hessian
         self.code = "interpreted (CasADi SX virtual machine)"
         if spec.hessian == "gauss-newton":
@@ -223,8 +219,7 @@ class HeadingOCP:
         opti.subject_to(ca.diag(1 / self.scale) @ (self.X[:, 1:] - nxt) == 0)
         opti.subject_to(opti.bounded(-self.rate_max, self.U, self.rate_max))
         opti.subject_to(opti.bounded(-self.angle_max, self.X[self.i_delta, :], self.angle_max))
-        q = self.X[model.states.attitude.indices, 1:]
-        psi = ca.atan2(2 * (q[1, :] * q[2, :] + q[0, :] * q[3, :]), 1 - 2 * (q[2, :] ** 2 + q[3, :] ** 2))
+        psi = model.heading(self.X[:, 1:])
         if spec.heading_tolerance is not None:
             opti.subject_to(opti.bounded(-spec.heading_tolerance, heading_error(psi, spec.heading),
                                          spec.heading_tolerance))

@@ -2,7 +2,8 @@
 uses only these and `shipsym`'s own exports; a test checks it).
 
 - compiled loops: `LoopBuild` (generated C, cached by source hash, upgraded to the optimised build when it is
-  ready), `wait_for_background_builds`, `rk4_step` (one RK4 step of the augmented state as a CasADi function);
+  ready), `wait_for_background_builds`, `rk4_step` (one RK4 step of the augmented state as a CasADi function),
+  `rk4_steps` (n steps over an interval, s to s; the heading of states is `model.heading(s)`);
 - the rudder and its command types: `Rudder` (`with_command`), `RateCommand`, `AutopilotCommand`;
 - study files: `open_study_file` (the guards of scenario files, name and description taken);
 - results: `result_attributes`, `write_netcdf`, `checked_output`, `save_figure`; work in parallel:
@@ -24,6 +25,7 @@ _NAMES = {
     "LoopBuild": ("shipsym.solvers.compiled", "LoopBuild"),
     "wait_for_background_builds": ("shipsym.solvers.compiled", "wait_for_background_builds"),
     "rk4_step": ("shipsym.solvers.rk4", "rk4_step"),
+    "rk4_steps": ("shipsym.solvers.rk4", "rk4_steps"),
     "Rudder": ("shipsym.forces.rudder", "Rudder"),
     "RateCommand": ("shipsym.forces.rudder", "RateCommand"),
     "AutopilotCommand": ("shipsym.forces.rudder", "AutopilotCommand"),

@@ -18,6 +18,13 @@ VESSEL = "vessel"  #: the prefix of the vessel's parameters (mass, cog, inertia,
 ENVIRONMENT = "environment"  #: the prefix of the environment's parameters (water density)
 EXTRA_FORCE = "extra_force"  #: the prefix of the forcing's extra force tau_hat = T_tau_mu mu, as outputs
 FORCING = "forcing"  #: the prefix of the forcing's parameters (prescribed motions, T_tau_mu)
+#: the quaternion stabilisation gain k_q (1/s): a parameter, so that one compiled loop serves every solver
+QUATERNION_GAIN = "numerics.quaternion_gain"
+
+
+def key_path(parent: str, key: str) -> str:
+    """'forces[3].area', 'simulation.t_end': a key of a YAML mapping by its path (the path every message names)."""
+    return f"{parent}.{key}" if parent else key
 
 
 def indexed_name(name: str, index: int | tuple[int, ...]) -> str:

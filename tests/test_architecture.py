@@ -250,9 +250,15 @@ def test_packages_import_one_way_and_ocp_only_the_public_api():
     assert _cycles({n: packages.get(n, set()) for n in nodes}) == []
 
 
-#: the packages that use the model (core/ and forces/ build it and may address it directly)
-#: (verification/ is left out on purpose: the independent numpy ship lays out its state on its own)
-MODEL_USERS = ("shipsym/analysis", "shipsym/fmi", "shipsym/captive", "shipsym/studies", "shipsym/io", "ocp")
+#: the code that builds the model and may address it directly (the vocabulary's home builds the names)
+MODEL_BUILDERS = ("shipsym/core/", "shipsym/forces/", "shipsym/names.py")
+#: every other module of shipsym and ocp: each addresses the model by name (the ratchet stands at 0; the
+#: independent numpy ship of verification/ names its own state layout once, as slices)
+MODEL_USERS = tuple(sorted(str(p.relative_to(ROOT)) for pkg in PACKAGES for p in (ROOT / pkg).rglob("*.py")
+                           if not str(p.relative_to(ROOT)).startswith(MODEL_BUILDERS)))
+#: file formats of shipsym's own whose keys happen to spell a model's name: the captive-test data's columns
+#: ('rudder_normal_force'), the particulars file's keys ('rudder.area', a YAML path of that file)
+FILE_FORMATS = ("shipsym/captive/measured.py", "shipsym/estimate/particulars.py")
 #: variables that hold a state vector (or its rate) in the code that uses the model
 STATE_VECTORS = {"s", "s0", "s_dot", "state", "states_0"}
 
@@ -308,12 +314,10 @@ def test_the_model_is_addressed_by_name():
     by formatting: renaming a force model or adding a state cannot break a study."""
     names = _model_names()
     found = []
-    for pkg in MODEL_USERS:
-        for path in sorted(ROOT.glob(f"{pkg}/**/*.py")):
-            found += [
-                f"{path.relative_to(ROOT)}:{line}: {what}"
-                for line, what in _hand_built(ast.parse(path.read_text()), names)
-            ]
+    assert len(MODEL_USERS) > 80 and "shipsym/solvers/simulate.py" in MODEL_USERS
+    for rel in MODEL_USERS:
+        path = ROOT / rel
+        found += [f"{rel}:{line}: {what}" for line, what in _hand_built(ast.parse(path.read_text()), names)]
     assert not found, "use model.states / model.controls / the force model's names instead:\n" + "\n".join(found)
 
 
@@ -328,11 +332,11 @@ def test_no_model_name_is_spelled_out():
     generic = {n for n in _model_names() if "_" not in n and "." not in n}  # x, u, psi, …: the vessel's own
     owned = _model_names() - generic - {c.variable for c in COLUMNS.values()}
     found = []
-    for pkg in MODEL_USERS:
-        for path in sorted(ROOT.glob(f"{pkg}/**/*.py")):
-            found += [f"{path.relative_to(ROOT)}:{node.lineno}: {node.value!r}"
-                      for node in ast.walk(ast.parse(path.read_text()))
-                      if isinstance(node, ast.Constant) and isinstance(node.value, str) and node.value in owned]
+    for rel in MODEL_USERS:
+        if rel in FILE_FORMATS:
+            continue
+        found += [f"{rel}:{node.lineno}: {node.value!r}" for node in ast.walk(ast.parse((ROOT / rel).read_text()))
+                  if isinstance(node, ast.Constant) and isinstance(node.value, str) and node.value in owned]
     assert not found, "ask the model for these names:\n" + "\n".join(found)
 
 

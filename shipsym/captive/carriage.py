@@ -18,7 +18,7 @@ from typing import ClassVar
 import casadi as ca
 import numpy as np
 
-from ..names import DOF_NAMES
+from ..names import DOF_NAMES, parameter_name
 from ..core.parameters import Parameters
 from ..forces.rudder import ConstantCommand
 from ..scenario.motions import Constant, Motion
@@ -36,14 +36,19 @@ STRAIGHT = 1e-12
 RIG_SHORTHANDS = {0: "force_x", 1: "force_y", 2: "force_z", 3: "moment_k", 4: "moment_m", 5: "moment_n"}
 
 
+#: the owner of the carriage's parameters ('captive.speed', …)
+CARRIAGE = "captive"
+
+
 def carriage_symbols(params: Parameters) -> dict[str, ca.SX]:
     """The carriage's parameter symbols, added to the model once (the three motions share them)."""
     out = {}
     for name, unit in CARRIAGE_PARAMETERS.items():
-        full = f"captive.{name}"
+        full = parameter_name(CARRIAGE, name)
         # a carriage at rest would divide by zero in the pure-yaw track angle: 1 m/s until a test sets it
         default = 1.0 if name == "speed" else 0.0
-        out[name] = params.symbol(full) if full in params.names else params.add(full, default, unit)
+        out[name] = params.symbol(full) if full in params.names else params.add(
+            full, default, unit, source="the captive programme's tests (set by each test)")
     return out
 
 
@@ -66,7 +71,7 @@ class CarriageMotion(Motion):
     kind: ClassVar[str] = "carriage"
     component: int  #: 0 x, 1 y, 2 psi
 
-    def expression(self, t, params, prefix):
+    def expression(self, t, params, owner, unit):
         return carriage_path(t, carriage_symbols(params))[self.component]
 
 

@@ -16,8 +16,8 @@ import numpy as np
 
 from ..errors import ForcingError, ParameterError, ScenarioError
 from ..names import (BODY_VELOCITIES, DOF_NAMES, ENVIRONMENT, EXTRA_FORCE, FORCE_COMPONENTS, FORCE_MODELS_ATTRIBUTE,
-                     FORCING, VESSEL, force_models_attribute, forcing_force_name, motion_owner, output_name,
-                     parameter_name, prescribed_name, state_block_name, state_variable_name)
+                     FORCING, QUATERNION_GAIN, VESSEL, force_models_attribute, forcing_force_name, motion_owner,
+                     output_name, parameter_name, prescribed_name, state_block_name, state_variable_name)
 from ..scenario.spec import InitialSpec, Scenario
 from . import model_cache
 from .dynamics import fictitious_force, free_acceleration, generalised_mass, total_mass
@@ -42,6 +42,7 @@ from .kinematics import (
     position_rate,
     quaternion_from_euler,
     rotation_body_to_ned,
+    yaw_angle,
 )
 from .parameters import ParameterTable, Parameters
 
@@ -489,11 +490,11 @@ class ShipModel:
         rho = p.add(parameter_name(ENVIRONMENT, "water_density"), env.rho, "kg/m^3", {"positive": True})
         g = p.add("environment.gravity", env.g, "m/s^2", {"positive": True})
         sim = scenario.simulation
-        k_q = p.add("numerics.quaternion_gain", quaternion_gain(sim.quaternion_gain, sim.solver == "rk4"), "1/s",
+        k_q = p.add(QUATERNION_GAIN, quaternion_gain(sim.quaternion_gain, sim.solver == "rk4"), "1/s",
                     {"nonnegative": True})
         p.claim(VESSEL, _vessel_source)
         p.claim(ENVIRONMENT, lambda name: name)
-        p.claim("numerics.quaternion_gain", lambda name: "simulation.quaternion_gain")
+        p.claim(QUATERNION_GAIN, lambda name: "simulation.quaternion_gain")
         q = normalised(X[3:7])
         ctx = ForceContext(t=self.t, X=X, V=V, q=q, R=rotation_body_to_ned(q), euler=euler_angles(q),
                            trig=euler_trig(q), r_G=r_G, mass=m, rho=rho, g=g)
@@ -674,6 +675,16 @@ class ShipModel:
     def vessel_parameter(self, key: str, index: int | tuple[int, ...] | None = None) -> int:
         """The index in p of a vessel parameter: `vessel_parameter("mass")`, `vessel_parameter("cog", 2)`."""
         return self.parameters.index(parameter_name(VESSEL, key, index))
+
+    def heading(self, s):
+        """Eq. 3: the heading psi of states, from the normalised attitude quaternion: CasADi states one per column
+        (a symbolic expression, for an NLP), or numpy states one per row (continuous in time, as in results)."""
+        att = self.states.attitude.indices
+        f = ca.Function("heading", [self.s], [yaw_angle(normalised(self.s[att]))])
+        if isinstance(s, (ca.SX, ca.MX, ca.DM)):
+            return f.map(s.size2())(s)
+        rows = np.atleast_2d(np.asarray(s, float))
+        return np.unwrap(np.asarray(f.map(rows.shape[0])(rows.T)).ravel())
 
     def channel_index(self, name: str) -> int:
         for k, ch in enumerate(self.channels):

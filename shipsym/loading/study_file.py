@@ -5,6 +5,7 @@ import re
 from collections.abc import Mapping
 from pathlib import Path
 
+from ..names import key_path
 from ..errors import ScenarioError
 from ..scenario.schema import Node
 from ..scenario.spec import Scenario
@@ -47,7 +48,7 @@ def load_ship(top: Node, key: str = "ship", overridden: Mapping[str, str] | None
                 raise ScenarioError(node.sub(k), f"expected YAML paths (text) as keys; got {path!r}")
             for pattern, reason in (overridden or {}).items():
                 if fnmatch.fnmatchcase(path, pattern):
-                    raise ScenarioError(f"{node.sub(k)}.{path}", f"this edit would change nothing: {reason}")
+                    raise ScenarioError(key_path(node.sub(k), path), f"this edit would change nothing: {reason}")
     both = sorted(set(edits["set"]) & set(edits["add"]))
     if both:
         raise ScenarioError(node.sub("add"), f"{', '.join(both)}: both set and added; give each key once")
@@ -67,5 +68,5 @@ def _edit_error(exc: ScenarioError, node: Node, edits: dict[str, dict], ship_fil
         for path in paths:
             first, last = re.split(r"[.\[]", path, maxsplit=1)[0], path.rsplit(".", 1)[-1]
             if exc.path.split(".")[0].split("[")[0] == first and (exc.path.endswith(f".{last}") or exc.path == path):
-                return ScenarioError(f"{node.sub(kind)}.{path}", exc.message)
+                return ScenarioError(key_path(node.sub(kind), path), exc.message)
     return ScenarioError(f"{ship_file.name}: {exc.path}", exc.message)

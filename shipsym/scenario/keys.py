@@ -12,6 +12,7 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from ..names import key_path
 from .units import DIMENSIONS
 
 #: the SI unit of a value read with a dimension, as the reference prints it
@@ -130,7 +131,7 @@ class KeyTable(Mapping[str, Key]):
         """What the table lacks (a meaning, the reason of a default), as lines naming the key."""
         out = []
         for name, key in self.entries.items():
-            where = f"{path}{self.title}.{name}"
+            where = key_path(f"{path}{self.title}", name)
             if not key.meaning.strip():
                 out.append(f"{where}: no meaning")
             if not key.required and key.default is not None and not key.why_default.strip():

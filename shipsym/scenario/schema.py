@@ -5,6 +5,7 @@ import difflib
 from pathlib import Path
 from typing import Any
 
+from ..names import key_path
 from ..errors import ScenarioError
 from .keys import KeyTable
 from .units import DIMENSIONS, FroudeScaling, check_range, parse_number, parse_quantity
@@ -64,7 +65,7 @@ class Node:
     def sub(self, key: str) -> str:
         if key in self.origins:
             return self.origins[key]
-        return f"{self.path}.{key}" if self.path else key
+        return key_path(self.path, key)
 
     def expect(self, *keys: str) -> None:
         """Declare keys this node's reader will read (a missing one is then reported missing, not as a

@@ -8,6 +8,7 @@ from typing import Any
 
 import yaml
 
+from ..names import key_path
 from ..errors import ScenarioError
 
 
@@ -30,7 +31,7 @@ def _refuse_duplicate_keys(node: yaml.Node, path: str, seen_nodes: set[int] | No
         seen: set[str] = set()
         for key_node, value_node in node.value:
             key = str(key_node.value)
-            sub = f"{path}.{key}" if path else key
+            sub = key_path(path, key)
             if key in seen:
                 raise ScenarioError(sub, f"given twice (line {key_node.start_mark.line + 1})")
             seen.add(key)
@@ -107,7 +108,7 @@ def key_lines(text: str) -> dict[str, int]:
     def walk(node, path: str) -> None:
         if isinstance(node, yaml.MappingNode):
             for key_node, value_node in node.value:
-                sub = f"{path}.{key_node.value}" if path else str(key_node.value)
+                sub = key_path(path, str(key_node.value))
                 out.setdefault(sub, key_node.start_mark.line + 1)
                 walk(value_node, sub)
         elif isinstance(node, yaml.SequenceNode):

@@ -43,6 +43,20 @@ def rk4_step(model: ShipModel) -> ca.Function:
                        ["s", "t0", "dt", "p", "d"], ["s_next"], {"cse": True})
 
 
+def rk4_steps(model: ShipModel, n: int) -> ca.Function:
+    """n RK4 steps of h / n from s: (s, t0, h, p, d) -> s(t0 + h), the steps' counter of `rk4_step` inside (an
+    SX function for a model small enough to inline, as the optimal-control layer differentiates it)."""
+    step = rk4_step(model)
+    S = ca.SX if step.is_a("SXFunction") else ca.MX
+    s, t0, h = S.sym("s", model.n_states), S.sym("t0"), S.sym("h")
+    p, d = S.sym("p", model.parameters.size), S.sym("d", model.derived.numel_out())
+    sa = ca.vertcat(s, 0)
+    for _ in range(n):
+        sa = step(sa, t0, h / n, p, d)
+    return ca.Function(f"rk4_steps_{n}", [s, t0, h, p, d], [sa[:model.n_states]], ["s", "t0", "h", "p", "d"],
+                       ["s_next"], {"cse": True})
+
+
 #: the widest single mapaccum of RK4 steps: CasADi keeps every iteration's work (about 30 kB a step for the
 #: KVLCC2), so longer runs of steps between two outputs are nested loops of at most this many
 REPEAT_WIDTH = 64

@@ -12,6 +12,7 @@ import numpy as np
 
 from ..core.model import ShipModel, quaternion_gain
 from ..errors import SolverError
+from ..names import QUATERNION_GAIN
 from ..scenario.initial import parse_initial
 from ..scenario.spec import InitialSpec
 from .base import (
@@ -207,7 +208,7 @@ class PreparedRun:
             raise SolverError("give parameters by name or the vector p, not both")
         p = model.parameter_values(parameters) if p is None else _parameter_vector(model, p)
         if model.simulation.quaternion_gain is None:
-            p[model.parameters.index("numerics.quaternion_gain")] = quaternion_gain(None, self.solver.fixed_step)
+            p[model.parameters.index(QUATERNION_GAIN)] = quaternion_gain(None, self.solver.fixed_step)
         return p
 
     def run(self, *, parameters: Mapping[str, float] | None = None, p: np.ndarray | None = None,

@@ -13,6 +13,11 @@ import numpy as np
 from ..core.model import quaternion_gain
 from ..scenario.spec import Scenario
 
+#: this ship's own layout of the state s = [x y z | qr qi qj qk | u v w p q r] (it does not ask the model's)
+POSE = slice(0, 7)  #: position and attitude quaternion
+ATTITUDE = slice(3, 7)  #: the quaternion, in s and in the pose alike
+VELOCITY = slice(7, 13)  #: u v w of G and p q r, body axes
+
 
 def _skew(a: np.ndarray) -> np.ndarray:
     return np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
@@ -65,7 +70,7 @@ class NumpyShip:
         self.k_q = quaternion_gain(sc.simulation.quaternion_gain, sc.simulation.solver == "rk4")
 
     def forces(self, t: float, X: np.ndarray, V: np.ndarray) -> np.ndarray:
-        q = X[3:7] / np.linalg.norm(X[3:7])
+        q = X[ATTITUDE] / np.linalg.norm(X[ATTITUDE])
         R = _rotation(q)
         phi, theta, psi = _euler(q)
         tau = np.zeros(6)
@@ -129,8 +134,8 @@ class NumpyShip:
 
     def rhs(self, t: float, s: np.ndarray, prescribed=None) -> np.ndarray:
         """s_dot; `prescribed(t)` -> (forced indices, Xi_hat_ddot) and `T_tau_mu` switch on the forcing."""
-        X, V = s[:7], s[7:13]
-        q = X[3:7] / np.linalg.norm(X[3:7])
+        X, V = s[POSE], s[VELOCITY]
+        q = X[ATTITUDE] / np.linalg.norm(X[ATTITUDE])
         w = V[3:]
         fict = np.concatenate([-self.m * np.cross(w, V[:3]), -np.cross(w, self.I @ w)])
         V_dot = self.M_T_inv @ (self.forces(t, X, V) + fict)
@@ -145,6 +150,6 @@ class NumpyShip:
             target[list(forced)] = xi_dd
             Y = np.linalg.solve(W, target - A @ V_dot - B)
             V_dot = V_dot + self.M_T_inv @ (fc.T_tau_mu @ Y[len(free):])
-        q_raw = X[3:7]
+        q_raw = X[ATTITUDE]
         q_dot = 0.5 * _T_qw(q_raw) @ w + self.k_q * (1 - q_raw @ q_raw) * q_raw
         return np.concatenate([_rotation(q) @ _T_PG(self.rg) @ V, q_dot, V_dot])

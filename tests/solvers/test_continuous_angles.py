@@ -50,3 +50,30 @@ def test_unwrapping_is_exact_and_idempotent(turn):
     # what is not a continuous angle is untouched: the rudder angle, the drift angle
     others = [j for j, ch in enumerate(model.channels) if not ch.continuous]
     np.testing.assert_array_equal(again[:, others], raw[:, others])
+
+
+def test_the_models_heading_of_states_is_the_results_psi(turn):
+    """`model.heading`: the one public heading of states (the optimal-control layer's nodes and its result),
+    numpy rows continuous as the result's psi, CasADi columns the wrapped values."""
+    import casadi as ca
+
+    model = turn.model
+    np.testing.assert_allclose(model.heading(turn.states), turn["psi"], rtol=0, atol=1e-12)
+    columns = ca.DM(turn.states[::200].T)
+    np.testing.assert_allclose(np.asarray(model.heading(columns)).ravel(), turn["psi_wrapped"][::200], atol=1e-12)
+
+
+def test_rk4_steps_are_the_augmented_steps_with_the_counter_inside(towed_box):
+    import casadi as ca
+
+    from shipsym.extend import rk4_step, rk4_steps
+
+    p = towed_box.parameter_values()
+    d = towed_box.derived(p)
+    s = towed_box.initial_state(p)
+    step, sa = rk4_step(towed_box), ca.DM(np.append(s, 0.0))
+    for _ in range(4):
+        sa = step(sa, 1.0, 0.25, p, d)
+    np.testing.assert_array_equal(np.asarray(rk4_steps(towed_box, 4)(s, 1.0, 1.0, p, d)).ravel(),
+                                  np.asarray(sa[:-1]).ravel())
+    assert float(sa[-1]) == 4.0
