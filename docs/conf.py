@@ -1,7 +1,7 @@
 """Sphinx configuration of the shipsym documentation (`python -m sphinx -W -b html docs docs/_build/html`).
 
 The force-model pages, the scenario-file reference, the API list and the output table are generated from the
-code (`shipsym/loading/reference_pages.py`), committed, and rewritten at each build when the code changed; the
+code (`shipsym/reference_pages.py`), committed, and rewritten at each build when the code changed; the
 gallery runs `scenarios/examples/*.py` and shows the figures they make.
 """
 from __future__ import annotations
@@ -60,9 +60,9 @@ def _literal_docstring(app, what, name, obj, options, lines) -> None:
         lines[:] = ["::", ""] + ["    " + line for line in lines] + [""]
 
 
-# --- pages generated from the code (committed; tests/loading/test_reference_pages.py checks them) ---------------
+# --- pages generated from the code (committed; tests/test_reference_pages.py checks them) ---------------
 
-from shipsym.loading.reference_pages import write_reference_pages  # noqa: E402
+from shipsym.reference_pages import write_reference_pages  # noqa: E402
 
 write_reference_pages(DOCS)
 

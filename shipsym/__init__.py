@@ -27,10 +27,36 @@ contract.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from .errors import (AnalysisError, DivergenceError, ExportError, ForcingError, ParameterError, ScenarioError,
                      ShipsymError, SolverError, VariableError)
 from .lazy import lazy_exports
 from .version import __version__
+
+if TYPE_CHECKING:  # the same names, explicit for IDEs, type checkers and Sphinx (a test keeps them equal)
+    from .analysis.equilibrium import self_propulsion_point, solve_equilibrium
+    from .analysis.manoeuvres import indices as manoeuvre_indices
+    from .analysis.polar import compute_polar, load_polar_spec
+    from .analysis.sensitivity import sensitivities
+    from .analysis.stability import analyse_stability, linearisations as linearise
+    from .analysis.sweep import load_sweep_spec, sweep
+    from .analysis.uncertainty import propagate
+    from .captive.identify import identify
+    from .captive.measured import read_measured
+    from .captive.programme import load_captive_spec
+    from .captive.run import run_programme as run_captive
+    from .core.model import ShipModel
+    from .estimate.particulars import read_particulars
+    from .estimate.vessel import estimate_vessel, vessel_file_text
+    from .fmi.export import export_fmu, FmuOptions
+    from .io.plotting import captive_figure, polar_figure, run_figure, spiral_figure
+    from .loading.scenario_file import load_scenario, parse_scenario
+    from .scenario.spec import Scenario
+    from .solvers.base import SimulationResult
+    from .solvers.simulate import prepare, PreparedRun, simulate
+    from .studies.vessel_check import check_vessel
+    from . import solvers
 
 #: the core of the API, imported on first use too (`import shipsym` does not load CasADi: `shipsym --help` and
 #: an extension's command registration stay quick)
@@ -79,24 +105,48 @@ __getattr__ = lazy_exports("shipsym", globals(), {**_CORE, **_STUDIES})
 
 
 __all__ = [
+    "__version__",
+    "analyse_stability",
     "AnalysisError",
+    "captive_figure",
+    "check_vessel",
+    "compute_polar",
     "DivergenceError",
+    "estimate_vessel",
+    "export_fmu",
     "ExportError",
+    "FmuOptions",
     "ForcingError",
+    "identify",
+    "linearise",
+    "load_captive_spec",
+    "load_polar_spec",
+    "load_scenario",
+    "load_sweep_spec",
+    "manoeuvre_indices",
     "ParameterError",
+    "parse_scenario",
+    "polar_figure",
+    "prepare",
     "PreparedRun",
+    "propagate",
+    "read_measured",
+    "read_particulars",
+    "run_captive",
+    "run_figure",
     "Scenario",
     "ScenarioError",
+    "self_propulsion_point",
+    "sensitivities",
     "ShipModel",
     "ShipsymError",
-    "SimulationResult",
-    "SolverError",
-    "VariableError",
-    "__version__",
-    "load_scenario",
-    "parse_scenario",
-    "prepare",
     "simulate",
+    "SimulationResult",
+    "solve_equilibrium",
+    "SolverError",
     "solvers",
-    *_STUDIES,
+    "spiral_figure",
+    "sweep",
+    "VariableError",
+    "vessel_file_text",
 ]

@@ -195,9 +195,9 @@ def test_readme_own_ship_commands_run(tmp_path, capsys):
 
 #: shipsym's domain packages, lowest first: each imports only packages before it (lazy imports included), along
 #: the data path scenario records → the equations and the force-model contract → files and results → hydrodynamic
-#: data → force models → solvers → the scenario loader → analyses → the towing tank → the studies (the independent
-#: numpy ship of `verification/` reads the records and the quaternion gain); the top-level modules (errors,
-#: parallel work, plug-ins, the CLI) sit beside them and may not close a cycle either
+#: data → force models → solvers → the scenario loader → analyses → the towing tank → the studies → the commands
+#: (the independent numpy ship of `verification/` reads the records and the quaternion gain); the top-level
+#: modules (errors, parallel work, plug-ins, the CLI) sit beside them and may not close a cycle either
 LAYERS = (
     "shipsym.scenario",
     "shipsym.core",
@@ -212,6 +212,7 @@ LAYERS = (
     "shipsym.analysis",
     "shipsym.captive",
     "shipsym.studies",
+    "shipsym.commands",
 )
 
 
@@ -366,3 +367,41 @@ def test_import_and_help_do_not_load_the_numerics():
              "print(sorted(m for m in ('casadi', 'xarray', 'pint', 'matplotlib') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", probe], cwd=ROOT, capture_output=True, text=True, check=True)
     assert out.stdout.strip().splitlines()[-1] == "[]"
+
+
+def test_the_public_api_is_written_out_as_the_lazy_table_exports_it():
+    """`shipsym/__init__.py` names every export twice, for two readers: the lazy table (what `import shipsym`
+    resolves on first use) and the explicit imports under TYPE_CHECKING (what IDEs, type checkers and Sphinx
+    read); both give the same objects, and `__all__` lists exactly them."""
+    import shipsym
+
+    tree = ast.parse((ROOT / "shipsym" / "__init__.py").read_text())
+    block = next(n for n in tree.body if isinstance(n, ast.If) and getattr(n.test, "id", "") == "TYPE_CHECKING")
+    written = {}
+    for node in block.body:
+        module = _resolve("shipsym", True, node)
+        for alias in node.names:
+            written[alias.asname or alias.name] = (module, alias.name)
+    errors = {n for n in dir(shipsym.errors) if n.endswith("Error")}
+    assert set(written) | errors | {"__version__"} == set(shipsym.__all__)
+    for name, (module, attr) in written.items():
+        import importlib
+
+        target = importlib.import_module(module)
+        expected = getattr(target, attr) if hasattr(target, attr) else importlib.import_module(f"{module}.{attr}")
+        assert getattr(shipsym, name) is expected, name
+
+
+def test_every_command_is_a_module_and_extend_does_not_import_the_command_line():
+    """The parser is assembled from `shipsym/commands/<name>.py` (each `register(sub)`), and the names an
+    extension builds on do not come from `cli.py` (whose parser imports the extension's commands)."""
+    from shipsym.cli import build_parser
+    from shipsym.commands import COMMANDS
+
+    assert sorted(COMMANDS) == sorted(p.stem for p in (ROOT / "shipsym" / "commands").glob("*.py")
+                                      if p.stem not in ("__init__", "common"))
+    sub = next(a for a in build_parser(plugins=False)._subparsers._group_actions if a.dest == "command")
+    assert list(sub.choices) == list(COMMANDS)
+    extend = (ROOT / "shipsym" / "extend.py").read_text()
+    assert "shipsym.cli" not in extend
+    assert len((ROOT / "shipsym" / "cli.py").read_text().splitlines()) < 200

@@ -26,9 +26,9 @@ from ..solvers.base import TimeGrid
 from ..solvers.rk4 import MAX_STEPS_PER_OUTPUT, RK4
 from ..solvers.simulate import PreparedRun, prepare
 from ..io.results import result_attributes
-from .carriage import captive_scenario
+from .carriage import CARRIAGE, captive_scenario
 from .programme import MEAN_FRACTION, CaptiveSpec, CaptiveTest, load_captive_spec
-from ..names import EXTRA_FORCE, force_output_names, output_name
+from ..names import EXTRA_FORCE, force_output_names, output_name, parameter_name
 
 #: the time series kept for every test (model outputs and states), beside the hydrodynamic force
 SERIES = ("x", "y", "psi", "u", "v", "r", "z", "theta", "phi")
@@ -72,7 +72,7 @@ class CaptiveRig:
 
     def parameters(self, test: CaptiveTest) -> np.ndarray:
         m = self.model
-        values = {f"captive.{k}": v for k, v in test.carriage(self.spec.length).items()}
+        values = {parameter_name(CARRIAGE, k): v for k, v in test.carriage(self.spec.length).items()}
         rudder, propeller = m.control("rudder", "command_angle"), m.control("propeller", "speed")
         if rudder is not None:
             values[rudder.name] = test.rudder_angle

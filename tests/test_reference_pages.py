@@ -7,16 +7,16 @@ from pathlib import Path
 import pytest
 
 from shipsym.forces.registry import REGISTRY
-from shipsym.loading.reference_pages import reference_pages
+from shipsym.reference_pages import reference_pages
 
-DOCS = Path(__file__).resolve().parents[2] / "docs"
+DOCS = Path(__file__).resolve().parents[1] / "docs"
 PAGES = reference_pages(DOCS)
 
 
 @pytest.mark.parametrize("page", sorted(PAGES))
 def test_the_committed_page_is_the_generated_one(page):
     assert (DOCS / page).read_text() == PAGES[page], "regenerate: python -c 'from pathlib import Path; " \
-        "from shipsym.loading.reference_pages import write_reference_pages; write_reference_pages(Path(\"docs\"))'"
+        "from shipsym.reference_pages import write_reference_pages; write_reference_pages(Path(\"docs\"))'"
 
 
 def test_every_model_has_a_page_and_a_line_in_the_force_models_guide():

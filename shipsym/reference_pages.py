@@ -1,6 +1,6 @@
 """The documentation's reference pages generated from the code: each force model's page (its module's equations
 and its key table), the scenario-file reference, the list of exported API names and the output variables of a
-manoeuvre. They are committed (a clone shows them; `tests/loading/test_reference_pages.py` checks them equal to
+manoeuvre. They are committed (a clone shows them; `tests/test_reference_pages.py` checks them equal to
 the code) and rewritten by the documentation build when the code changes."""
 from __future__ import annotations
 
@@ -14,8 +14,8 @@ MODELS_END = "<!-- end of the generated list -->"
 
 def model_pages() -> dict[str, str]:
     """`guide/models/<kind>.md` for every registered force model: summary, equations and sources, keys."""
-    from ..forces.registry import REGISTRY
-    from ..scenario.keys import KeyTable, render_markdown
+    from .forces.registry import REGISTRY
+    from .scenario.keys import KeyTable, render_markdown
 
     pages = {}
     for kind, cls in REGISTRY.items():
@@ -33,7 +33,7 @@ def model_pages() -> dict[str, str]:
 
 def models_list() -> str:
     """The list of every registered force model with a link to its page, for `guide/force_models.md`."""
-    from ..forces.registry import REGISTRY
+    from .forces.registry import REGISTRY
 
     lines = [MODELS_BEGIN, "", "Every model, with its page (equations, sources, keys):", ""]
     lines += [f"- [`{kind}`](models/{kind}.md): {' '.join(cls.KEYS.summary.split())}" for kind, cls in
@@ -52,7 +52,7 @@ def with_models_list(page: str) -> str:
 
 def scenario_page() -> str:
     """`reference/scenario_file.md`: the keys the scenario reader enforces."""
-    from .reference import reference
+    from .loading.reference import reference
 
     return "\n".join(["# Scenario-file reference", "",
                       "Generated from the code (`shipsym schema scenario --markdown`): the keys the scenario reader "
@@ -79,9 +79,9 @@ def api_page() -> str:
 
 def outputs_table(root: Path) -> str:
     """`reference/generated_outputs.md`: every variable of the KVLCC2 turning circle's result file."""
-    from ..core.model import ShipModel
-    from ..io.results import LONG_NAMES
-    from .scenario_file import load_scenario
+    from .core.model import ShipModel
+    from .io.results import LONG_NAMES
+    from .loading.scenario_file import load_scenario
 
     model = ShipModel(load_scenario(root / "scenarios" / "kvlcc2_turning_35_stbd.yaml"))
     rows = ["| variable | unit | meaning |", "| --- | --- | --- |"]
