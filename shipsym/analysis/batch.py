@@ -27,13 +27,13 @@ from ..core.model import ShipModel
 from ..errors import AnalysisError, DivergenceError
 from ..solvers.compiled import compile_functions
 from ..solvers.dopri5 import attempt_function, inside_segment
+from .indices import (HEADING_CHANGE_90, HEADING_CHANGE_180, TURNING_EVENTS, TURNING_INDICES, ZIGZAG_INDICES, across,
+                      along)
 
 #: step attempts per call for every case
 ATTEMPTS = 64
 #: regula-falsi iterations locating an event on a step's continuous extension
 EVENT_ITERATIONS = 6
-#: the turning indices the batch gives, in the order of its output rows
-INDICES = ("advance", "transfer", "tactical_diameter", "time_to_90", "time_to_180", "speed_ratio")
 #: the accumulated events per case: executed, psi0, x0, y0, speed0, dpsi, found90, t90, along90, across90,
 #: found180, t180, across180
 N_EVENTS = 13
@@ -99,19 +99,19 @@ def event_function(model: ShipModel, locate_events: bool = True) -> ca.Function:
         out += [ev[k] for k in range(6, N_EVENTS)]
         return ca.Function("turn_events_none", [ev, t, h, x, r, accepted, t_exec, sign, lpp], [ca.vertcat(*out)],
                            {"cse": True})
-    for level, first in ((np.pi / 2, 6), (np.pi, 10)):
+    for level, first in zip(TURNING_EVENTS, (6, 10)):
         found = ev[first]
         crossing = ca.logic_and(counting, ca.logic_and(found < 0.5, dpsi_n >= level))
         theta = locate(level)
         xe = _dense(x, r2, r3, r4, r5, theta)
         dx, dy = xe[pos][0] - x0, xe[pos][1] - y0
-        along, across = dx * c0 + dy * s0, sign * (dy * c0 - dx * s0)
+        along_, across_ = along(dx, dy, c0, s0), across(dx, dy, c0, s0, sign)
         out.append(ca.if_else(crossing, 1, found))
         out.append(ca.if_else(crossing, t + theta * h - t_exec, ev[first + 1]))
         if first == 6:
-            out += [ca.if_else(crossing, along / lpp, ev[8]), ca.if_else(crossing, across / lpp, ev[9])]
+            out += [ca.if_else(crossing, along_ / lpp, ev[8]), ca.if_else(crossing, across_ / lpp, ev[9])]
         else:
-            out.append(ca.if_else(crossing, across / lpp, ev[12]))
+            out.append(ca.if_else(crossing, across_ / lpp, ev[12]))
     return ca.Function("turn_events", [ev, t, h, x, r, accepted, t_exec, sign, lpp], [ca.vertcat(*out)],
                        {"cse": True})
 
@@ -125,8 +125,8 @@ def crossing_due(model: ShipModel) -> ca.Function:
     psi = lambda s: yaw_angle(s[att] / ca.norm_2(s[att]))  # noqa: E731
     dpsi_n = ev[5] + sign * _wrap(psi(x + r[:ns]) - psi(x))
     due = ca.logic_and(ca.logic_and(accepted > 0, ev[0] > 0.5),
-                       ca.logic_or(ca.logic_and(ev[6] < 0.5, dpsi_n >= np.pi / 2),
-                                   ca.logic_and(ev[10] < 0.5, dpsi_n >= np.pi)))
+                       ca.logic_or(ca.logic_and(ev[6] < 0.5, dpsi_n >= HEADING_CHANGE_90),
+                                   ca.logic_and(ev[10] < 0.5, dpsi_n >= HEADING_CHANGE_180)))
     return ca.Function("crossing_due", [ev, x, r, accepted, sign], [due])
 
 
@@ -211,7 +211,7 @@ class BatchResult:
     names: tuple[str, ...]
     rows: np.ndarray
     indices: np.ndarray  #: cases x labels
-    labels: tuple[str, ...]  #: the indices' names (INDICES or ZIGZAG_INDICES)
+    labels: tuple[str, ...]  #: the indices' names (TURNING_INDICES or ZIGZAG_INDICES)
     steps: np.ndarray  #: accepted steps per case
     calls: int
     wall_time: float  #: s, the compiled calls
@@ -239,7 +239,7 @@ class TurningBatch:
         self.atol = sim.atol if atol is None else atol
         self.lpp = model.scenario.vessel.particular("lpp", "vessel")
         self.command = model.control("rudder", "command_angle")
-        self.indices = INDICES
+        self.indices = TURNING_INDICES
         one = batch_attempt_function(model, self.t_end)
         loop = one.mapaccum("batch_attempts", ATTEMPTS)
         c = ca.MX.sym("c", one.size1_in(0))
@@ -268,7 +268,7 @@ class TurningBatch:
         sign = np.sign(P[self.command.index, :]) if self.command else np.ones(len(rows))
         sign[sign == 0] = 1.0
         first = min(1e-3 * (self.t_end - self.t0), float(t_exec.min()) - self.t0)
-        out = np.full((len(rows), len(INDICES)), np.nan)
+        out = np.full((len(rows), len(TURNING_INDICES)), np.nan)
         steps = np.zeros(len(rows), dtype=int)
         calls, wall = 0, 0.0
         for start in range(0, len(rows), self.batch):
@@ -307,13 +307,12 @@ class TurningBatch:
             out[sl, 3] = np.where(found90, ev[7], np.nan)
             out[sl, 4] = np.where(found180, ev[11], np.nan)
             out[sl, 5] = final / ev[4]
-        return BatchResult(tuple(names), rows, out, INDICES, steps, calls, wall, self.code)
+        return BatchResult(tuple(names), rows, out, TURNING_INDICES, steps, calls, wall, self.code)
 
 
 # -- zig-zags: the reversals located as events ------------------------------------------------------------------
 
 #: the zig-zag indices the batch gives, in the order of its output rows (deg, deg, deg, s)
-ZIGZAG_INDICES = ("rudder_angle", "first_overshoot", "second_overshoot", "length_time")
 
 
 def _heading_rate(model: ShipModel, s):

@@ -25,96 +25,11 @@ from ..errors import AnalysisError, ScenarioError
 from ..scenario.spec import Scenario
 from ..solvers.base import MAX_CHUNK, TimeGrid
 from ..solvers.rk4 import rk4_chunk_function
-from .batch import ZIGZAG_INDICES, refuse_initial_state_parameters, zigzag_command, zigzag_sensitivities
+from .batch import refuse_initial_state_parameters, zigzag_command, zigzag_sensitivities
+from .indices import TURNING_INDICES, ZIGZAG_INDICES, Dual, turning_values
 #: the turning indices this module differentiates through the RK4 run (a zig-zag's overshoots are differentiated
 #: through the batch integrator, which locates the reversals the RK4 run decides between steps)
-TURNING = ("advance", "transfer", "tactical_diameter", "time_to_90", "time_to_180", "speed_ratio")
-
-
-@dataclass(frozen=True)
-class Dual:
-    """Values and their derivatives with respect to the parameters theta (last axis of `grad`)."""
-
-    value: np.ndarray
-    grad: np.ndarray
-
-    def __getitem__(self, k) -> "Dual":
-        return Dual(self.value[k], self.grad[k])
-
-    def __sub__(self, other: "Dual") -> "Dual":
-        return Dual(self.value - other.value, self.grad - other.grad)
-
-    def __add__(self, other: "Dual") -> "Dual":
-        return Dual(self.value + other.value, self.grad + other.grad)
-
-    def scale(self, c: float) -> "Dual":
-        return Dual(c * self.value, c * self.grad)
-
-    def times(self, other: "Dual") -> "Dual":
-        return Dual(self.value * other.value, self.grad * other.value[..., None] + self.value[..., None] * other.grad)
-
-
-def cos_sin(angle: Dual) -> tuple[Dual, Dual]:
-    c, s = np.cos(angle.value), np.sin(angle.value)
-    return Dual(c, -s[..., None] * angle.grad), Dual(s, c[..., None] * angle.grad)
-
-
-def crossing(t: np.ndarray, f: Dual, level: float) -> tuple[int, Dual]:
-    """The first crossing of `level` by f on the grid t: the interval index i and the weight w (a Dual) of the
-    linear interpolation between t_i and t_{i+1} (the event, with its implicit-function derivative)."""
-    idx = np.nonzero((f.value[:-1] - level) * (f.value[1:] - level) <= 0)[0]
-    if len(idx) == 0:
-        raise AnalysisError(f"no crossing of {np.degrees(level):g} deg of heading change: not a complete turn")
-    i = int(idx[0])
-    df = f.value[i + 1] - f.value[i]
-    w = (level - f.value[i]) / df
-    dw = (-f.grad[i] * df - (level - f.value[i]) * (f.grad[i + 1] - f.grad[i])) / df**2
-    return i, Dual(np.asarray(w), dw)
-
-
-def at_event(g: Dual, i: int, w: Dual) -> Dual:
-    """g at the event between grid points i and i + 1 (linear interpolation, as the indices are defined)."""
-    step = g[i + 1] - g[i]
-    return Dual(g.value[i] + w.value * step.value, g.grad[i] + w.grad * step.value + w.value * step.grad)
-
-
-def norm2(a: Dual, b: Dual) -> Dual:
-    r = np.hypot(a.value, b.value)
-    return Dual(r, (a.value[..., None] * a.grad + b.value[..., None] * b.grad) / r[..., None])
-
-
-def turning_indices_dual(t: np.ndarray, x: Dual, y: Dual, psi: Dual, u: Dual, v: Dual, command: np.ndarray,
-                         lpp: float) -> dict[str, Dual]:
-    """The turning-circle indices of `manoeuvre_indices` (advance, transfer, tactical diameter in Lpp, times
-    to 90 and 180 deg, speed ratio), each with its derivatives."""
-    i0 = int(np.argmax(np.abs(command) > 1e-9))
-    sign = float(np.sign(command[i0]) or 1.0)
-    psi = Dual(np.unwrap(psi.value), psi.grad)  # the 2 pi jumps are constants: no derivative
-    c, s = cos_sin(psi[i0])
-    dx, dy = x - Dual(np.full_like(x.value, x.value[i0]), np.broadcast_to(x.grad[i0], x.grad.shape)), \
-        y - Dual(np.full_like(y.value, y.value[i0]), np.broadcast_to(y.grad[i0], y.grad.shape))
-    cb = Dual(np.broadcast_to(c.value, dx.value.shape), np.broadcast_to(c.grad, dx.grad.shape))
-    sb = Dual(np.broadcast_to(s.value, dx.value.shape), np.broadcast_to(s.grad, dx.grad.shape))
-    along = dx.times(cb) + dy.times(sb)
-    across = (dy.times(cb) - dx.times(sb)).scale(sign)
-    dpsi = (psi - Dual(np.full_like(psi.value, psi.value[i0]), np.broadcast_to(psi.grad[i0], psi.grad.shape)))
-    dpsi = dpsi.scale(sign)
-    tail = slice(i0, None)
-    i90, w90 = crossing(t[tail], dpsi[tail], np.pi / 2)
-    i180, w180 = crossing(t[tail], dpsi[tail], np.pi)
-    i90, i180 = i90 + i0, i180 + i0
-    h = t[1] - t[0]
-    speed = norm2(u, v)
-    out = {
-        "advance": at_event(along, i90, w90).scale(1 / lpp),
-        "transfer": at_event(across, i90, w90).scale(1 / lpp),
-        "tactical_diameter": at_event(across, i180, w180).scale(1 / lpp),
-        "time_to_90": Dual(np.asarray(t[i90] - t[i0] + w90.value * h), w90.grad * h),
-        "time_to_180": Dual(np.asarray(t[i180] - t[i0] + w180.value * h), w180.grad * h),
-        "speed_ratio": Dual(np.asarray(speed.value[-1] / speed.value[i0]),
-                            speed.grad[-1] / speed.value[i0] - speed.value[-1] * speed.grad[i0] / speed.value[i0] ** 2),
-    }
-    return out
+TURNING = TURNING_INDICES
 
 
 @dataclass(frozen=True)
@@ -338,7 +253,7 @@ def sensitivities(scenario: Scenario | ShipModel, of: Sequence[str], wrt: Sequen
     if turning:
         pick = {name: Dual(Z[rows[name]], dZ[rows[name]]) for name in ("x", "y", "psi", "u", "v")}
         command = Z[rows["command"]]
-        found = turning_indices_dual(t, pick["x"], pick["y"], pick["psi"], pick["u"], pick["v"], command, lpp)
+        found = turning_values(t, pick["x"], pick["y"], pick["psi"], pick["u"], pick["v"], command, lpp)
     for q in of:
         if "@" in q:
             var, k = at.pop(0)
@@ -354,7 +269,7 @@ def sensitivities(scenario: Scenario | ShipModel, of: Sequence[str], wrt: Sequen
 
 def quantity_units(model: ShipModel, of: Sequence[str]) -> tuple[str, ...]:
     """The unit of each quantity: a manoeuvre index's (Lpp, s, deg, 1), a variable's SI unit at a time."""
-    from .manoeuvres import INDEX_UNITS
+    from .indices import INDEX_UNITS
 
     unit_of = dict(zip(model.state_names, model.state_units)) | {c.name: c.unit for c in model.channels}
     return tuple(unit_of.get(q.partition("@")[0], "") if "@" in q else INDEX_UNITS.get(q, "") for q in of)

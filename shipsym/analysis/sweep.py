@@ -23,7 +23,8 @@ from ..scenario.spec import Scenario
 from ..scenario.units import parse_quantity
 from ..scenario.yamlfile import path_argument
 from ..solvers.base import TimeGrid, memory_budget
-from .manoeuvres import INDEX_UNITS, LABELS, indices
+from .indices import INDEX_UNITS, LABELS
+from .manoeuvres import indices
 
 #: the most runs one sweep may have
 MAX_RUNS = 1_000_000

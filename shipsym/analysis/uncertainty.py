@@ -21,7 +21,8 @@ from ..core.model import ShipModel
 from ..errors import AnalysisError, DivergenceError, ScenarioError
 from ..scenario.spec import Scenario
 from ..solvers.simulate import prepare
-from .sensitivity import Dual, Sensitivities, sensitivities, turning_indices_dual
+from .indices import TURNING_INDICES, Dual, turning_values
+from .sensitivity import Sensitivities, sensitivities
 
 def covariance(std: Sequence[float], correlation: np.ndarray) -> np.ndarray:
     """The covariance matrix of standard errors and their correlation matrix."""
@@ -125,7 +126,6 @@ class Propagation:
 def _sample_values(res, of: Sequence[str], lpp: float, rudder_output: str) -> np.ndarray:
     """The quantities of one run (the turning indices as `manoeuvre_indices` defines them)."""
     t = res.t
-    empty = lambda v: Dual(np.asarray(v, float), np.zeros((len(v), 0)))  # noqa: E731 (values without gradients)
     out = []
     found = None
     for q in of:
@@ -135,8 +135,8 @@ def _sample_values(res, of: Sequence[str], lpp: float, rudder_output: str) -> np
             out.append(float(res[var][k]))
             continue
         if found is None:
-            found = turning_indices_dual(t, empty(res["x"]), empty(res["y"]), empty(res["psi"]), empty(res["u"]),
-                                         empty(res["v"]), res[rudder_output], lpp)
+            found = turning_values(t, *(Dual.constant(res[n]) for n in ("x", "y", "psi", "u", "v")),
+                                   res[rudder_output], lpp)
         out.append(float(found[q].value))
     return np.array(out)
 
@@ -241,11 +241,11 @@ def _checked(out: Propagation) -> Propagation:
 
 def _batch_samples(scenario: Scenario, of: Sequence[str], names: Sequence[str], draws: np.ndarray) -> np.ndarray:
     """The samples' turning indices by the batch integrator (NaN where a turn did not complete)."""
-    from .batch import INDICES, TurningBatch
+    from .batch import TurningBatch
 
-    missing = [q for q in of if q not in INDICES]
+    missing = [q for q in of if q not in TURNING_INDICES]
     if missing:
         raise ScenarioError("of", f"the batch gives the turning indices only, not {', '.join(missing)}: use "
                             "integrator runs")
     table = TurningBatch(ShipModel(scenario)).run(names, draws).indices
-    return table[:, [INDICES.index(q) for q in of]]
+    return table[:, [TURNING_INDICES.index(q) for q in of]]

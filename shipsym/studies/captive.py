@@ -8,7 +8,8 @@ import numpy as np
 import xarray as xr
 import yaml
 
-from ..analysis.manoeuvres import LABELS, indices
+from ..analysis.indices import LABELS
+from ..analysis.manoeuvres import indices
 from ..captive.identify import HULL_N, HULL_X, HULL_Y, Identification, identify
 from ..captive.programme import load_captive_spec
 from ..captive.run import run_programme

@@ -7,7 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.manoeuvres import LABELS, indices
+from ..analysis.indices import LABELS
+from ..analysis.manoeuvres import indices
 from ..analysis.equilibrium import self_propulsion_speed
 from ..core.model import ShipModel
 from ..estimate.particulars import read_particulars

@@ -7,7 +7,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from ..analysis.manoeuvres import LABELS, indices
+from ..analysis.indices import LABELS
+from ..analysis.manoeuvres import indices
 from ..io.plotting import save_figure
 from .common import (
     PAPER_PSI_1200,

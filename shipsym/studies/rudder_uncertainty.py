@@ -19,8 +19,9 @@ from pathlib import Path
 import numpy as np
 from scipy.stats import norm
 
-from ..analysis.batch import ZIGZAG_INDICES, ZigzagBatch
-from ..analysis.manoeuvres import zigzag_limits
+from ..analysis.batch import ZigzagBatch
+from ..analysis.indices import ZIGZAG_INDICES
+from ..analysis.indices import zigzag_limits
 from ..analysis.uncertainty import Propagation, covariance, propagate
 from ..captive.identify import identify
 from ..captive.programme import load_captive_spec

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..analysis.manoeuvres import LABELS, indices
+from ..analysis.indices import LABELS
+from ..analysis.manoeuvres import indices
 from ..core.model import ShipModel
 from ..io.results import write_netcdf
 from ..loading.scenario_file import load_scenario

@@ -7,7 +7,8 @@ import pytest
 import yaml
 
 import shipsym
-from shipsym.analysis.batch import INDICES, TurningBatch
+from shipsym.analysis.batch import TurningBatch
+from shipsym.analysis.indices import TURNING_INDICES as INDICES
 from shipsym.errors import AnalysisError, ScenarioError
 from shipsym.scenario.yamlfile import read_yaml
 
@@ -77,7 +78,8 @@ def test_zigzag_overshoots_are_the_limit_of_shipsyms_stepped_reversals():
     """shipsym's zig-zag reverses the rudder after the RK4 step that crossed the switching heading (an error of
     the order of dt); the batch locates each reversal on the dense output: its overshoots are the dt -> 0 limit
     of the stepped runs (Richardson extrapolation of dt = 0.02 s and 0.01 s)."""
-    from shipsym.analysis.batch import ZIGZAG_INDICES, ZigzagBatch
+    from shipsym.analysis.batch import ZigzagBatch
+    from shipsym.analysis.indices import ZIGZAG_INDICES
 
     sc = shipsym.load_scenario(SCENARIOS / "kvlcc2_zigzag_10_stbd.yaml")
     batch = ZigzagBatch(sc, batch=2, rtol=1e-10, atol=1e-10)

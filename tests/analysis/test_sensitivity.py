@@ -114,7 +114,8 @@ def test_command_writes_the_dataset(tmp_path, capsys):
 def test_zigzag_overshoot_derivatives_equal_central_differences():
     """A zig-zag's overshoots differentiated through the batch's DOPRI5 (reversals and extremes located as
     events, the step control included) against central differences of the batch's own runs."""
-    from shipsym.analysis.batch import ZIGZAG_INDICES, ZigzagBatch
+    from shipsym.analysis.batch import ZigzagBatch
+    from shipsym.analysis.indices import ZIGZAG_INDICES
 
     zigzag = shipsym.load_scenario(SCENARIOS / "kvlcc2_zigzag_10_stbd.yaml")
     names = ["rudder.area", "mmg_hull.N_r"]
