@@ -23,8 +23,7 @@ import numpy as np
 from ..core.model import ShipModel
 from ..errors import AnalysisError, ScenarioError
 from ..scenario.spec import Scenario
-from ..solvers.base import MAX_CHUNK, TimeGrid
-from ..solvers.rk4 import rk4_chunk_function
+from ..solvers.base import TimeGrid
 from .batch import refuse_initial_state_parameters, zigzag_command, zigzag_sensitivities
 from .indices import TURNING_INDICES, ZIGZAG_INDICES, Dual, turning_values
 #: the turning indices this module differentiates through the RK4 run (a zig-zag's overshoots are differentiated
@@ -248,7 +247,7 @@ def sensitivities(scenario: Scenario | ShipModel, of: Sequence[str], wrt: Sequen
     grid = TimeGrid.between(sim.t_start, sim.t_end, sim.output_step)
     turning, at = _quantities(of, model, grid)
     lpp = scenario.vessel.particular("lpp", "vessel")
-    t, Z, dZ, rows = _trajectory(model, grid, sim.dt, p0, index, turning, at)
+    t, Z, dZ, rows = _trajectory(model, grid, sim.dt, parameters, wrt, turning, at)
     values, grads = [], []
     if turning:
         pick = {name: Dual(Z[rows[name]], dZ[rows[name]]) for name in ("x", "y", "psi", "u", "v")}
@@ -324,57 +323,25 @@ def _zigzag_run_notes(model: ShipModel, of: Sequence[str], values: np.ndarray,
     return tuple(notes)
 
 
-def _trajectory(model: ShipModel, grid: TimeGrid, dt: float, p0: np.ndarray, index: list[int], turning: list[str],
-                at: list[tuple[str, int]]):
-    """The rows asked for at every output time and their forward sensitivities: (t, Z [m x T], dZ [m x T x n],
-    the row of each name)."""
+def _trajectory(model: ShipModel, grid: TimeGrid, dt: float, parameters: Mapping[str, float] | None,
+                wrt: Sequence[str], turning: list[str], at: list[tuple[str, int]]):
+    """The rows asked for at every output time and their forward sensitivities, through the prepared RK4 run:
+    (t, Z [m x T], dZ [m x T x n], the row of each name)."""
+    from ..solvers.rk4 import RK4
+    from ..solvers.simulate import prepare
+
     names: list[str] = []
     if turning:
         names += ["x", "y", "psi", "u", "v"]
     names += [v for v, _ in at if v not in names]
-    state_rows = {n: k for k, n in enumerate(model.state_names)}
-    channel_rows = {c.name: k for k, c in enumerate(model.channels)}
-    n = len(index)
-    theta = ca.MX.sym("theta", n)
-    p = ca.MX(ca.DM(p0))
-    for j, k in enumerate(index):
-        p[k] = theta[j]
-    every = int(round(grid.output_step / dt))
-    if abs(every * dt - grid.output_step) > 1e-9 * grid.output_step:
-        raise AnalysisError(f"dt = {dt:g} s does not divide the output step {grid.output_step:g} s")
-    n_chunks = -(-grid.n // MAX_CHUNK)
-    K = -(-grid.n // n_chunks)
-    chunk = rk4_chunk_function(model, every, K)
-    s0 = model.initial_state(p0)
-    sa = ca.MX(ca.DM(np.append(s0, 0.0)))
-    S_parts, Y_parts = [ca.MX(ca.DM(s0))], [model.outputs(grid.t0, ca.DM(s0), p)]
-    for _ in range(n_chunks):
-        out = chunk(sa, grid.t0, dt, p)
-        S_parts.append(out[0][:-1, :])
-        Y_parts.append(out[1])
-        sa = out[0][:, -1]
-    S, Y = ca.horzcat(*S_parts), ca.horzcat(*Y_parts)
-    rows_expr, rows = [], {}
-    for name in names:
-        rows[name] = len(rows_expr)
-        rows_expr.append(S[state_rows[name], :] if name in state_rows else Y[channel_rows[name], :])
     if turning:
         rudder = model.find_force("rudder")
         if rudder is None:
             raise AnalysisError("turning indices need a rudder (its commanded angle marks the execute)")
-        command = rudder.output("delta_command")
-        rows["command"] = len(rows_expr)
-        rows_expr.append(Y[channel_rows[command], :])
-    Zm = ca.vertcat(*rows_expr)[:, :grid.n + 1]
-    m, T = Zm.shape
-    flat = ca.vec(Zm.T)  # time fastest within each row
-    dflat = ca.jtimes(flat, theta, ca.DM.eye(n))
-    f = ca.Function("sensitivity", [theta], [flat, dflat])
-    v, dv = f(p0[index])
-    Z = np.array(v).reshape(m, T)
-    dZ = np.array(dv).reshape(m, T, n)
-    continuous = {c.name for c in model.channels if c.continuous}
-    for name in names:  # the values of results (a heading after a full turn is 2 pi more); the 2 pi are constants
-        if name in continuous:
-            Z[rows[name]] = np.unwrap(Z[rows[name]])
+        names.append(rudder.output("delta_command"))
+    run = prepare(model, solver=RK4(dt=dt), grid=grid, compiled=False)
+    Z, dZ = run.tangents(wrt, names, parameters=parameters)
+    rows = {name: k for k, name in enumerate(names)}
+    if turning:
+        rows["command"] = rows[names[-1]]
     return grid.times, Z, dZ, rows

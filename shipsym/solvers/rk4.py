@@ -107,6 +107,13 @@ def rk4_chunk_function(model: ShipModel, output_every: int, chunk_size: int, ste
 _LOOPS = LoopCache()
 
 
+def check_divides(every: int, output_step: float, dt: float) -> None:
+    """Refuse a step dt that does not divide the output step (`every` steps of dt between two outputs)."""
+    if abs(every * dt - output_step) > 1e-9 * output_step:
+        raise SolverError(f"dt = {dt:g} s does not divide the output step {output_step:g} s; give a dt that does "
+                          "(or change simulation.output_step)")
+
+
 def check_steps_per_output(every: int, output_step: float, dt: float) -> None:
     """Refuse a loop of more than MAX_STEPS_PER_OUTPUT RK4 steps between two outputs."""
     if every > MAX_STEPS_PER_OUTPUT:
@@ -134,20 +141,23 @@ class RK4(Solver):
         return self if self.dt is not None else replace(self, dt=sim.dt)
 
     def grid(self, sim, t_end: float) -> TimeGrid:
-        every = max(1, int(round(sim.output_step / self.dt)))
-        if abs(every * self.dt - sim.output_step) > 1e-9 * sim.output_step:
-            raise SolverError(f"dt = {self.dt:g} s does not divide the output step {sim.output_step:g} s; "
-                              "give a dt that does (or change simulation.output_step)")
+        check_divides(max(1, int(round(sim.output_step / self.dt))), sim.output_step, self.dt)
         return TimeGrid.between(sim.t_start, t_end, sim.output_step)
 
     def options(self) -> dict:
         return {"dt": self.dt}
 
-    def prepare(self, model: ShipModel, grid: TimeGrid, compiled: bool, announce=None):
+    def chunks(self, grid: TimeGrid) -> tuple[int, int, int]:
+        """(every, n_chunks, K): the RK4 steps between two outputs, the chunks of a run on `grid` and the outputs
+        of each (equal chunks: the last one computes no waste)."""
         every = int(round(grid.output_step / self.dt))
+        check_divides(every, grid.output_step, self.dt)
         check_steps_per_output(every, grid.output_step, self.dt)
         n_chunks = -(-grid.n // MAX_CHUNK)
-        K = -(-grid.n // n_chunks)  # equal chunks: the last one computes no waste
+        return every, n_chunks, -(-grid.n // n_chunks)
+
+    def prepare(self, model: ShipModel, grid: TimeGrid, compiled: bool, announce=None):
+        every, n_chunks, K = self.chunks(grid)
         part = -(-K // CHUNK_PARTS)
 
         def loop() -> list[ca.Function]:
@@ -182,4 +192,21 @@ class RK4(Solver):
                 done += size
             return Run(np.vstack(states)[:grid.n], np.vstack(outputs)[:grid.n], grid.n * every, " → ".join(codes))
 
+        def trajectory(s0: np.ndarray, p: ca.MX) -> tuple[ca.MX, ca.MX]:
+            """The same run as one CasADi expression of the parameters p: states and outputs at every output time
+            from t0 (columns), through the loop's own chunk function, for forward AD through the whole run (an
+            interpreted loop: a compiled one has no derivatives)."""
+            if compiled:
+                raise SolverError("the run's expression needs the interpreted loop: prepare(..., compiled=False)")
+            chunk = build.get("chunk")
+            sa = ca.MX(ca.DM(np.append(s0, 0.0)))
+            S_parts, Y_parts = [ca.MX(ca.DM(s0))], [model.outputs(grid.t0, ca.DM(s0), p)]
+            for _ in range(n_chunks):
+                out = chunk(sa, grid.t0, dt, p)
+                S_parts.append(out[0][:-1, :])
+                Y_parts.append(out[1])
+                sa = out[0][:, -1]
+            return ca.horzcat(*S_parts)[:, :grid.n + 1], ca.horzcat(*Y_parts)[:, :grid.n + 1]
+
+        run.trajectory = trajectory
         return run

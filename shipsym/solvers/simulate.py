@@ -5,13 +5,14 @@ from __future__ import annotations
 import sys
 import time
 from dataclasses import dataclass
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
+import casadi as ca
 import numpy as np
 
 from ..core.model import ShipModel, quaternion_gain
-from ..errors import SolverError
+from ..errors import SolverError, VariableError
 from ..names import QUATERNION_GAIN
 from ..scenario.initial import parse_initial
 from ..scenario.spec import InitialSpec
@@ -210,6 +211,43 @@ class PreparedRun:
         if model.simulation.quaternion_gain is None:
             p[model.parameters.index(QUATERNION_GAIN)] = quaternion_gain(None, self.solver.fixed_step)
         return p
+
+    def tangents(self, wrt: Sequence[str], names: Sequence[str], *, parameters: Mapping[str, float] | None = None
+                 ) -> tuple[np.ndarray, np.ndarray]:
+        """States and outputs `names` at every output time, and their exact derivatives with respect to the
+        parameters `wrt`: forward AD through the whole run of this loop (fixed-step RK4, interpreted: `prepare(...,
+        solver="rk4", compiled=False)`), from the scenario's initial state. Returns (values [names x T],
+        derivatives [names x T x wrt]); the continuous angles as in results (their 2 pi are constants)."""
+        model, grid = self.model, self.grid
+        trajectory = getattr(self.loop, "trajectory", None)
+        if trajectory is None:
+            raise SolverError(f"derivatives through the run need the fixed-step RK4; this loop is {self.solver.name}")
+        p0 = self.parameters(parameters)
+        index = [model.parameters.index(n) for n in wrt]
+        s0 = model.initial_state(p0, None, grid.t0)
+        model.check_forcing(grid.t0, s0, p0)
+        check_finite_start(model, grid.t0, s0, p0)
+        theta = ca.MX.sym("theta", len(index))
+        p = ca.MX(ca.DM(p0))
+        for j, k in enumerate(index):
+            p[k] = theta[j]
+        S, Y = trajectory(s0, p)
+        states = {n: k for k, n in enumerate(model.state_names)}
+        channels = {c.name: k for k, c in enumerate(model.channels)}
+        unknown = [n for n in names if n not in states and n not in channels]
+        if unknown:
+            raise VariableError(f"the model has no state or output {unknown[0]!r}")
+        Z = ca.vertcat(*[S[states[n], :] if n in states else Y[channels[n], :] for n in names])
+        m, T = Z.shape
+        flat = ca.vec(Z.T)  # time fastest within each row
+        values, derivatives = ca.Function("tangents", [theta], [flat, ca.jtimes(flat, theta, ca.DM.eye(len(index)))])(
+            p0[index])
+        Z, dZ = np.array(values).reshape(m, T), np.array(derivatives).reshape(m, T, len(index))
+        continuous = {c.name for c in model.channels if c.continuous}
+        for k, name in enumerate(names):
+            if name in continuous:
+                Z[k] = np.unwrap(Z[k])
+        return Z, dZ
 
     def run(self, *, parameters: Mapping[str, float] | None = None, p: np.ndarray | None = None,
             initial: Mapping[str, Any] | InitialSpec | None = None, s0: np.ndarray | None = None) -> SimulationResult:

@@ -53,3 +53,29 @@ def test_wave_case_time_step_is_converged():
     assert np.max(coarse.outputs[:, names.index("nonlinear_hydrostatics_envelope_violation")]) < -0.5
     mu = names.index("mu_psi")
     assert np.max(np.abs(coarse.outputs[:, mu] - fine.outputs[:, mu])) <= 5e-3 * np.max(np.abs(fine.outputs[:, mu]))
+
+
+def test_tangents_through_the_prepared_run_are_the_runs_derivatives(towed_box):
+    """`PreparedRun.tangents`: forward AD through the prepared RK4 loop; the heave and the forcing force of the
+    towed box against central differences of two runs of the same loop (its values are the run's); another
+    solver, or a compiled loop, is refused by name."""
+    import pytest
+
+    from shipsym.errors import SolverError
+    from shipsym.solvers.simulate import prepare
+
+    run = prepare(towed_box, solver="rk4", t_end=5.0, compiled=False)
+    name, area = "hydrostatics.waterplane_area", 200.0
+    Z, dZ = run.tangents([name], ["z", "mu_x"])
+    base = run.run()
+    np.testing.assert_allclose(Z[0], base["z"], rtol=0, atol=1e-12)
+    h = 1e-3 * area
+    up, down = (run.run(parameters={name: area + d}) for d in (h, -h))
+    for k, var in enumerate(("z", "mu_x")):
+        central = (up[var] - down[var]) / (2 * h)
+        np.testing.assert_allclose(dZ[k, :, 0], central, rtol=1e-5, atol=1e-6 * np.max(np.abs(central)))
+    assert np.max(np.abs(dZ[0, :, 0])) > 0  # the heave does move with the waterplane
+    with pytest.raises(SolverError, match="fixed-step RK4"):
+        prepare(towed_box, solver="dopri5", t_end=2.0, compiled=False).tangents([name], ["z"])
+    with pytest.raises(SolverError, match="interpreted loop"):
+        prepare(towed_box, solver="rk4", t_end=2.0).tangents([name], ["z"])
