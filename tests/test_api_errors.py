@@ -269,3 +269,24 @@ def test_a_cross_check_folder_that_is_a_file_or_read_only_is_refused_before_the_
         assert main(["fmu", str(SCENARIOS / "towed_box.yaml"), "-o", str(out), "--cross-check", str(folder)]) == 2
         err = capsys.readouterr().err
         assert message.format(folder) in err and "Traceback" not in err and not out.exists()
+
+
+def test_the_checks_the_command_line_had_alone_are_the_apis():
+    """`hydrodb build`'s limits and `stability`'s spiral options are checked by the API (naming the argument);
+    the command line names its option for the same check (tests/test_bad_input_studies.py)."""
+    from shipsym.errors import ScenarioError
+    from shipsym.loading.bem import check_bem_grid
+
+    headings = np.radians([0.0, 90.0])
+    for args, match in (((2.0, 1.0, 31, headings, 40, 10), "omega_min/omega_max: expected 0 < min < max"),
+                        ((0.1, 1.6, 0, headings, 40, 10), "n_omega: expected 1 to 500"),
+                        ((0.1, 1.6, 31, headings, 1, 10), "stations: expected 2 to 1000"),
+                        ((0.1, 1.6, 31, [np.nan], 40, 10), "headings: expected finite angles"),
+                        ((0.1, 1.6, 31, headings, 1000, 1000), "stations/levels: about 2,000,000 panels")):
+        with pytest.raises(ScenarioError, match=match):
+            check_bem_grid(*args)
+    sc = shipsym.load_scenario(SCENARIOS / "kvlcc2_turning_35_stbd.yaml")
+    with pytest.raises(ScenarioError, match=r"spiral_range: expected an angle in \(0, 35\] deg"):
+        analyse_stability(sc, spiral=True, spiral_range=np.radians(40))
+    with pytest.raises(ScenarioError, match="hold: expected a positive time"):
+        analyse_stability(sc, spiral=True, hold=-5.0)

@@ -24,7 +24,7 @@ import casadi as ca
 import numpy as np
 
 from ..core.model import ShipModel
-from ..errors import AnalysisError
+from ..errors import AnalysisError, ScenarioError
 from ..forces.rudder import ConstantCommand
 from ..scenario.spec import Scenario
 from ..names import state_variable_name
@@ -511,6 +511,17 @@ class StabilityAnalysis:
         return "\n".join(lines)
 
 
+def check_spiral_options(scenario: Scenario, spiral_range: float, hold: float | None) -> None:
+    """Refuse a spiral range beyond the rudder's limit (or not positive) and a hold that is not positive."""
+    rudder = scenario.find_force("rudder")
+    largest = rudder.inputs.max_angle if rudder is not None else np.pi
+    if not 0 < spiral_range <= largest:
+        raise ScenarioError("spiral_range", f"expected an angle in (0, {np.degrees(largest):.3g}] deg (the "
+                                            f"rudder's limit); got {np.degrees(spiral_range):.3g} deg")
+    if hold is not None and not hold > 0:
+        raise ScenarioError("hold", f"expected a positive time; got {hold:g} s")
+
+
 def analyse_stability(scenario: Scenario, *, solve: tuple[str, ...] = ("rudder",), speed: float | None = None,
                       spiral: bool = False, spiral_range: float = np.radians(10), hold: float | None = None
                       ) -> StabilityAnalysis:
@@ -542,6 +553,8 @@ def analyse_stability(scenario: Scenario, *, solve: tuple[str, ...] = ("rudder",
         raise AnalysisError(
             f"analyse_stability: expected a Scenario (load_scenario(path)); got {type(scenario).__name__}"
         )
+    if spiral:
+        check_spiral_options(scenario, spiral_range, hold)
     model = ShipModel(with_fixed_rudder(scenario))
     eq = SteadyProblem(model, solve, speed=speed is not None).solve(speed=speed)
     model_p = eq.p  # the rudder held at the solved angle (and the solved propeller speed) from now on

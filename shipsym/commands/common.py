@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 
 from ..errors import ScenarioError, ShipsymError
@@ -103,3 +105,15 @@ def sweep_arguments(parser: argparse.ArgumentParser, what: str, csv_rows: str) -
     parser.add_argument("--csv", help=f"also write CSV ({csv_rows})")
     parser.add_argument("--no-plot", action="store_true", help="do not write the figure")
     parser.add_argument("--dask", help="address of a Dask scheduler (default: a local process pool)")
+
+
+@contextmanager
+def options_named(options: Mapping[str, str]) -> Iterator[None]:
+    """The API names a bad argument by its parameter ('spiral_range: …'); on the command line the same message
+    names the option that gave it ('--spiral-range: …'). The checks stay in the API, one place for both."""
+    try:
+        yield
+    except ScenarioError as exc:
+        if exc.path in options:
+            raise ScenarioError(options[exc.path], exc.message) from None
+        raise

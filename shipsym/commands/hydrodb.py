@@ -2,68 +2,34 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from ..errors import ScenarioError
-from .common import announce
-
-
-#: the most frequencies one `hydrodb build` computes
-MAX_BEM_FREQUENCIES = 500
+from .common import announce, options_named
 
 
 def build(args: argparse.Namespace) -> int:
     import numpy as np
 
-    try:
-        import capytaine  # noqa: F401
-    except ImportError:
-        raise ScenarioError("", "Capytaine is needed: pip install -e '.[bem]'") from None
-    from ..hydro.hull import HullForm, hull_mesh
-    from ..hydro.hydrodb import build_database, write_database
-    from ..loading.scenario_file import EnvironmentSpec, read_vessel_file
-    from ..scenario.schema import Node
-
+    from ..hydro.hydrodb import write_database
     from ..io.files import checked_output
-
-    from ..solvers.base import memory_budget
+    from ..loading.bem import vessel_database
 
     checked_output(args.output, "-o/--output", ".nc")
-    path = Path(args.vessel)
-    if not path.is_file():
-        raise ScenarioError("", f"no such vessel file: {path}")
-    if not (0 < args.omega_min < args.omega_max < np.inf):
-        raise ScenarioError("--omega-min/--omega-max", f"expected 0 < min < max, finite (rad/s); got "
-                                                       f"{args.omega_min:g}, {args.omega_max:g}")
-    if not 1 <= args.n_omega <= MAX_BEM_FREQUENCIES:
-        raise ScenarioError("--n-omega", f"expected 1 to {MAX_BEM_FREQUENCIES} frequencies; got {args.n_omega}")
-    for option, value in (("--stations", args.stations), ("--levels", args.levels)):
-        if not 2 <= value <= 1000:
-            raise ScenarioError(option, f"expected 2 to 1000; got {value}")
     try:
         headings = np.radians([float(h) for h in args.headings.split(",")])
     except ValueError:
         raise ScenarioError(
             "--headings", f"expected comma-separated angles in degrees; got {args.headings!r}"
         ) from None
-    if not np.all(np.isfinite(headings)):
-        raise ScenarioError("--headings", f"expected finite angles; got {args.headings!r}")
-    # Capytaine's dense influence matrices: two complex N x N (N panels, about 2 per station and level)
-    size = 2 * 16.0 * (2 * args.stations * args.levels) ** 2
-    if size > memory_budget():
-        raise ScenarioError("--stations/--levels", f"about {2 * args.stations * args.levels:,} panels: the BEM "
-                            f"matrices would need {size / 1e9:.3g} GB, over the memory budget of "
-                            f"{memory_budget() / 1e9:g} GB (SHIPSYM_MEMORY_BUDGET)")
-    vessel = read_vessel_file(Node({"file": str(path.resolve())}, "vessel", path.parent), EnvironmentSpec())
-    form = HullForm.from_particulars(vessel, f"{path.name}: particulars").solved()
-    mesh = hull_mesh(form, args.stations, args.levels)
-    omegas = np.linspace(args.omega_min, args.omega_max, args.n_omega)
-    announce(f"{len(mesh.faces)} panels x {len(omegas)} frequencies x {len(headings)} headings: Capytaine runs now")
-    ds = build_database(mesh, omegas, headings, water_depth=args.water_depth, lid=not args.no_lid)
-    ds.attrs["shipsym_mesh"] = f"parametric {vessel.name}: {args.stations} stations x {args.levels} levels"
+    options = {"omega_min/omega_max": "--omega-min/--omega-max", "n_omega": "--n-omega", "stations": "--stations",
+               "levels": "--levels", "headings": "--headings", "stations/levels": "--stations/--levels"}
+    with options_named(options):
+        ds = vessel_database(args.vessel, omega_min=args.omega_min, omega_max=args.omega_max, n_omega=args.n_omega,
+                             headings=headings, stations=args.stations, levels=args.levels,
+                             water_depth=args.water_depth, lid=not args.no_lid, announce=announce)
     write_database(ds, args.output)
-    print(f"wrote {args.output}: {len(omegas)} frequencies {args.omega_min:g}–{args.omega_max:g} rad/s, "
-          f"{len(headings)} headings, {len(mesh.faces)} panels, rotation centre at the body origin")
+    print(f"wrote {args.output}: {args.n_omega} frequencies {args.omega_min:g}–{args.omega_max:g} rad/s, "
+          f"{len(headings)} headings, {ds.attrs['shipsym_mesh']}, rotation centre at the body origin")
     return 0
 
 

@@ -3,14 +3,11 @@ from __future__ import annotations
 
 import argparse
 
-from ..errors import ScenarioError
-from .common import solve_option, target_speed
+from .common import options_named, solve_option, target_speed
 
 
 def main(args: argparse.Namespace) -> int:
-    import numpy as np
-
-    from ..analysis.stability import analyse_stability
+    from ..analysis.stability import analyse_stability, check_spiral_options
     from ..io.files import checked_output
     from ..io.plotting import save_figure, spiral_figure
     from ..loading.scenario_file import load_scenario
@@ -24,15 +21,11 @@ def main(args: argparse.Namespace) -> int:
         figure = checked_output(args.output or f"out/{scenario.name}_spiral.png", "-o/--output", ".png")
     spiral_range = parse_quantity(args.spiral_range, "angle", "--spiral-range")
     hold = parse_quantity(args.hold, "time", "--hold") if args.hold else None
-    rudder = scenario.find_force("rudder")
-    largest = rudder.inputs.max_angle if rudder is not None else np.pi
-    if not 0 < spiral_range <= largest:
-        raise ScenarioError("--spiral-range", f"expected an angle in (0, {np.degrees(largest):.3g}] deg (the rudder's "
-                                              f"limit); got {np.degrees(spiral_range):.3g} deg")
-    if hold is not None and not hold > 0:
-        raise ScenarioError("--hold", f"expected a positive time; got {hold:g} s")
-    analysis = analyse_stability(scenario, solve=solve, speed=speed, spiral=args.spiral, spiral_range=spiral_range,
-                                 hold=hold)
+    with options_named({"spiral_range": "--spiral-range", "hold": "--hold"}):
+        if args.spiral:  # before the steady state: a bad option is one line at once
+            check_spiral_options(scenario, spiral_range, hold)
+        analysis = analyse_stability(scenario, solve=solve, speed=speed, spiral=args.spiral,
+                                     spiral_range=spiral_range, hold=hold)
     print(analysis.report())
     if figure is not None:
         save_figure(spiral_figure(analysis.reverse, analysis.dieudonne, f"{scenario.name}: spiral tests"), figure)
