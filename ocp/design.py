@@ -18,7 +18,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from shipsym import Scenario, ShipModel, load_scenario, simulate
+from shipsym import Scenario, ScenarioError, ShipModel, load_scenario, simulate
 from shipsym.extend import DEGREE, forcing_force_name, parallel_map, save_figure
 
 from .compare import is_side_force_forcing
@@ -83,9 +83,16 @@ def study_area(args: tuple[str, float]) -> AreaResult:
                       float(np.max(np.abs(heading_error(res.psi(), spec.heading)))), res.success)
 
 
+def check_areas(areas: list[float]) -> None:
+    """Refuse an empty list of rudder areas, or one not positive and finite (m^2)."""
+    if not len(areas) or any(not (0 < a < float("inf")) for a in areas):
+        raise ScenarioError("areas", f"areas must be positive and finite (m^2); got {list(areas)!r}")
+
+
 def rudder_design(spec_path: str | Path, areas: list[float], executor: Executor | None = None,
                   dask_address: str | None = None) -> list[AreaResult]:
     """Run the study over the areas in parallel; results in the order of `areas`."""
+    check_areas(areas)
     work = [(str(spec_path), float(a)) for a in areas]
     return parallel_map(study_area, work, dask_address=dask_address, executor=executor)
 

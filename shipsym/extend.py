@@ -9,7 +9,8 @@ uses only these and `shipsym`'s own exports; a test checks it).
 - results: `result_attributes`, `write_netcdf`, `checked_output`, `save_figure`; work in parallel:
   `parallel_map`; a stop a signal asked for: `check_stop`;
 - the command line and the report: `register_command` is the contract of a `shipsym.commands` entry point
-  (a function adding subparsers), `positive_seconds` and `announce` its helpers; `committed_scenario` and
+  (a function adding subparsers), `positive_seconds`, `announce` and `options_named` (the option that gave
+  an argument named in the API's message) its helpers; `committed_scenario` and
   `scenarios_dir` read the committed scenarios a `shipsym.report_sections` entry point reproduces;
 - units: `KNOT`, `DEGREE`;
 - the model's names of the forcing's outputs: `forcing_force_name` ('mu_psi'), `extra_force_name` ('extra_force_N')
@@ -38,6 +39,7 @@ _NAMES = {
     "check_stop": ("shipsym.stopping", "check"),
     "positive_seconds": ("shipsym.commands.common", "positive_seconds"),
     "announce": ("shipsym.commands.common", "announce"),
+    "options_named": ("shipsym.commands.common", "options_named"),
     "committed_scenario": ("shipsym.studies.common", "scenario"),
     "scenarios_dir": ("shipsym.studies.common", "scenarios_dir"),
     "KNOT": ("shipsym.scenario.units", "KNOT"),
