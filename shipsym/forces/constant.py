@@ -46,7 +46,7 @@ class ConstantForce(ForceModel):
             triple("force", "force", ("X", "Y", "Z")),
             triple("moment", "moment", ("K", "M", "N")),
             triple("point", "length", ("x", "y", "z")),
-            node.string("frame", "body", choices=("body", "ned")),
+            node.read("frame"),
         )
         node.finish()
         return inputs

@@ -61,7 +61,7 @@ def critical_damping(node: Node, vessel) -> np.ndarray:
     from .hydrostatics import LinearHydrostatics
 
     frac = node.node("critical_fraction")
-    zeta = {k: frac.number(k, 0.0, nonnegative=True) for k in ("heave", "roll", "pitch")}
+    zeta = {k: frac.read(k) for k in ("heave", "roll", "pitch")}
     frac.finish()
     if "linear_hydrostatics" not in vessel.model_data:
         raise ScenarioError(frac.path, "needs the vessel file's linear_hydrostatics data for the stiffness")

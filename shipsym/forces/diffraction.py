@@ -53,7 +53,7 @@ class Diffraction(ForceModel):
         db = load_for_vessel(node, vessel)
         if vessel.waves is None:
             raise ScenarioError(node.path, "diffraction needs incident waves: add environment.waves")
-        forward_speed = node.quantity("forward_speed", "speed", 0.0, nonnegative=True)
+        forward_speed = node.read("forward_speed")
         node.finish()
         order = np.argsort(db.heading)
         beta = db.heading[order]

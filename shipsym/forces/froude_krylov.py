@@ -220,9 +220,9 @@ def mesh_from_node(mesh_node, vessel) -> Mesh:
     else:
         mesh_node.string("parametric", choices=("kvlcc2",))
         form = HullForm.from_particulars(vessel, mesh_node.sub("parametric")).solved()
-        mesh = hull_mesh(form, int(mesh_node.number("stations", 40, positive=True, integer=True)),
-                         int(mesh_node.number("levels", 10, positive=True, integer=True)),
-                         mesh_node.quantity("freeboard", "length", 0.0, nonnegative=True))
+        mesh = hull_mesh(form, int(mesh_node.read("stations")),
+                         int(mesh_node.read("levels")),
+                         mesh_node.read("freeboard"))
     mesh_node.finish()
     return mesh
 
@@ -258,11 +258,11 @@ class NonlinearHydrostatics(ForceModel):
     @classmethod
     def parse(cls, node, vessel) -> NonlinearHydrostaticsInputs:
         mesh = mesh_from_node(node.node("mesh"), vessel)
-        wet = node.quantity("always_wet_below", "length", None)
-        dry = node.quantity("always_dry_above", "length", None)
+        wet = node.read("always_wet_below")
+        dry = node.read("always_dry_above")
         if wet is not None and dry is not None and dry >= wet:
             raise ScenarioError(node.sub("always_dry_above"), "must be above (less than) always_wet_below")
-        use_waves = node.boolean("waves", True) and vessel.waves is not None
+        use_waves = node.read("waves") and vessel.waves is not None
         node.finish()
         return NonlinearHydrostaticsInputs(mesh, wet, dry, vessel.waves if use_waves else None)
 

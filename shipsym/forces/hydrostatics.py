@@ -93,13 +93,13 @@ class LinearHydrostatics(ForceModel):
         if volume is not None and volume <= 0:
             raise ScenarioError(node.sub("displacement_volume"), "expected a positive volume")
         ref = node.node("reference_point", {})
-        reference = tuple(ref.quantity(k, "length", 0.0) for k in ("x", "y", "z"))
+        reference = tuple(ref.read(k) for k in ("x", "y", "z"))
         ref.finish()
         eq = node.node("equilibrium", {})
         z_eq, phi_eq, theta_eq = (
             eq.quantity("z", "length", 0.0),
-            eq.quantity("phi", "angle", 0.0),
-            eq.quantity("theta", "angle", 0.0),
+            eq.read("phi"),
+            eq.read("theta"),
         )
         eq.finish()
         K = waterplane = None
@@ -123,7 +123,7 @@ class LinearHydrostatics(ForceModel):
                 node.quantity("waterplane_area", "area", positive=True),
                 node.quantity("gm_transverse", "length"),
                 node.quantity("gm_longitudinal", "length"),
-                node.quantity("centre_of_flotation_x", "length", 0.0),
+                node.read("centre_of_flotation_x"),
             )
         node.finish()
         return LinearHydrostaticsInputs(volume, reference, z_eq, phi_eq, theta_eq, K, waterplane)

@@ -140,11 +140,11 @@ class MMGHull(ForceModel):
         node.expect(*MASS_TERMS, *X_TERMS, *Y_TERMS, *N_TERMS, "R_0")
         inputs = MMGHullInputs(
             vessel.particular("lpp", node.sub("model")), vessel.particular("draught", node.sub("model")),
-            MappingProxyType({**{k: node.number(k) for k in (*MASS_TERMS, *X_TERMS, *Y_TERMS, *N_TERMS)},
-                              **{k: v for k in ABS_TERMS if (v := node.number(k, None)) is not None}}),
-            0.0, node.string("resistance", "mmg", choices=("mmg", "none")),
-            node.quantity("force_depth", "length", None),
-            node.boolean("added_mass_coriolis", True), _froude_range(node))
+            MappingProxyType({**{k: node.read(k) for k in (*MASS_TERMS, *X_TERMS, *Y_TERMS, *N_TERMS)},
+                              **{k: v for k in ABS_TERMS if (v := node.read(k)) is not None}}),
+            0.0, node.read("resistance"),
+            node.read("force_depth"),
+            node.read("added_mass_coriolis"), _froude_range(node))
         # R'_0 changes the speed of every run: no silent default (resistance: none leaves it unused)
         if inputs.resistance == "mmg":
             R0 = node.number("R_0", nonnegative=True)

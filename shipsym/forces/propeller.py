@@ -100,7 +100,7 @@ class Propeller(ForceModel):
 
     @classmethod
     def parse(cls, node, vessel) -> PropellerInputs:
-        kt_model = node.string("kt_model", "mmg_quadratic", choices=("mmg_quadratic", "wageningen"))
+        kt_model = node.read("kt_model")
         kt = node.list("kt_quadratic", None)
         kt = tuple(float(k) for k in kt) if kt is not None else None
         if kt_model == "mmg_quadratic" and (kt is None or len(kt) != 3):
@@ -108,13 +108,13 @@ class Propeller(ForceModel):
         bseries = () if kt_model == "wageningen" else (0.0,)
         inputs = PropellerInputs(
             L=vessel.particular("lpp", node.sub("model")),
-            D=node.quantity("diameter", "length", positive=True),
-            t_P=node.number("thrust_deduction", between=(0.0, 0.99)),
-            w_P0=node.number("wake_fraction", between=(0.0, 0.99)),
-            x_P=node.number("x_position", between=(-1.0, 1.0)),
-            C1=node.number("wake_C1", 0.0, nonnegative=True),
-            C2p=node.number("wake_C2_positive", 1.0, positive=True),
-            C2n=node.number("wake_C2_negative", 1.0, positive=True),
+            D=node.read("diameter"),
+            t_P=node.read("thrust_deduction"),
+            w_P0=node.read("wake_fraction"),
+            x_P=node.read("x_position"),
+            C1=node.read("wake_C1"),
+            C2p=node.read("wake_C2_positive"),
+            C2n=node.read("wake_C2_negative"),
             kt_model=kt_model,
             kt=kt,
             # the B-series polynomials' domain (Oosterveld & van Oossanen 1975)
@@ -122,7 +122,7 @@ class Propeller(ForceModel):
             blades=node.number("blades", *bseries, integer=True, between=(2, 7)),
             pitch_ratio=node.number("pitch_ratio", *bseries, between=(0.5, 1.4)),
             area_ratio=node.number("area_ratio", *bseries, between=(0.3, 1.05)),
-            shaft_depth=node.quantity("shaft_depth", "length", None),
+            shaft_depth=node.read("shaft_depth"),
             speed=read_signal(node, "speed", "angular_speed", nonnegative=True),  # '99 rpm' or a table; no astern
         )
         node.finish()

@@ -63,9 +63,9 @@ class Radiation(ForceModel):
             if d not in _DOF:
                 raise ScenarioError(f"{node.sub('dofs')}[{k}]", f"unknown DOF {d!r}; expected one of {', '.join(_DOF)}")
         dofs = tuple(sorted(_DOF[d] for d in names))
-        order = int(node.number("order", 4, positive=True, integer=True))
+        order = int(node.read("order"))
         mv = node.node("mean_velocity", {})
-        mean_velocity = (mv.quantity("u", "speed", 0.0), mv.quantity("v", "speed", 0.0))
+        mean_velocity = (mv.read("u"), mv.read("v"))
         mv.finish()
         node.finish()
         A_inf = np.zeros((6, 6))

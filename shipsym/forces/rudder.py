@@ -194,23 +194,23 @@ COMMAND_KEYS = table(
 
 def parse_command(cmd: Node) -> RudderCommand:
     """The command of a `command: {type: …}` node."""
-    kind = cmd.string("type", choices=tuple(COMMANDS))
+    kind = cmd.read("type")
     if kind == "constant":
         out: RudderCommand = ConstantCommand(cmd.quantity("angle", "angle"))
     elif kind == "step":
-        out = StepCommand(cmd.quantity("angle", "angle"), cmd.quantity("time", "time", 0.0),
-                          cmd.quantity("before", "angle", 0.0))
+        out = StepCommand(cmd.quantity("angle", "angle"), cmd.read("time"),
+                          cmd.read("before"))
     elif kind == "table":
         out = TableCommand(read_signal(cmd, "angle", "angle"))
     elif kind == "zigzag":
         out = ZigzagCommand(cmd.quantity("angle", "angle"), cmd.quantity("heading", "angle"),
-                            cmd.quantity("time", "time", 0.0), cmd.quantity("initial_heading", "angle", 0.0),
-                            cmd.string("first", "starboard", choices=("starboard", "port")))
+                            cmd.read("time"), cmd.read("initial_heading"),
+                            cmd.read("first"))
     elif kind == "rate":
-        out = RateCommand(cmd.quantity("rate", "angular_speed", 0.0))
+        out = RateCommand(cmd.read("rate"))
     else:
         out = AutopilotCommand(cmd.quantity("heading", "angle"), cmd.number("kp"),
-                               cmd.quantity("ki", "frequency", 0.0), cmd.quantity("kd", "time", 0.0))
+                               cmd.read("ki"), cmd.read("kd"))
     cmd.finish()
     return out
 
@@ -284,19 +284,19 @@ class Rudder(ForceModel):
             L=vessel.particular("lpp", node.sub("model")),
             geom=MappingProxyType(
                 {
-                    "area": node.quantity("area", "area", positive=True),
-                    "span": node.quantity("span", "length", positive=True),
+                    "area": node.read("area"),
+                    "span": node.read("span"),
                 }
             ),
             coef=MappingProxyType(
-                {k: node.number(k, **RUDDER_COEFFICIENT_RANGES.get(k, {})) for k in RUDDER_COEFFICIENTS}
+                {k: node.read(k) for k in RUDDER_COEFFICIENTS}
             ),
-            rate=node.quantity("rate_limit", "angular_speed", positive=True),
-            max_angle=node.quantity("max_angle", "angle", between=(1e-6, np.pi / 2)),
+            rate=node.read("rate_limit"),
+            max_angle=node.read("max_angle"),
             T_servo=node.quantity("servo_time_constant", "time", servo_default, nonnegative=True),
-            propeller=node.string("propeller", "propeller"),
-            initial_angle=node.quantity("initial_angle", "angle", 0.0),
-            force_depth=node.quantity("force_depth", "length", None),
+            propeller=node.read("propeller"),
+            initial_angle=node.read("initial_angle"),
+            force_depth=node.read("force_depth"),
             command=parse_command(node.node("command", {"type": "constant", "angle": "0 deg"})),
         )
         if inputs.max_angle <= 0 or inputs.rate <= 0:

@@ -70,7 +70,7 @@ class Wind(ForceModel):
 
     @classmethod
     def parse(cls, node, vessel) -> WindInputs:
-        inputs = WindInputs(node.quantity("speed", "speed", nonnegative=True), node.quantity("direction", "angle"))
+        inputs = WindInputs(node.read("speed"), node.read("direction"))
         node.finish()
         return inputs
 
@@ -139,20 +139,20 @@ class Sails(ForceModel):
 
     @classmethod
     def parse(cls, node, vessel) -> SailsInputs:
-        wind = node.string("wind", "wind")
-        air_density = node.quantity("air_density", "density", 1.225, positive=True)  # kg/m^3, ISA sea level
+        wind = node.read("wind")
+        air_density = node.read("air_density")  # kg/m^3, ISA sea level
         items = node.list("sails")
         if not items:
             raise ScenarioError(node.sub("sails"), "expected at least one sail")
-        induced = node.boolean("induced_drag", True)
+        induced = node.read("induced_drag")
         h_eff = node.quantity("effective_height", "length", None, positive=True)
-        k_pp = node.number("parasitic_drag_factor", 0.0, nonnegative=True)
-        flat = node.number("flat", 1.0, between=(0.0, 1.0))
+        k_pp = node.read("parasitic_drag_factor")
+        flat = node.read("flat")
         sails = []
         for k, item in enumerate(items):
             s = node.item_node("sails", k, item)
             sail = Sail(
-                s.quantity("area", "area", positive=True),
+                s.read("area"),
                 tuple(s.quantity(c, "length") for c in ("x", "y", "z")),
                 s.quantity("effective_height", "length", None, positive=True),
             )
@@ -164,7 +164,7 @@ class Sails(ForceModel):
                 )
             sails.append(sail)
             s.finish()
-        node.string("coefficients", "orc_soft_sail", choices=("orc_soft_sail",))
+        node.read("coefficients")
         node.finish()
         return SailsInputs(wind, air_density, tuple(sails), orc_soft_sail_table(), induced, h_eff, k_pp, flat)
 

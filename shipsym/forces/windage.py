@@ -82,8 +82,8 @@ class Windage(ForceModel):
 
     @classmethod
     def parse(cls, node, vessel) -> WindageInputs:
-        wind = node.string("wind", "wind")
-        air_density = node.quantity("air_density", "density", 1.225, positive=True)  # kg/m^3, ISA sea level
+        wind = node.read("wind")
+        air_density = node.read("air_density")  # kg/m^3, ISA sea level
         q = node.quantity
         areas = (q("frontal_area", "area", positive=True), q("lateral_area", "area", positive=True))
         l_oa = q("length_overall", "length", positive=True)
@@ -95,9 +95,9 @@ class Windage(ForceModel):
         else:
             ship_type = "given"
             c = node.node("coefficients")
-            coefficients = (c.number("cd_t", positive=True), c.number("cd_l_af_bow", positive=True),
-                            c.number("cd_l_af_stern", positive=True), c.number("delta", between=(0.0, 1.0)),
-                            c.number("kappa", positive=True))
+            coefficients = (c.read("cd_t"), c.read("cd_l_af_bow"),
+                            c.read("cd_l_af_stern"), c.read("delta"),
+                            c.read("kappa"))
             c.finish()
         node.finish()
         return WindageInputs(wind, air_density, *areas, l_oa, *centre, ship_type, coefficients)

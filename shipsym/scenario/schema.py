@@ -7,7 +7,7 @@ from typing import Any
 
 from ..names import key_path
 from ..errors import ScenarioError
-from .keys import KeyTable
+from .keys import KeyTable, UndeclaredKey
 from .units import DIMENSIONS, FroudeScaling, check_range, parse_number, parse_quantity
 
 _REQUIRED = object()
@@ -129,6 +129,28 @@ class Node:
             return None
         return self.schema[key].keys
 
+
+    def read(self, key: str) -> Any:
+        """A key read as its table declares it: its kind (a value with a unit, a number, a switch, a string), its
+        range and its default come from the declaration, written once. A key whose need or default depends on
+        other keys (`condition`, `default_varies`) is read with its reader's own arguments instead."""
+        if self.schema is None or key not in self.schema:
+            raise UndeclaredKey(f"{self.sub(key)}: read() of a key its table does not declare")
+        k = self.schema[key]
+        if k.condition or k.default_varies:
+            raise UndeclaredKey(f"{self.sub(key)}: its need or default depends on other keys; read it with the "
+                                "reader's own arguments")
+        default = _REQUIRED if k.required else k.default
+        limits = {"positive": k.positive, "nonnegative": k.nonnegative, "between": k.between}
+        if k.dimension is not None:
+            return self.quantity(key, k.kind, default, **limits)
+        if k.kind in ("number", "integer"):
+            return self.number(key, default, integer=k.kind == "integer", **limits)
+        if k.kind == "boolean":
+            return self.boolean(key, default)
+        if k.kind == "string":
+            return self.string(key, default, choices=k.choices)
+        raise UndeclaredKey(f"{self.sub(key)}: a {k.kind} key is read by its reader")
 
     def quantity(self, key: str, dimension: str, default: Any = _REQUIRED, *, positive: bool = False,
                  nonnegative: bool = False, between: tuple[float, float] | None = None) -> float:

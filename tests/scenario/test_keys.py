@@ -146,3 +146,25 @@ def test_schema_command(capsys):
     assert out.startswith("mmg_hull\n") and "R_0" in out and "froude_range" in out
     assert main(["schema", "rudder_x"]) == 2
     assert "did you mean 'rudder'?" in capsys.readouterr().err
+
+
+def test_a_key_is_read_as_its_table_declares_it():
+    """`Node.read(key)`: the kind, the range and the default written once, in the key table (the force models
+    read their keys so); a key whose need depends on others is read with its reader's own arguments."""
+    keys = table("t", "", area=Key("an area", "area", positive=True),
+                 depth=Key("a depth", "length", required=False, default=2.0, why_default="as drawn"),
+                 n=Key("a count", "integer", between=(1, 9)),
+                 side=Key("a side", "string", required=False, default="port", choices=("port", "starboard"),
+                          why_default="the usual"),
+                 other=Key("one of two", "length", condition="with side"))
+    node = Node({"area": "120 m^2", "n": 3}, "forces[2]", Path("."), schema=keys)
+    assert (node.read("area"), node.read("depth"), node.read("n"), node.read("side")) == (120.0, 2.0, 3, "port")
+    assert node.ranges["area"] == {"positive": True} and node.defaults_taken == {"depth": 2.0}
+    with pytest.raises(ScenarioError, match=r"forces\[2\].area: expected a positive"):
+        Node({"area": "-1 m^2"}, "forces[2]", Path("."), schema=keys).read("area")
+    with pytest.raises(ScenarioError, match=r"forces\[2\].n"):
+        Node({"n": 2.5}, "forces[2]", Path("."), schema=keys).read("n")
+    with pytest.raises(UndeclaredKey, match="depends on other keys"):
+        node.read("other")
+    with pytest.raises(UndeclaredKey, match="does not declare"):
+        node.read("missing")
