@@ -505,6 +505,10 @@ CASES = {
         lambda t: ["rudder-design", ocp_file(t), "--areas", "5,-1", "-o", str(t / "f.png")],
         "--areas: areas must be positive",
     ),
+    "sweep --workers 0": (
+        lambda t: ["sweep", str(SCENARIOS / "kvlcc2_rudder_sweep.yaml"), "--workers", "0", "-o", str(t / "s.nc")],
+        "--workers: expected a whole number of processes, at least 1; got 0",
+    ),
 }
 
 

@@ -345,6 +345,12 @@ def _run_chunk(work: tuple[str, int, list[list[float]]]) -> list[dict[str, Any]]
     return [_run_case(spec, run, row, first + j) for j, row in enumerate(rows)]
 
 
+def check_workers(workers: int) -> None:
+    """Refuse a local pool of fewer than one process."""
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ScenarioError("workers", f"expected a whole number of processes, at least 1; got {workers!r}")
+
+
 def sweep(spec: SweepSpec | str | Path, *, workers: int = 2, dask_address: str | None = None,
           progress: Callable[[int, int], None] | None = None,
           announce: Callable[[str], None] | None = None) -> "xr.Dataset":  # noqa: F821
@@ -373,6 +379,7 @@ def sweep(spec: SweepSpec | str | Path, *, workers: int = 2, dask_address: str |
     from ..parallel import check_scheduler, parallel_map
     from ..solvers.simulate import prepare
 
+    check_workers(workers)
     if not isinstance(spec, SweepSpec):
         spec = load_sweep_spec(spec)
     if dask_address:  # before any run: a sweep of two runs never asked the scheduler and exited 0

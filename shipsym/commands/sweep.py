@@ -4,17 +4,16 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..errors import ScenarioError
-from .common import progress_lines, run_outputs
+from .common import options_named, progress_lines, run_outputs
 
 
 def main(args: argparse.Namespace) -> int:
-    from ..analysis.sweep import load_sweep_spec, sweep
+    from ..analysis.sweep import check_workers, load_sweep_spec, sweep
     from ..io.files import write_all
     from ..io.results import netcdf_writer, table_csv_writer
 
-    if args.workers < 1:
-        raise ScenarioError("--workers", f"expected at least 1; got {args.workers}")
+    with options_named({"workers": "--workers"}):
+        check_workers(args.workers)  # before the sweep file is read: a bad option is one line at once
     spec = load_sweep_spec(args.sweep)
     outputs = run_outputs(args, spec.name)
     ds = sweep(spec, workers=args.workers, dask_address=args.dask,
