@@ -16,6 +16,7 @@ SX virtual machine: generated C for it is ~80 MB, too large to compile).
 """
 from __future__ import annotations
 
+import hashlib
 import os
 import time
 from dataclasses import dataclass
@@ -28,6 +29,9 @@ from shipsym import AnalysisError, Scenario, ScenarioError, ShipModel, load_scen
 from shipsym.extend import (DEGREE, AutopilotCommand, LoopBuild, RateCommand, Rudder, check_stop, open_study_file,
                             result_attributes, rk4_steps)
 
+#: the code that builds the interval map: its library's record names it, since the model's digest covers
+#: shipsym's sources, not this package's (a changed interval map must not load a library of the old one)
+INTERVAL_CODE = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()[:16]
 #: servo of the autopilot run that makes the initial guess when the rudder's actuator is ideal
 GUESS_SERVO_TIME_CONSTANT = 0.5  # s, full scale, assumed
 
@@ -194,7 +198,7 @@ class HeadingOCP:
             # IPOPT needs a handful of iterations: interpreted while the optimised build is not yet cached. The
             # library is recorded under the model's structure, the substeps and the interval (h is in the C): a
             # warm start loads it without differentiating F or generating its 3 MB of C
-            ref = None if model.digest is None else (model.digest, "ocp_interval", spec.substeps, h)
+            ref = None if model.digest is None else (model.digest, "ocp_interval", INTERVAL_CODE, spec.substeps, h)
             build = None if ref is None else LoopBuild.recorded(ref, INTERVAL_FLAGS)
             if build is None:
                 build = LoopBuild([F, F.jacobian()], "ocp_interval", announce=announce, flags=INTERVAL_FLAGS,

@@ -62,7 +62,7 @@ class Diffraction(ForceModel):
         return DiffractionInputs(vessel.waves, forward_speed, beta, db.omega, db.diffraction[:, order, :])
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
-        U = scope.scalar("forward_speed", self.inputs.forward_speed, "m/s")
+        U = scope.scalar("forward_speed", self.inputs.forward_speed)
         psi = ctx.euler[2]
         grid = [self.inputs.omega, self.inputs.beta]
         interp = []

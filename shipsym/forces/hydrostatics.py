@@ -140,17 +140,17 @@ class LinearHydrostatics(ForceModel):
         if self.inputs.K is not None:
             return scope.matrix("K", self.inputs.K, rigid_body_unit("N/m"))
         awp_v, gmt_v, gml_v, xf_v = self.inputs.waterplane
-        awp = scope.scalar("waterplane_area", awp_v, "m^2")
-        gmt = scope.scalar("gm_transverse", gmt_v, "m")
-        gml = scope.scalar("gm_longitudinal", gml_v, "m")
-        xf = scope.scalar("centre_of_flotation_x", xf_v, "m")
+        awp = scope.scalar("waterplane_area", awp_v)
+        gmt = scope.scalar("gm_transverse", gmt_v)
+        gml = scope.scalar("gm_longitudinal", gml_v)
+        xf = scope.scalar("centre_of_flotation_x", xf_v)
         return waterplane_stiffness(ca.SX.zeros(6, 6), rho, g, volume, awp, gmt, gml, xf)
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
         volume = (
             ctx.mass / ctx.rho
             if self.inputs.volume is None
-            else scope.scalar("displacement_volume", self.inputs.volume, "m^3")
+            else scope.scalar("displacement_volume", self.inputs.volume)
         )
         P = scope.vector("reference_point", self.inputs.reference, "m")
         z_eq = scope.scalar("equilibrium_z", self.inputs.z_eq, "m")

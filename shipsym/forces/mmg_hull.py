@@ -172,7 +172,7 @@ class MMGHull(ForceModel):
             Y = Y_H - m_x * u * r
         else:
             X, Y = X_H, Y_H
-        z = ctx.r_G[2] if self.inputs.force_depth is None else scope.scalar("force_depth", self.inputs.force_depth, "m")
+        z = ctx.r_G[2] if self.inputs.force_depth is None else scope.scalar("force_depth", self.inputs.force_depth)
         midship = ca.vertcat(0, 0, z)
         tau = ctx.at_G(ca.vertcat(X, Y, 0), midship, ca.vertcat(0, 0, N_H))
         xG = ctx.r_G[0]

@@ -133,7 +133,7 @@ class Propeller(ForceModel):
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
         L = scope.scalar("lpp", self.inputs.L, "m")
-        D = scope.scalar("diameter", self.inputs.D, "m")
+        D = scope.scalar("diameter", self.inputs.D)
         t_P = scope.scalar("thrust_deduction", self.inputs.t_P)
         w_P0 = scope.scalar("wake_fraction", self.inputs.w_P0)
         x_P = scope.scalar("x_position", self.inputs.x_P)
@@ -170,7 +170,7 @@ class Propeller(ForceModel):
             outputs["KQ"] = (KQ, "1")
             source = "Wageningen B-series open-water data (Oosterveld & van Oossanen 1975): 0 <= J <= J(K_T = 0)"
         X_P = (1 - t_P) * thrust
-        z = ctx.r_G[2] if self.inputs.shaft_depth is None else scope.scalar("shaft_depth", self.inputs.shaft_depth, "m")
+        z = ctx.r_G[2] if self.inputs.shaft_depth is None else scope.scalar("shaft_depth", self.inputs.shaft_depth)
         tau = ctx.at_G(ca.vertcat(X_P, 0, 0), ca.vertcat(x_P * L, 0, z))
         outputs.update({
             "thrust": (thrust, "N"), "X_P": (X_P, "N"), "advance_ratio": (J, "1"), "rps": (n, "1/s"),

@@ -83,9 +83,9 @@ class StepCommand(RudderCommand):
     ideal_capable = True
 
     def angle(self, ctx, scope, states):
-        t0 = scope.scalar("command_time", self.time, "s")
+        t0 = scope.scalar("command_time", self.time)
         return ca.if_else(ctx.t >= t0, scope.scalar("command_angle", self.value, "rad"),
-                          scope.scalar("command_before", self.before, "rad")), [], None
+                          scope.scalar("command_before", self.before)), [], None
 
     def breakpoints(self, scope):
         return (scope.symbol("command_time"),)
@@ -120,9 +120,9 @@ class ZigzagCommand(RudderCommand):
 
     def angle(self, ctx, scope, states):
         angle = scope.scalar("command_angle", self.value, "rad")
-        switch = scope.scalar("command_heading", self.heading, "rad")
-        t0 = scope.scalar("command_time", self.time, "s")
-        psi0 = scope.scalar("command_initial_heading", self.initial_heading, "rad")
+        switch = scope.scalar("command_heading", self.heading)
+        t0 = scope.scalar("command_time", self.time)
+        psi0 = scope.scalar("command_initial_heading", self.initial_heading)
         sign = states[1]
         dpsi = _wrap(ctx.euler[2] - psi0)
         # starboard rudder until psi - psi0 >= +switch, then port until <= -switch, …
@@ -146,7 +146,7 @@ class AutopilotCommand(RudderCommand):
     extra_states = (("heading_error_integral", "rad*s"),)
 
     def angle(self, ctx, scope, states):
-        ref = scope.scalar("command_heading", self.heading, "rad")
+        ref = scope.scalar("command_heading", self.heading)
         kp, ki, kd = (scope.scalar(f"command_{k}", getattr(self, k)) for k in ("kp", "ki", "kd"))
         e = _wrap(ctx.euler[2] - ref)
         return -(kp * e + ki * states[1] + kd * ctx.V[5]), [e], None
@@ -355,15 +355,15 @@ class Rudder(ForceModel):
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
         if isinstance(self.inputs.command, RateCommand):
-            return self._forces(ctx, scope, states[0], scope.scalar("command_rate", self.inputs.command.rate, "rad/s"),
+            return self._forces(ctx, scope, states[0], scope.scalar("command_rate", self.inputs.command.rate),
                                 states[0], [], None)
-        max_angle = scope.scalar("max_angle", self.inputs.max_angle, "rad")
-        rate = scope.scalar("rate_limit", self.inputs.rate, "rad/s")
+        max_angle = scope.scalar("max_angle", self.inputs.max_angle)
+        rate = scope.scalar("rate_limit", self.inputs.rate)
         if self.ideal:
             delta_c, delta, times = self._ideal_angle(ctx, scope, max_angle, rate)
             return self._forces(ctx, scope, delta, ca.SX(0, 1), delta_c, [], None, times, steady=ca.SX(0, 1))
         delta_c_raw, extra_rates, extra_update = self.inputs.command.angle(ctx, scope, states)
-        T_servo = scope.scalar("servo_time_constant", self.inputs.T_servo, "s")
+        T_servo = scope.scalar("servo_time_constant", self.inputs.T_servo)
         delta = states[0]
         delta_c = ca.fmin(ca.fmax(delta_c_raw, -max_angle), max_angle)
         delta_dot = ca.fmin(ca.fmax((delta_c - delta) / T_servo, -rate), rate)
@@ -387,10 +387,10 @@ class Rudder(ForceModel):
         clip = lambda a: ca.fmin(ca.fmax(a, -max_angle), max_angle)  # noqa: E731
         cmd = self.inputs.command
         if isinstance(cmd, StepCommand):
-            t0 = scope.scalar("command_time", cmd.time, "s")
-            before = clip(scope.scalar("command_before", cmd.before, "rad"))
+            t0 = scope.scalar("command_time", cmd.time)
+            before = clip(scope.scalar("command_before", cmd.before))
         else:
-            t0, before = 0.0, clip(scope.scalar("initial_angle", self.inputs.initial_angle, "rad"))
+            t0, before = 0.0, clip(scope.scalar("initial_angle", self.inputs.initial_angle))
         target = clip(scope.scalar("command_angle", cmd.value, "rad"))
         change = target - before
         tau = ca.fmax(ctx.t - t0, 0)
@@ -400,8 +400,8 @@ class Rudder(ForceModel):
 
     def _forces(self, ctx, scope, delta, delta_dot, delta_c, extra_rates, update, times=(), steady=None) -> ForceResult:
         L = scope.scalar("lpp", self.inputs.L, "m")
-        A_R = scope.scalar("area", self.inputs.geom["area"], "m^2")
-        H_R = scope.scalar("span", self.inputs.geom["span"], "m")
+        A_R = scope.scalar("area", self.inputs.geom["area"])
+        H_R = scope.scalar("span", self.inputs.geom["span"])
         k = {name: scope.scalar(name, v) for name, v in self.inputs.coef.items()}
 
         u, v_m, r, U, beta = midship_kinematics(ctx, L)
@@ -419,7 +419,7 @@ class Rudder(ForceModel):
         X_R = -(1 - k["t_R"]) * F_N * ca.sin(delta)
         Y_R = -(1 + k["a_H"]) * F_N * ca.cos(delta)
         N_R = -(k["x_R"] + k["a_H"] * k["x_H"]) * L * F_N * ca.cos(delta)
-        z = ctx.r_G[2] if self.inputs.force_depth is None else scope.scalar("force_depth", self.inputs.force_depth, "m")
+        z = ctx.r_G[2] if self.inputs.force_depth is None else scope.scalar("force_depth", self.inputs.force_depth)
         tau = ctx.at_G(ca.vertcat(X_R, Y_R, 0), ca.vertcat(0, 0, z), ca.vertcat(0, 0, N_R))
         outputs = {
             "delta": (delta, "rad"), "delta_command": (delta_c, "rad"), "normal_force": (F_N, "N"),

@@ -81,8 +81,8 @@ class Wind(ForceModel):
         }
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
-        V = scope.scalar("speed", self.inputs.speed, "m/s")
-        beta = scope.scalar("direction", self.inputs.direction, "rad")
+        V = scope.scalar("speed", self.inputs.speed)
+        beta = scope.scalar("direction", self.inputs.direction)
         outputs = {"north": (V * ca.cos(beta), "m/s"), "east": (V * ca.sin(beta), "m/s")}
         return ForceResult(ca.SX.zeros(6), outputs)
 
@@ -175,7 +175,7 @@ class Sails(ForceModel):
         awa_grid, cl, cd = self.inputs.table
         Cl = ca.interpolant(f"{scope.prefix}_cl", "bspline", [awa_grid], cl)
         Cd = ca.interpolant(f"{scope.prefix}_cd", "bspline", [awa_grid], cd)
-        rho_air = scope.scalar("air_density", self.inputs.air_density, "kg/m^3")
+        rho_air = scope.scalar("air_density", self.inputs.air_density)
         wind_ned = ca.vertcat(ctx.output_of(self.inputs.wind, "north"), ctx.output_of(self.inputs.wind, "east"), 0)
         wind_body = ca.mtimes(ctx.R.T, wind_ned)
         tau = ca.SX.zeros(6)

@@ -107,12 +107,12 @@ class Windage(ForceModel):
 
     def build(self, ctx: ForceContext, scope: Scope, states: ca.SX) -> ForceResult:
         i = self.inputs
-        rho_air = scope.scalar("air_density", i.air_density, "kg/m^3")
-        A_F = scope.scalar("frontal_area", i.frontal_area, "m^2")
-        A_L = scope.scalar("lateral_area", i.lateral_area, "m^2")
-        L_oa = scope.scalar("length_overall", i.length_overall, "m")
-        s_L = scope.scalar("centre_x", i.centre_x, "m")
-        s_H = scope.scalar("centre_height", i.centre_height, "m")
+        rho_air = scope.scalar("air_density", i.air_density)
+        A_F = scope.scalar("frontal_area", i.frontal_area)
+        A_L = scope.scalar("lateral_area", i.lateral_area)
+        L_oa = scope.scalar("length_overall", i.length_overall)
+        s_L = scope.scalar("centre_x", i.centre_x)
+        s_H = scope.scalar("centre_height", i.centre_height)
         CD_t, CD_bow, CD_stern, delta, kappa = (scope.scalar(k, v) for k, v in zip(PARAMETERS, i.coefficients))
         wind_ned = ca.vertcat(ctx.output_of(i.wind, "north"), ctx.output_of(i.wind, "east"), 0)
         origin = ca.SX.zeros(3)

@@ -370,6 +370,8 @@ def run_sweep_benchmark(n_cases: int = 1000, dt: float = 0.5) -> dict[str, float
     import casadi as ca
 
     from ..analysis.equilibrium import self_propulsion_speed
+    from ..analysis.indices import Dual, turning_values
+    from ..errors import AnalysisError
     from ..solvers.rk4 import rk4_step
 
     model = _turning_model(True)
@@ -385,7 +387,7 @@ def run_sweep_benchmark(n_cases: int = 1000, dt: float = 0.5) -> dict[str, float
     for k in range(n_cases):
         P[i_angle, k] = angles[k % len(angles)]
         P[i_speed, k] = rpm[k // len(angles)]
-        S0[7, k] = speeds[k // len(angles)]
+        S0[model.states.velocity.indices.start, k] = speeds[k // len(angles)]  # u
     every = int(round(2.0 / dt))
     n_out = int(round(1000.0 / (every * dt)))
     step = rk4_step(model)
@@ -396,25 +398,32 @@ def run_sweep_benchmark(n_cases: int = 1000, dt: float = 0.5) -> dict[str, float
     s_in, d_in = ca.MX.sym("s", model.n_states + 1), ca.MX.sym("d", d.numel())
     macro = ca.Function("macro", [s_in, t0, h, p, d_in], [inner(s_in, t0, h, p, d_in)[:, -1]])
     S = macro.mapaccum("loop", n_out)(sa, t0, h, p, d)
-    traj = ca.Function("trajectory", [sa, t0, h, p], [S[[0, 1, 3, 4, 5, 6], :]])
+    traj = ca.Function("trajectory", [sa, t0, h, p], [S[:model.n_states, :]])
     t_c = time.perf_counter()
     sweep = compile_functions([traj.map(n_cases)], "sweep")[f"map{n_cases}_trajectory"]
     t_compile = time.perf_counter() - t_c
     start = time.perf_counter()
     out = sweep(S0, 0.0, dt, P).full()
     wall = time.perf_counter() - start
+    ns = model.n_states
     out = (
-        out.reshape(6, n_cases, n_out)
+        out.reshape(ns, n_cases, n_out)
         if out.shape[1] == n_cases * n_out
-        else out.reshape(6, n_out, n_cases).transpose(0, 2, 1)
+        else out.reshape(ns, n_out, n_cases).transpose(0, 2, 1)
     )
-    y, q = out[1], out[2:]
-    psi = np.unwrap(np.arctan2(2 * (q[1] * q[2] + q[0] * q[3]), 1 - 2 * (q[2] ** 2 + q[3] ** 2)), axis=1)
     td = np.full(n_cases, np.nan)
-    for k in range(n_cases):
-        j = np.argmax(psi[k] >= np.pi)
-        if psi[k, j] >= np.pi:
-            td[k] = y[k, j] / model.scenario.vessel.particular("lpp", "vessel")
+    t_out = dt * every * np.arange(1, n_out + 1)
+    t_exec = float(np.min(model.breakpoints(p0).full()))
+    lpp = model.scenario.vessel.particular("lpp", "vessel")
+    pos, vel = model.states.position.indices, model.states.velocity.indices
+    for k in range(n_cases):  # the indices as `manoeuvre_indices` defines them, on this sweep's output grid
+        rows = out[:, k, :]
+        track = (rows[pos][0], rows[pos][1], model.heading(rows.T), rows[vel][0], rows[vel][1])
+        command = np.where(t_out >= t_exec, angles[k % len(angles)], 0.0)
+        try:
+            td[k] = turning_values(t_out, *(Dual.constant(v) for v in track), command, lpp)["tactical_diameter"].value
+        except AnalysisError:
+            pass  # not 180 deg in 1000 s
     print(f"\nsweep: {n_cases} turning circles (rudder 5–35 deg x {n_speed} speeds 10–16 kn), 1000 s each, "
           f"3 DOF via forcing, RK4 dt = {dt:g} s, one compiled map: {wall:.2f} s "
           f"(compile {t_compile:.1f} s; reference machine {REFERENCE['sweep s']:g} s); "

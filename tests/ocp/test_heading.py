@@ -62,6 +62,13 @@ def test_a_warm_ocp_loads_its_interval_library_without_generating_it(monkeypatch
     p = warm.model.parameter_values()
     args = (warm.model.initial_state(p), 0.01, 0.0, p, warm.model.derived(p))
     np.testing.assert_allclose(warm.F(*args).full(), first.F(*args).full(), rtol=1e-14, atol=1e-14)
+    # ocp's own code is in the record's key (shipsym's digest covers shipsym's sources only): an interval map
+    # built by other code does not find this library
+    import ocp.heading
+
+    monkeypatch.setattr(ocp.heading, "INTERVAL_CODE", "0" * 16)
+    with pytest.raises(AssertionError, match="generated again"):
+        HeadingOCP(load_scenario(spec.ship), spec)
 
 
 def test_solution_satisfies_dynamics_and_constraints(solved):
