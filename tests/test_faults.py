@@ -333,11 +333,12 @@ def test_a_stopped_command_ends_its_background_compilers(towed_box, monkeypatch,
 def test_a_closed_pipe_is_a_quiet_exit_141(monkeypatch, capfd):
     """The reader went away (`shipsym … | head`): exit 141, no traceback."""
     from shipsym import cli
+    from shipsym.commands import trim
 
     def closed(args):
         raise BrokenPipeError(32, "Broken pipe")
 
-    monkeypatch.setattr(cli, "_trim", closed)
+    monkeypatch.setattr(trim, "main", closed)
     assert cli.main(["trim", str(SCENARIOS / "kvlcc2_turning_35_stbd.yaml")]) == 141
     assert "Traceback" not in capfd.readouterr().err
 
@@ -365,8 +366,11 @@ def _compiler_running(marker: str) -> bool:
 SHIPSYM = [sys.executable, "-m", "shipsym.cli"]
 #: a build in the foreground through the API (the command line's builds of loops run in the background), in a
 #: script that makes SIGTERM an exit as the command line does (Python's default is to die without any clean-up)
+#: and Ctrl-C Python's KeyboardInterrupt (stated: a child started while its parent ignores SIGINT would inherit
+#: the ignoring, and Python then keeps it)
 FOREGROUND_BUILD = (
-    "import signal, sys; signal.signal(signal.SIGTERM, lambda *_: sys.exit(143)); import shipsym; "
+    "import signal, sys; signal.signal(signal.SIGTERM, lambda *_: sys.exit(143)); "
+    "signal.signal(signal.SIGINT, signal.default_int_handler); import shipsym; "
     "from shipsym.solvers.compiled import compile_functions; "
     f"m = shipsym.ShipModel(shipsym.load_scenario({str(SCENARIOS / 'forced_heading_waves_free.yaml')!r})); "
     "compile_functions([m.rhs, m.outputs], 'foreground')")
