@@ -18,6 +18,9 @@ VESSEL = "vessel"  #: the prefix of the vessel's parameters (mass, cog, inertia,
 ENVIRONMENT = "environment"  #: the prefix of the environment's parameters (water density)
 EXTRA_FORCE = "extra_force"  #: the prefix of the forcing's extra force tau_hat = T_tau_mu mu, as outputs
 FORCING = "forcing"  #: the prefix of the forcing's parameters (prescribed motions, T_tau_mu)
+#: the source of a parameter that a model computes from its keys rather than reads from one (damping B[i,j] from
+#: critical fractions, a waterplane from a mesh): the model's YAML path, then this
+DERIVED = " (derived)"
 #: the quaternion stabilisation gain k_q (1/s): a parameter, so that one compiled loop serves every solver
 QUATERNION_GAIN = "numerics.quaternion_gain"
 

@@ -21,7 +21,7 @@ from .parameters import Parameters
 from ..scenario.keys import Key, KeyTable, UndeclaredKey
 from ..scenario.units import same_unit
 from ..scenario.schema import Node
-from ..names import indexed_name, output_name, parameter_name, state_block_name
+from ..names import DERIVED, indexed_name, output_name, parameter_name, state_block_name
 
 if TYPE_CHECKING:
     from ..scenario.spec import VesselSpec
@@ -109,11 +109,6 @@ class ForceResult:
 #: ran, dividing by it)
 PARTICULAR_RANGES: dict[str, dict[str, Any]] = {"lpp": {"positive": True}, "draught": {"positive": True},
                                                 "breadth": {"positive": True}}
-
-
-#: the source of a parameter that a model computes from its keys rather than reads from one (damping B[i,j]
-#: from critical fractions, a waterplane from a mesh): the model's YAML path, then this
-DERIVED = " (derived)"
 
 
 class Scope:

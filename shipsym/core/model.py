@@ -15,13 +15,14 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ForcingError, ParameterError, ScenarioError
-from ..names import (BODY_VELOCITIES, DOF_NAMES, ENVIRONMENT, EXTRA_FORCE, FORCE_COMPONENTS, FORCE_MODELS_ATTRIBUTE,
-                     FORCING, QUATERNION_GAIN, VESSEL, force_models_attribute, forcing_force_name, motion_owner,
-                     output_name, parameter_name, prescribed_name, state_block_name, state_variable_name)
+from ..names import (BODY_VELOCITIES, DERIVED, DOF_NAMES, ENVIRONMENT, EXTRA_FORCE, FORCE_COMPONENTS,
+                     FORCE_MODELS_ATTRIBUTE, FORCING, QUATERNION_GAIN, VESSEL, force_models_attribute,
+                     forcing_force_name, motion_owner, output_name, parameter_name, prescribed_name,
+                     state_block_name, state_variable_name)
 from ..scenario.spec import InitialSpec, Scenario
 from . import model_cache
 from .dynamics import fictitious_force, free_acceleration, generalised_mass, total_mass
-from .force_model import DERIVED, ForceContext, ForceModel, ForceResult, Scope, Validity, rigid_body_unit
+from .force_model import ForceContext, ForceModel, ForceResult, Scope, Validity, rigid_body_unit
 from .forcing import (
     SINGULAR_RATIO,
     ForcingLayout,
