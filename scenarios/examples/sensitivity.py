@@ -33,7 +33,7 @@ for name, value in s.ranking("tactical_diameter"):
     print(f"tactical diameter: {name:<16} {value:+.3f}")
 
 names = ["mmg_hull.N_v", "mmg_hull.N_r"]
-mean = s.parameters[:2]
+mean = s.parameter_values[:2]
 cov = covariance(0.05 * np.abs(mean), np.array([[1.0, -0.6], [-0.6, 1.0]]))
 p = shipsym.propagate(sc, ["tactical_diameter"], names, mean, cov, samples=500, seed=1, integrator="batch")
 low, high = p.monte_carlo_interval()[0]

@@ -45,8 +45,8 @@ class Sensitivities:
         The quantities (indices in the units of `manoeuvre_indices`: Lpp, s, -; outputs in SI).
     derivatives : numpy.ndarray
         ``derivatives[i, j]`` = d of[i] / d wrt[j] (SI per SI).
-    parameters : numpy.ndarray
-        The parameter values the derivatives are taken at (SI).
+    parameter_values : numpy.ndarray
+        The parameter values the derivatives are taken at (SI), in the order of `wrt`.
     method : str
         Which integrator the values and their derivatives come from, in words.
     solver : str
@@ -60,7 +60,7 @@ class Sensitivities:
     wrt: tuple[str, ...]
     values: np.ndarray
     derivatives: np.ndarray
-    parameters: np.ndarray
+    parameter_values: np.ndarray
     method: str = ""
     notes: tuple[str, ...] = ()
     solver: str = "rk4"
@@ -71,7 +71,7 @@ class Sensitivities:
     def normalised(self) -> np.ndarray:
         """d ln(of) / d ln(wrt): the relative change of each quantity per relative change of each parameter."""
         with np.errstate(divide="ignore", invalid="ignore"):
-            return self.derivatives * self.parameters[None, :] / self.values[:, None]
+            return self.derivatives * self.parameter_values[None, :] / self.values[:, None]
 
     def ranking(self, quantity: str) -> list[tuple[str, float]]:
         """The parameters by the size of their normalised sensitivity for one quantity, largest first."""
@@ -92,7 +92,7 @@ class Sensitivities:
                             {"long_name": "d quantity / d parameter (quantity_unit per parameter_unit)"}),
              "normalised": (("quantity", "parameter"), self.normalised,
                             {"long_name": "d ln(quantity) / d ln(parameter)", "units": "1"}),
-             "parameter_value": ("parameter", self.parameters, {"long_name": "the parameter's value (SI)"})},
+             "parameter_value": ("parameter", self.parameter_values, {"long_name": "the parameter's value (SI)"})},
             coords={"quantity": list(self.of), "parameter": list(self.wrt),
                     "quantity_unit": ("quantity", [unit.get(q, "") for q in self.of]),
                     "parameter_unit": ("parameter", [unit.get(w, "") for w in self.wrt])},
@@ -107,7 +107,7 @@ class Sensitivities:
                  f"{'value':<{first}}{'':>14}" + "".join(f"{v:>{width}.5g}" for v in self.values),
                  f"{'parameter':<{first}}{'at (SI)':>14}  d ln(quantity) / d ln(parameter)"]
         for j, name in enumerate(self.wrt):
-            lines.append(f"{name:<{first}}{self.parameters[j]:>14.5g}" +
+            lines.append(f"{name:<{first}}{self.parameter_values[j]:>14.5g}" +
                          "".join(f"{v:>{width}.4f}" for v in self.normalised[:, j]))
         return "\n".join(lines)
 

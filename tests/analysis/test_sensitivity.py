@@ -34,8 +34,8 @@ def test_derivatives_equal_central_differences_of_independent_runs(turn):
     model = shipsym.ShipModel(turn.replace(simulation=turn.simulation.replace(solver="rk4")))
     np.testing.assert_allclose(s.values, _quantities(model, {}), rtol=1e-12)  # the indices shipsym reports
     for j, name in enumerate(WRT):
-        h = 1e-4 * abs(s.parameters[j])
-        up, down = (_quantities(model, {name: s.parameters[j] + d}) for d in (h, -h))
+        h = 1e-4 * abs(s.parameter_values[j])
+        up, down = (_quantities(model, {name: s.parameter_values[j] + d}) for d in (h, -h))
         fd = (up - down) / (2 * h)
         assert np.all(np.abs(fd - s.derivatives[:, j]) <= 1e-5 * np.abs(s.derivatives[:, j])), (name, fd)
     # what a naval architect expects of the signs: a larger rudder turns tighter, a less negative N_r (less yaw
@@ -43,7 +43,7 @@ def test_derivatives_equal_central_differences_of_independent_runs(turn):
     k = s.of.index("tactical_diameter")
     assert s.derivatives[k, WRT.index("rudder.area")] < 0 and s.normalised[k, WRT.index("mmg_hull.N_r")] > 0
     assert s.ranking("tactical_diameter")[-1][0] == "mmg_hull.Y_v"  # the least of the three
-    np.testing.assert_allclose(s.normalised, s.derivatives * s.parameters / s.values[:, None])
+    np.testing.assert_allclose(s.normalised, s.derivatives * s.parameter_values / s.values[:, None])
 
 
 def test_the_guide_s_ranking_for_the_35_deg_turn(turn):
@@ -121,8 +121,8 @@ def test_zigzag_overshoot_derivatives_equal_central_differences():
     names = ["rudder.area", "mmg_hull.N_r"]
     s = sensitivities(zigzag, ["first_overshoot", "second_overshoot"], names)
     batch = ZigzagBatch(zigzag, batch=5)
-    rows = np.repeat(s.parameters[None, :], 5, axis=0)
-    h = 1e-5 * np.abs(s.parameters)
+    rows = np.repeat(s.parameter_values[None, :], 5, axis=0)
+    h = 1e-5 * np.abs(s.parameter_values)
     for j in range(2):
         rows[1 + 2 * j, j] += h[j]
         rows[2 + 2 * j, j] -= h[j]
@@ -144,7 +144,7 @@ def test_the_heading_after_a_full_turn_is_continuous_and_so_are_its_sensitivitie
     res = shipsym.simulate(model, t_end=600.0, progress=False)
     assert res.at("psi", 600.0) == pytest.approx(5.1777, abs=1e-4)
     assert s.values[0] == pytest.approx(res.at("psi", 600.0), rel=1e-12)
-    area = s.parameters[0]
+    area = s.parameter_values[0]
     h = 1e-4 * area
     up, down = (shipsym.simulate(model, t_end=600.0, progress=False, parameters={"rudder.area": area + d})
                 .at("psi", 600.0) for d in (h, -h))
