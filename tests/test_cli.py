@@ -27,6 +27,12 @@ def test_run_writes_netcdf_csv_and_figure(tmp_path, capsys):
         assert ds.attrs["shipsym_version"] == __version__
         assert "towed_box" in ds.attrs["scenario"]
         assert float(ds.time[-1]) == pytest.approx(20.0)
+        # the run's parameters by name, with their units (not by position in an attribute)
+        rate = ds.parameter_values.sel(parameter="forcing.x.rate")
+        assert float(rate) == pytest.approx(load_scenario(SCENARIOS / "towed_box.yaml").forcing.motions[0].rate)
+        assert str(ds.parameter_unit.sel(parameter="forcing.x.rate").values) == "m/s"
+        assert str(ds.parameter_unit.sel(parameter="hydrostatics.waterplane_area").values) == "m^2"
+        assert "parameter_names" not in ds.attrs
     header = (tmp_path / "towed.csv").read_text().splitlines()[0]
     assert header.startswith("time [s],x [m]")
     assert main(["plot", str(out), "-o", str(tmp_path / "fig.png")]) == 0
