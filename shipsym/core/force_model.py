@@ -11,7 +11,7 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Callable, ClassVar
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from types import MappingProxyType
 
 import casadi as ca
@@ -160,19 +160,30 @@ class Scope:
             return f"vessel.particulars.{name}"
         return self.sources[""] + DERIVED if "" in self.sources else ""  # '': a model made in Python
 
-    def scalar(self, name: str, value: float, unit: str | None = None) -> ca.SX:
-        """A parameter '<model>.<name>'; its unit is its declared key's (or `unit`, for one that is no key)."""
+    def scalar(self, name: str, value: float, unit: str | None = None, *, source: str | None = None) -> ca.SX:
+        """A parameter '<model>.<name>'; its unit is its declared key's (or `unit`, for one that is no key);
+        `source`: the key path it came from when it is no key of the model's own (an item of a list)."""
         limits = self.admissible.get(name, PARTICULAR_RANGES.get(name))
         return self.params.add(parameter_name(self.prefix, name), value, self.unit(name, unit), limits,
-                               self.source(name))
+                               self.source(name) if source is None else source)
+
+    def item(self, key: str, index: int) -> str:
+        """The key path of item `index` of the model's list under `key` ('forces[8].sails[0]'), or '' for a
+        model made in Python."""
+        return indexed_name(self.sources[key], index) if key in self.sources else ""
 
     def symbol(self, name: str) -> ca.SX:
         """The symbol of a parameter this scope already defined."""
         return self.params.symbol(parameter_name(self.prefix, name))
 
-    def vector(self, name: str, values, unit: str | None = None) -> ca.SX:
-        return self.params.add_vector(parameter_name(self.prefix, name), values, self.unit(name, unit),
-                                      self.source(name))
+    def vector(self, name: str, values, unit: str | None = None, *, sources: Sequence[str] | None = None) -> ca.SX:
+        """Parameters '<model>.<name>[i]'; `sources`: the key path of each entry when they are no key of the
+        model's own (a sail's x, y, z)."""
+        if sources is None:
+            return self.params.add_vector(parameter_name(self.prefix, name), values, self.unit(name, unit),
+                                          self.source(name))
+        return ca.vertcat(*[self.params.add(parameter_name(self.prefix, name, i), v, self.unit(name, unit),
+                                            source=where) for i, (v, where) in enumerate(zip(values, sources))])
 
     def matrix(self, name: str, values, unit: str | Callable[[int, int], str] = "") -> ca.SX:
         """Non-zero entries become parameters; zeros stay structural zeros (sparser, faster code). `unit`: one

@@ -21,6 +21,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ScenarioError
+from ..names import indexed_name
 from ..scenario.signals import Signal, read_signal
 from ..core.force_model import ForceContext, ForceModel, ForceResult, Scope, Validity
 from ..scenario.keys import Key, table
@@ -148,7 +149,9 @@ class Propeller(ForceModel):
         u_eps2 = (1e-3 * ca.sqrt(ctx.g * L)) ** 2
         outputs = {}
         if self.inputs.kt_model == "mmg_quadratic":
-            k0, k1, k2 = (scope.scalar(f"kt{i}", k) for i, k in enumerate(self.inputs.kt))
+            given = scope.source("kt_quadratic")  # the list K_T = k0 + k1 J + k2 J^2 was given as
+            k0, k1, k2 = (scope.scalar(f"kt{i}", k, source=indexed_name(given, i) if given else "")
+                          for i, k in enumerate(self.inputs.kt))
             poly = k0 * (n * D) ** 2 + k1 * n * D * u_P + k2 * u_P**2  # = (n D)^2 K_T(J)
             thrust = ctx.rho * D**2 * poly
             kt_over_j2 = poly / (u_P**2 + u_eps2)

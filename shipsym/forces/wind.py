@@ -28,6 +28,7 @@ import numpy as np
 
 from ..errors import ScenarioError
 from ..core.force_model import ForceContext, ForceModel, ForceResult, Scope
+from ..names import key_path
 from ..scenario.keys import Key, table
 
 #: m/s: moves the apparent wind's origin off atan2's singular point, so that still air relative to the ship
@@ -188,8 +189,10 @@ class Sails(ForceModel):
         flat = scope.scalar("flat", self.inputs.flat)
         for k, sail in enumerate(self.inputs.sails, start=1):
             area_v, point_v = sail.area, list(sail.position)
-            A = scope.scalar(f"sail{k}.area", area_v, "m^2")
-            P = scope.vector(f"sail{k}.position", point_v, "m")
+            item = scope.item("sails", k - 1)
+            A = scope.scalar(f"sail{k}.area", area_v, "m^2", source=key_path(item, "area") if item else None)
+            P = scope.vector(f"sail{k}.position", point_v, "m",
+                             sources=[key_path(item, c) for c in "xyz"] if item else None)
             a = wind_body - ctx.velocity_at(P)
             a_x, a_y = a[0], a[1]
             speed2 = a_x**2 + a_y**2 + 1e-12
@@ -202,8 +205,10 @@ class Sails(ForceModel):
             abs_awa = ca.fabs(awa)
             C_l, C_d = flat * Cl(abs_awa), Cd(abs_awa)
             if self.inputs.induced_drag:
+                given = sail.effective_height is not None and item
                 h = scope.scalar(
-                    f"sail{k}.effective_height", sail.effective_height or self.inputs.effective_height, "m"
+                    f"sail{k}.effective_height", sail.effective_height or self.inputs.effective_height, "m",
+                    source=key_path(item, "effective_height") if given else scope.source("effective_height")
                 )
                 C_E = K_PP + A / (ca.pi * h**2)
                 C_d = C_d + C_E * C_l**2

@@ -71,3 +71,14 @@ def test_a_build_in_another_unit_than_its_declared_key_is_a_defect():
     with pytest.raises(UndeclaredKey, match="rudder.area: built in 'm', but its key is declared in 'm\\^2'"):
         scope.scalar("area", 112.5, "m")
     assert isinstance(scope.scalar("span", 15.8), ca.SX) and params.units == ["m"]
+
+
+def test_an_item_of_a_list_is_the_source_of_its_parameters():
+    """A sail's area and x, y, z come from its item of the `sails` list; the K_T polynomial's from its list."""
+    model = shipsym.ShipModel(shipsym.load_scenario(ROOT / "scenarios" / "forced_heading_perfect_rudder.yaml"))
+    sources = {n: model.parameters[n].source for n in ("sails.sail2.area", "sails.sail2.position[2]",
+                                                       "propeller.kt1")}
+    assert sources["sails.sail2.area"].endswith("models.sails.sails[1].area")
+    assert sources["sails.sail2.position[2]"].endswith("models.sails.sails[1].z")
+    assert sources["propeller.kt1"].endswith("models.propeller.kt_quadratic[1]")
+    assert model.parameters["sails.sail2.position[2]"].unit == "m"
