@@ -208,3 +208,24 @@ def test_what_a_killed_build_left_is_removed_once_stale(tmp_path, monkeypatch):
         os.utime(path, (past, past))
     compiled.prune_libraries()  # what every build calls first
     assert not old.exists() and not background.exists() and not temp.exists() and fresh.exists()
+
+
+def test_a_stop_before_a_background_build_is_registered_leaves_no_lock(tmp_path, monkeypatch):
+    """Ctrl-C between a background build's lock and its registration (here while the cache is pruned) left the
+    `.building` lock (a stopped cold run's cache kept it, and the library was not built again for 15 min); now
+    the lock and the work folder go with the interrupted start."""
+    import pytest
+
+    from shipsym.solvers import compiled
+
+    monkeypatch.setenv("SHIPSYM_CACHE", str(tmp_path))
+
+    def interrupted():
+        raise KeyboardInterrupt()
+
+    monkeypatch.setattr(compiled, "prune_libraries", interrupted)
+    lib = tmp_path / "outputs_map_0123.so"
+    before = compiled.background_builds()
+    with pytest.raises(KeyboardInterrupt):
+        compiled._start_background("int x;", lib, ["-O1"], "gcc")
+    assert list(tmp_path.iterdir()) == [] and compiled.background_builds() == before

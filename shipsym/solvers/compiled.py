@@ -287,9 +287,23 @@ def _start_background(source: str, lib: Path, flags: list[str], cc: str, nicenes
         lock.unlink(missing_ok=True)  # a stale lock (a killed build)
         fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
     os.close(fd)
-    prune_libraries()
-    work = Path(tempfile.mkdtemp(prefix=f".{lib.stem}.", dir=cache_dir()))
-    (work / "source.c").write_text(source)
+    work = None
+    try:  # a stop (Ctrl-C) before the build is registered must not leave its lock or its folder behind
+        prune_libraries()
+        work = Path(tempfile.mkdtemp(prefix=f".{lib.stem}.", dir=cache_dir()))
+        (work / "source.c").write_text(source)
+        _spawn_background(lib, work, lock, flags, cc, niceness)
+    except BaseException:
+        if not any(known == lock for known, _ in _BACKGROUND_FILES.values()):  # else stop_background_builds'
+            if work is not None:
+                shutil.rmtree(work, ignore_errors=True)
+            lock.unlink(missing_ok=True)
+        raise
+    return True
+
+
+def _spawn_background(lib: Path, work: Path, lock: Path, flags: list[str], cc: str, niceness: int) -> None:
+    """Start the detached build of `lib` from `work/source.c` and register it for `stop_background_builds`."""
     q = {k: shlex.quote(str(v)) for k, v in {"out": work / "lib.so", "src": work / "source.c", "rec": work / "record",
                                              "side": _sidecar(lib), "lib": lib, "work": work, "lock": lock}.items()}
     # the record (hash and size) lands before the library, so a reader never takes a half-copied one as whole
@@ -302,9 +316,8 @@ def _start_background(source: str, lib: Path, flags: list[str], cc: str, nicenes
     # the compiler's own temporary files go into the work folder, removed with it whatever happens
     proc = subprocess.Popen(["sh", "-c", script], stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, process_group=0, env=_compiler_env(work))
+    _BACKGROUND_FILES[proc.pid] = (lock, work)  # its files first: stop_background_builds removes them with it
     _BACKGROUND.append(proc)
-    _BACKGROUND_FILES[proc.pid] = (lock, work)
-    return True
 
 
 def background_builds() -> list[subprocess.Popen]:
