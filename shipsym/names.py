@@ -36,6 +36,12 @@ def indexed_name(name: str, index: int | tuple[int, ...]) -> str:
     return f"{name}[{at}]"
 
 
+def indexed_source(source: str, index: int | tuple[int, ...]) -> str:
+    """The key path of entry `index` of a vector or matrix given at `source` ('forces[1].reference_point[0]');
+    a derived one ('forces[2] (derived)') or none ('') stays as it is."""
+    return indexed_name(source, index) if source and not source.endswith(DERIVED) else source
+
+
 def parameter_name(owner: str, key: str, index: int | tuple[int, ...] | None = None) -> str:
     """'rudder.area', 'vessel.cog[0]', 'linear_damping.B[1,1]': a parameter of a force model or of the vessel."""
     name = f"{owner}.{key}"

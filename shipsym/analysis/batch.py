@@ -312,9 +312,6 @@ class TurningBatch:
 
 # -- zig-zags: the reversals located as events ------------------------------------------------------------------
 
-#: the zig-zag indices the batch gives, in the order of its output rows (deg, deg, deg, s)
-
-
 def _heading_rate(model: ShipModel, s):
     """d psi / dt from the body rates and the Euler angles: (q sin phi + r cos phi) / cos theta."""
     from ..core.kinematics import euler_angles

@@ -26,6 +26,8 @@ TURNING_INDICES: tuple[str, ...] = ("advance", "transfer", "tactical_diameter", 
                                     "speed_ratio")
 #: the zig-zag indices, in the order every table of them uses
 ZIGZAG_INDICES: tuple[str, ...] = ("rudder_angle", "first_overshoot", "second_overshoot", "length_time")
+#: the variables of a run the turning indices are taken from, in the order `turning_values` takes them
+TRACK: tuple[str, ...] = ("x", "y", "psi", "u", "v")
 #: the turning circle's events: the heading changes (rad) at which indices are taken
 HEADING_CHANGE_90, HEADING_CHANGE_180 = np.pi / 2, np.pi
 TURNING_EVENTS: tuple[float, ...] = (HEADING_CHANGE_90, HEADING_CHANGE_180)

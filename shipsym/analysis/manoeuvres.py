@@ -14,8 +14,8 @@ import xarray as xr
 
 from ..errors import AnalysisError
 from ..names import force_of_kind, output_name
-from .indices import (LABELS, TURNING_INDICES, TURNING_LIMITS, ZIGZAG_INDICES, Dual, execute_index, turning_values,
-                      zigzag_limits)
+from .indices import (LABELS, TRACK, TURNING_INDICES, TURNING_LIMITS, ZIGZAG_INDICES, Dual, execute_index,
+                      turning_values, zigzag_limits)
 
 
 @dataclass
@@ -49,11 +49,8 @@ class Indices:
 
 def turning_indices(ds: xr.Dataset, lpp: float, rudder: str = "rudder") -> Indices:
     """The turning-circle indices of a result (`indices.turning_values`, no derivatives) and the IMO criteria."""
-    def variable(name: str) -> Dual:
-        return Dual.constant(ds[name].values)
-
-    found = turning_values(ds["time"].values, variable("x"), variable("y"), variable("psi"), variable("u"),
-                           variable("v"), ds[output_name(rudder, "delta_command")].values, lpp)
+    found = turning_values(ds["time"].values, *(Dual.constant(ds[name].values) for name in TRACK),
+                           ds[output_name(rudder, "delta_command")].values, lpp)
     values = {name: float(found[name].value) for name in TURNING_INDICES}
     criteria = {name: (values[name], limit, values[name] <= limit) for name, limit in TURNING_LIMITS.items()}
     return Indices("turning circle", values, criteria)

@@ -25,10 +25,7 @@ from ..errors import AnalysisError, ScenarioError
 from ..scenario.spec import Scenario
 from ..solvers.base import TimeGrid
 from .batch import refuse_initial_state_parameters, zigzag_command, zigzag_sensitivities
-from .indices import TURNING_INDICES, ZIGZAG_INDICES, Dual, turning_values
-#: the turning indices this module differentiates through the RK4 run (a zig-zag's overshoots are differentiated
-#: through the batch integrator, which locates the reversals the RK4 run decides between steps)
-TURNING = TURNING_INDICES
+from .indices import TRACK, TURNING_INDICES, ZIGZAG_INDICES, Dual, turning_values
 
 
 @dataclass(frozen=True)
@@ -149,10 +146,10 @@ def _quantities(of: Sequence[str], model: ShipModel, grid: TimeGrid) -> tuple[li
                 raise ScenarioError("--of", f"{q!r}: {t:g} s is not an output time (every {grid.output_step:g} s "
                                     f"from {grid.t0:g} s to {times[-1]:g} s)")
             at.append((var, k))
-        elif q in TURNING:
+        elif q in TURNING_INDICES:
             indices.append(q)
         else:
-            raise ScenarioError("--of", f"unknown quantity {q!r}: a turning index ({', '.join(TURNING)}) or "
+            raise ScenarioError("--of", f"unknown quantity {q!r}: a turning index ({', '.join(TURNING_INDICES)}) or "
                                 "VARIABLE@TIME")
     return indices, at
 
@@ -250,9 +247,8 @@ def sensitivities(scenario: Scenario | ShipModel, of: Sequence[str], wrt: Sequen
     t, Z, dZ, rows = _trajectory(model, grid, sim.dt, parameters, wrt, turning, at)
     values, grads = [], []
     if turning:
-        pick = {name: Dual(Z[rows[name]], dZ[rows[name]]) for name in ("x", "y", "psi", "u", "v")}
-        command = Z[rows["command"]]
-        found = turning_values(t, pick["x"], pick["y"], pick["psi"], pick["u"], pick["v"], command, lpp)
+        track = (Dual(Z[rows[name]], dZ[rows[name]]) for name in TRACK)
+        found = turning_values(t, *track, Z[rows["command"]], lpp)
     for q in of:
         if "@" in q:
             var, k = at.pop(0)
@@ -332,7 +328,7 @@ def _trajectory(model: ShipModel, grid: TimeGrid, dt: float, parameters: Mapping
 
     names: list[str] = []
     if turning:
-        names += ["x", "y", "psi", "u", "v"]
+        names += list(TRACK)
     names += [v for v, _ in at if v not in names]
     if turning:
         rudder = model.find_force("rudder")

@@ -21,7 +21,7 @@ from ..core.model import ShipModel
 from ..errors import AnalysisError, DivergenceError, ScenarioError
 from ..scenario.spec import Scenario
 from ..solvers.simulate import prepare
-from .indices import TURNING_INDICES, Dual, turning_values
+from .indices import TRACK, TURNING_INDICES, Dual, turning_values
 from .sensitivity import Sensitivities, sensitivities
 
 def covariance(std: Sequence[float], correlation: np.ndarray) -> np.ndarray:
@@ -135,8 +135,7 @@ def _sample_values(res, of: Sequence[str], lpp: float, rudder_output: str) -> np
             out.append(float(res[var][k]))
             continue
         if found is None:
-            found = turning_values(t, *(Dual.constant(res[n]) for n in ("x", "y", "psi", "u", "v")),
-                                   res[rudder_output], lpp)
+            found = turning_values(t, *(Dual.constant(res[n]) for n in TRACK), res[rudder_output], lpp)
         out.append(float(found[q].value))
     return np.array(out)
 

@@ -7,7 +7,7 @@ from .common import options_named, solve_option, target_speed
 
 
 def main(args: argparse.Namespace) -> int:
-    from ..analysis.stability import analyse_stability, check_spiral_options
+    from ..analysis.stability import analyse_stability
     from ..io.files import checked_output
     from ..io.plotting import save_figure, spiral_figure
     from ..loading.scenario_file import load_scenario
@@ -21,9 +21,7 @@ def main(args: argparse.Namespace) -> int:
         figure = checked_output(args.output or f"out/{scenario.name}_spiral.png", "-o/--output", ".png")
     spiral_range = parse_quantity(args.spiral_range, "angle", "--spiral-range")
     hold = parse_quantity(args.hold, "time", "--hold") if args.hold else None
-    with options_named({"spiral_range": "--spiral-range", "hold": "--hold"}):
-        if args.spiral:  # before the steady state: a bad option is one line at once
-            check_spiral_options(scenario, spiral_range, hold)
+    with options_named({"spiral_range": "--spiral-range", "hold": "--hold"}):  # checked before the steady state
         analysis = analyse_stability(scenario, solve=solve, speed=speed, spiral=args.spiral,
                                      spiral_range=spiral_range, hold=hold)
     print(analysis.report())

@@ -21,7 +21,7 @@ from .parameters import Parameters
 from ..scenario.keys import Key, KeyTable, UndeclaredKey
 from ..scenario.units import same_unit
 from ..scenario.schema import Node
-from ..names import DERIVED, indexed_name, output_name, parameter_name, state_block_name
+from ..names import DERIVED, indexed_name, indexed_source, key_path, output_name, parameter_name, state_block_name
 
 if TYPE_CHECKING:
     from ..scenario.spec import VesselSpec
@@ -111,6 +111,10 @@ PARTICULAR_RANGES: dict[str, dict[str, Any]] = {"lpp": {"positive": True}, "drau
                                                 "breadth": {"positive": True}}
 
 
+#: where the vessel particulars are given (in the vessel file), as a key path
+PARTICULARS = "vessel.particulars"
+
+
 class Scope:
     """Parameters of one force-model instance, named '<instance>.<name>'. `sources`: the YAML path of each of the
     model's keys (and '' the model's own), recorded as where each parameter of the same name came from."""
@@ -155,9 +159,9 @@ class Scope:
             return self.sources[name]
         key, _, sub = name.partition("_")
         if sub and key in self.sources:
-            return f"{self.sources[key]}.{sub}"
+            return key_path(self.sources[key], sub)
         if name in PARTICULAR_RANGES:
-            return f"vessel.particulars.{name}"
+            return key_path(PARTICULARS, name)
         return self.sources[""] + DERIVED if "" in self.sources else ""  # '': a model made in Python
 
     def scalar(self, name: str, value: float, unit: str | None = None, *, source: str | None = None) -> ca.SX:
@@ -196,9 +200,9 @@ class Scope:
         for i in range(values.shape[0]):
             for j in range(values.shape[1]):
                 if values[i, j] != 0.0:
-                    where = indexed_name(source, (i, j)) if source and not source.endswith(DERIVED) else source
                     out[i, j] = self.params.add(parameter_name(self.prefix, name, (i, j)), values[i, j],
-                                                unit(i, j) if callable(unit) else unit, source=where)
+                                                unit(i, j) if callable(unit) else unit,
+                                                source=indexed_source(source, (i, j)))
         return out
 
 

@@ -16,7 +16,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ParameterError, ScenarioError
-from ..names import DERIVED, indexed_name
+from ..names import indexed_name, indexed_source
 
 
 @dataclass
@@ -48,9 +48,7 @@ class Parameters:
 
     def add_vector(self, name: str, values: np.ndarray | list[float], unit: str = "", source: str = "") -> ca.SX:
         """A column of scalar parameters name[0], name[1], …"""
-        def where(i: int) -> str:
-            return indexed_name(source, i) if source and not source.endswith(DERIVED) else source
-        return ca.vertcat(*[self.add(indexed_name(name, i), v, unit, source=where(i))
+        return ca.vertcat(*[self.add(indexed_name(name, i), v, unit, source=indexed_source(source, i))
                             for i, v in enumerate(np.ravel(values))])
 
     def claim(self, prefix: str, source_of) -> None:

@@ -13,10 +13,9 @@ from functools import lru_cache
 import numpy as np
 
 from ..core.model import ShipModel
-from ..names import motion_owner, parameter_name
 from ..io.results import LONG_NAMES
+from ..names import DOF_NAMES, motion_owner, parameter_name
 from ..scenario.motions import Input
-from ..names import DOF_NAMES
 from ..scenario.units import registry
 
 #: what a parameter-vector entry is to the importer (the numbers of `c/shipsym_core.h`)

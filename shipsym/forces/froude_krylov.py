@@ -220,9 +220,8 @@ def mesh_from_node(mesh_node, vessel) -> Mesh:
     else:
         mesh_node.string("parametric", choices=("kvlcc2",))
         form = HullForm.from_particulars(vessel, mesh_node.sub("parametric")).solved()
-        mesh = hull_mesh(form, int(mesh_node.read("stations")),
-                         int(mesh_node.read("levels")),
-                         mesh_node.read("freeboard"))
+        stations, levels = int(mesh_node.read("stations")), int(mesh_node.read("levels"))
+        mesh = hull_mesh(form, stations, levels, mesh_node.read("freeboard"))
     mesh_node.finish()
     return mesh
 

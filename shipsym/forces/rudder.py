@@ -198,14 +198,12 @@ def parse_command(cmd: Node) -> RudderCommand:
     if kind == "constant":
         out: RudderCommand = ConstantCommand(cmd.quantity("angle", "angle"))
     elif kind == "step":
-        out = StepCommand(cmd.quantity("angle", "angle"), cmd.read("time"),
-                          cmd.read("before"))
+        out = StepCommand(cmd.quantity("angle", "angle"), cmd.read("time"), cmd.read("before"))
     elif kind == "table":
         out = TableCommand(read_signal(cmd, "angle", "angle"))
     elif kind == "zigzag":
         out = ZigzagCommand(cmd.quantity("angle", "angle"), cmd.quantity("heading", "angle"),
-                            cmd.read("time"), cmd.read("initial_heading"),
-                            cmd.read("first"))
+                            cmd.read("time"), cmd.read("initial_heading"), cmd.read("first"))
     elif kind == "rate":
         out = RateCommand(cmd.read("rate"))
     else:

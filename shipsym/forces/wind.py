@@ -141,7 +141,7 @@ class Sails(ForceModel):
     @classmethod
     def parse(cls, node, vessel) -> SailsInputs:
         wind = node.read("wind")
-        air_density = node.read("air_density")  # kg/m^3, ISA sea level
+        air_density = node.read("air_density")
         items = node.list("sails")
         if not items:
             raise ScenarioError(node.sub("sails"), "expected at least one sail")

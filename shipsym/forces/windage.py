@@ -83,7 +83,7 @@ class Windage(ForceModel):
     @classmethod
     def parse(cls, node, vessel) -> WindageInputs:
         wind = node.read("wind")
-        air_density = node.read("air_density")  # kg/m^3, ISA sea level
+        air_density = node.read("air_density")
         q = node.quantity
         areas = (q("frontal_area", "area", positive=True), q("lateral_area", "area", positive=True))
         l_oa = q("length_overall", "length", positive=True)
@@ -95,9 +95,7 @@ class Windage(ForceModel):
         else:
             ship_type = "given"
             c = node.node("coefficients")
-            coefficients = (c.read("cd_t"), c.read("cd_l_af_bow"),
-                            c.read("cd_l_af_stern"), c.read("delta"),
-                            c.read("kappa"))
+            coefficients = tuple(c.read(k) for k in PARAMETERS)
             c.finish()
         node.finish()
         return WindageInputs(wind, air_density, *areas, l_oa, *centre, ship_type, coefficients)

@@ -16,8 +16,7 @@ from matplotlib.figure import Figure
 
 from .files import atomic_write
 from ..scenario.units import KNOT
-from ..names import FORCE_COMPONENTS
-from ..names import EXTRA_FORCE, force_of_kind, output_name, prescribed_name, state_variable_name
+from ..names import EXTRA_FORCE, FORCE_COMPONENTS, force_of_kind, output_name, prescribed_name, state_variable_name
 
 if TYPE_CHECKING:
     import xarray as xr

@@ -31,6 +31,14 @@ class RunResult(Protocol):
     code: str
     options: Mapping[str, Any]
 
+
+#: the dimension of a result's parameters, its coordinate (the names, 'rudder.area') and the variable of their
+#: values: `ds.parameter_values.sel(parameter="rudder.area")`
+PARAMETER = "parameter"
+PARAMETER_VALUES = "parameter_values"
+PARAMETER_UNIT = "parameter_unit"
+
+
 LONG_NAMES = {
     "x": "x of the body origin O_b, NED", "y": "y of the body origin O_b, NED", "z": "z of the body origin O_b, NED",
     "u": "surge velocity of G, body axes", "v": "sway velocity of G, body axes", "w": "heave velocity of G, body axes",
@@ -86,13 +94,6 @@ def simulation_variables(result: RunResult) -> tuple[dict, dict, dict]:
     data[PARAMETER_UNIT] = (PARAMETER, np.array(table.units, dtype=object),
                             {"long_name": "SI unit of the parameter ('' for a pure number)"})
     return coords, data, attrs
-
-
-#: the dimension of a result's parameters, its coordinate (the names, 'rudder.area') and the variable of their
-#: values: `ds.parameter_values.sel(parameter="rudder.area")`
-PARAMETER = "parameter"
-PARAMETER_VALUES = "parameter_values"
-PARAMETER_UNIT = "parameter_unit"
 
 
 def parameters_of(ds: "xr.Dataset") -> dict[str, float]:

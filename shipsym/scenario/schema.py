@@ -129,7 +129,6 @@ class Node:
             return None
         return self.schema[key].keys
 
-
     def read(self, key: str) -> Any:
         """A key read as its table declares it: its kind (a value with a unit, a number, a switch, a string), its
         range and its default come from the declaration, written once. A key whose need or default depends on

@@ -22,7 +22,7 @@ class SignalScope(Protocol):
 
     prefix: str
 
-    def scalar(self, name: str, value: float, unit: str = "") -> ca.SX: ...
+    def scalar(self, name: str, value: float, unit: str | None = None) -> ca.SX: ...
 
 
 class Signal:

@@ -14,7 +14,6 @@ from .motions import Motion
 from .units import FroudeScaling
 
 
-
 class ForceRecord(Protocol):
     """A scenario's force model as its records see it: a name and a kind (`core.force_model.ForceModel`, parsed
     by the loader; the scenario records sit below the force-model contract and only hold them)."""
@@ -31,7 +30,6 @@ class WaveRecord(Protocol):
     direction: np.ndarray  #: rad, the direction the component travels to
     phase: np.ndarray  #: rad
     depth: float  #: m (inf: deep water)
-
 
 
 def _frozen_array(a) -> np.ndarray:

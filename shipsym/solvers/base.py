@@ -200,18 +200,8 @@ class SimulationResult:
         return tuple(self.model.state_names) + tuple(ch.name for ch in self.model.channels)
 
     def __getitem__(self, name: str) -> np.ndarray:
-        if not isinstance(name, str):
-            raise VariableError(f"variables are named by text (res['psi']); got {name!r}")
-        if name in self.model.state_names:
-            return self.states[:, self.model.state_names.index(name)]
-        try:
-            return self.outputs[:, self.model.channel_index(name)]
-        except KeyError:
-            import difflib
-
-            near = difflib.get_close_matches(str(name), self.names, n=3)
-            raise VariableError(f"no state or output named {name!r}" + (f"; did you mean {', '.join(near)}?" if near
-                                                                         else "")) from None
+        is_state, k = variable_index(self.model, name)
+        return self.states[:, k] if is_state else self.outputs[:, k]
 
     def at(self, name: str, time: float) -> float:
         """The value of a variable at an output time (the nearest output, which must be within 1e-9 s)."""
@@ -231,6 +221,24 @@ class SimulationResult:
         from ..io.results import simulation_dataset
 
         return simulation_dataset(self)
+
+
+def variable_index(model: ShipModel, name: str) -> tuple[bool, int]:
+    """Whether the variable `name` is a state of the model (else an output channel), and its index there; an
+    unknown name is a VariableError naming the nearest ones."""
+    if not isinstance(name, str):
+        raise VariableError(f"variables are named by text (res['psi']); got {name!r}")
+    if name in model.state_names:
+        return True, model.state_names.index(name)
+    try:
+        return False, model.channel_index(name)
+    except KeyError:
+        import difflib
+
+        names = (*model.state_names, *(ch.name for ch in model.channels))
+        near = difflib.get_close_matches(name, names, n=3)
+        raise VariableError(f"no state or output named {name!r}" + (f"; did you mean {', '.join(near)}?" if near
+                                                                     else "")) from None
 
 
 def continuous_angles(model: ShipModel, outputs: np.ndarray) -> np.ndarray:

@@ -12,7 +12,7 @@ import casadi as ca
 import numpy as np
 
 from ..core.model import ShipModel, quaternion_gain
-from ..errors import SolverError, VariableError
+from ..errors import SolverError
 from ..names import QUATERNION_GAIN
 from ..scenario.initial import parse_initial
 from ..scenario.spec import InitialSpec
@@ -23,6 +23,7 @@ from .base import (
     check_finite_start,
     memory_budget,
     solver_option,
+    variable_index,
     warn_on_envelopes,
 )
 from .registry import SOLVER_NAMES, SOLVERS
@@ -231,22 +232,17 @@ class PreparedRun:
         p = ca.MX(ca.DM(p0))
         for j, k in enumerate(index):
             p[k] = theta[j]
+        rows = [variable_index(model, n) for n in names]  # before the run's graph: a misspelt name at once
         S, Y = trajectory(s0, p)
-        states = {n: k for k, n in enumerate(model.state_names)}
-        channels = {c.name: k for k, c in enumerate(model.channels)}
-        unknown = [n for n in names if n not in states and n not in channels]
-        if unknown:
-            raise VariableError(f"the model has no state or output {unknown[0]!r}")
-        Z = ca.vertcat(*[S[states[n], :] if n in states else Y[channels[n], :] for n in names])
+        Z = ca.vertcat(*[S[k, :] if is_state else Y[k, :] for is_state, k in rows])
         m, T = Z.shape
         flat = ca.vec(Z.T)  # time fastest within each row
         values, derivatives = ca.Function("tangents", [theta], [flat, ca.jtimes(flat, theta, ca.DM.eye(len(index)))])(
             p0[index])
         Z, dZ = np.array(values).reshape(m, T), np.array(derivatives).reshape(m, T, len(index))
-        continuous = {c.name for c in model.channels if c.continuous}
-        for k, name in enumerate(names):
-            if name in continuous:
-                Z[k] = np.unwrap(Z[k])
+        for row, (is_state, k) in enumerate(rows):
+            if not is_state and model.channels[k].continuous:  # as `continuous_angles` gives them in results
+                Z[row] = np.unwrap(Z[row])
         return Z, dZ
 
     def run(self, *, parameters: Mapping[str, float] | None = None, p: np.ndarray | None = None,

@@ -418,7 +418,7 @@ def run_sweep_benchmark(n_cases: int = 1000, dt: float = 0.5) -> dict[str, float
     pos, vel = model.states.position.indices, model.states.velocity.indices
     for k in range(n_cases):  # the indices as `manoeuvre_indices` defines them, on this sweep's output grid
         rows = out[:, k, :]
-        track = (rows[pos][0], rows[pos][1], model.heading(rows.T), rows[vel][0], rows[vel][1])
+        track = (rows[pos][0], rows[pos][1], model.heading(rows.T), rows[vel][0], rows[vel][1])  # indices.TRACK
         command = np.where(t_out >= t_exec, angles[k % len(angles)], 0.0)
         try:
             td[k] = turning_values(t_out, *(Dual.constant(v) for v in track), command, lpp)["tactical_diameter"].value
