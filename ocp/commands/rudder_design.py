@@ -9,17 +9,18 @@ def main(args: argparse.Namespace) -> int:
     from shipsym import ScenarioError, load_scenario
     from shipsym.extend import checked_output, options_named
 
-    from ..design import plot_design, rudder_design, smallest_area
+    from ..design import check_areas, plot_design, rudder_design, smallest_area
     from ..heading import load_ocp_spec
 
     try:
         areas = [float(a) for a in args.areas.split(",")]
     except ValueError:
         raise ScenarioError("--areas", f"expected comma-separated areas in m^2; got {args.areas!r}") from None
+    with options_named({"areas": "--areas"}):
+        check_areas(areas)  # the API's check, before the output folder is made
     fig = checked_output(args.output, "-o/--output", ".png")
     rudder = load_scenario(load_ocp_spec(args.scenario).ship).first_force("rudder")
-    with options_named({"areas": "--areas"}):  # checked before any OCP
-        results = rudder_design(args.scenario, areas, dask_address=args.dask)
+    results = rudder_design(args.scenario, areas, dask_address=args.dask)
     import numpy as np
 
     print(f"{'area [m^2]':>11}{'(a) forcing max|δ| [deg]':>26}{'(b) OCP max|δ| [deg]':>22}{'OCP max|ψ| [deg]':>18}")

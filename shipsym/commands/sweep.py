@@ -8,15 +8,16 @@ from .common import options_named, progress_lines, run_outputs
 
 
 def main(args: argparse.Namespace) -> int:
-    from ..analysis.sweep import load_sweep_spec, sweep
+    from ..analysis.sweep import check_workers, load_sweep_spec, sweep
     from ..io.files import write_all
     from ..io.results import netcdf_writer, table_csv_writer
 
+    with options_named({"workers": "--workers"}):
+        check_workers(args.workers)  # the API's check, before the output folder is made
     spec = load_sweep_spec(args.sweep)
     outputs = run_outputs(args, spec.name)
-    with options_named({"workers": "--workers"}):  # checked before any run
-        ds = sweep(spec, workers=args.workers, dask_address=args.dask,
-                   progress=progress_lines(f"{spec.name}: runs"), announce=lambda line: print(line, file=sys.stderr))
+    ds = sweep(spec, workers=args.workers, dask_address=args.dask,
+               progress=progress_lines(f"{spec.name}: runs"), announce=lambda line: print(line, file=sys.stderr))
     writers = [netcdf_writer(ds)]
     if args.csv:
         writers.append(table_csv_writer(ds.drop_vars([v for v in ds.data_vars if "time" in ds[v].dims]
